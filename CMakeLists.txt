@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.16)
+project(mlsurf VERSION 0.1.0 LANGUAGES CXX)
+
+set(MLSURF_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(MLSURF_TOP_LEVEL ON)
+endif()
+
+option(MLSURF_BUILD_TESTS "Build the GoogleTest suite" ${MLSURF_TOP_LEVEL})
+option(MLSURF_BUILD_EXAMPLES "Build the example programs" ${MLSURF_TOP_LEVEL})
+option(MLSURF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${MLSURF_TOP_LEVEL})
+option(MLSURF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+if(MLSURF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CGAL 5.5 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.66 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+include(GNUInstallDirs)
+
+add_subdirectory(src)
+
+if(MLSURF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+if(MLSURF_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(MLSURF_BUILD_BENCHMARKS)
+  add_subdirectory(benchmark)
+endif()
+
+# Installed CMake package: find_package(mlsurf) + mlsurf::mlsurf.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/mlsurf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT mlsurfTargets NAMESPACE mlsurf::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mlsurf)
+configure_package_config_file(cmake/mlsurfConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/mlsurfConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mlsurf)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mlsurfConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mlsurfConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/mlsurfConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mlsurf)

@@ -1,0 +1,82 @@
+// mlsurf: sparse, brick-structured storage of values on the nodes of a Grid_3.
+#pragma once
+#include <mlsurf/grid.h>
+
+#include <cstdint>
+#include <functional>
+#include <unordered_map>
+#include <vector>
+
+namespace mlsurf {
+
+/// \brief Node values stored in bricks of 8×8×8 nodes; only allocated
+/// bricks hold values, so memory follows the band around the surface,
+/// never the R³ volume (a 1024³ grid is 2³⁰ nodes; its band a few percent).
+///
+/// Brick (bi,bj,bk) owns nodes [8b, 8b + 8) along each axis. Bricks are kept
+/// in increasing key order, so every loop over them is deterministic.
+class Grid_values {
+ public:
+  static constexpr int brick = 8;
+  static constexpr int brick_nodes = brick * brick * brick;
+
+  explicit Grid_values(const Grid_3& grid) : grid_(grid) {}
+
+  const Grid_3& grid() const { return grid_; }
+  std::array<int, 3> brick_counts() const {
+    return {(grid_.cells[0] + brick) / brick, (grid_.cells[1] + brick) / brick, (grid_.cells[2] + brick) / brick};
+  }
+
+  /// \brief Allocates the given bricks (keys from brick_key(), any order,
+  /// duplicates allowed), replacing the current set. Values start at NaN.
+  void allocate(std::vector<std::uint64_t> keys);
+  /// Allocates every brick: the dense reference mode.
+  void allocate_all();
+
+  std::size_t brick_count() const { return keys_.size(); }
+  std::size_t node_count() const { return keys_.size() * brick_nodes; }
+  std::size_t memory_bytes() const { return values_.size() * sizeof(float) + keys_.size() * 32; }
+  std::uint64_t key(std::size_t slot) const { return keys_[slot]; }
+  std::array<int, 3> brick_coordinates(std::size_t slot) const { return decode(keys_[slot]); }
+  float* brick_values(std::size_t slot) { return values_.data() + slot * brick_nodes; }
+  const float* brick_values(std::size_t slot) const { return values_.data() + slot * brick_nodes; }
+  /// Slot of brick (bi,bj,bk), or -1 when it is not allocated.
+  long slot(int bi, int bj, int bk) const;
+
+  /// Value at node (i,j,k); false where the node lies outside allocated bricks.
+  bool value(int i, int j, int k, float& v) const;
+  void set(int i, int j, int k, float v);  ///< the node's brick must be allocated
+
+  static std::uint64_t brick_key(int bi, int bj, int bk) {
+    return (std::uint64_t(bi) << 42) | (std::uint64_t(bj) << 21) | std::uint64_t(bk);
+  }
+  static std::array<int, 3> decode(std::uint64_t key) {
+    return {int(key >> 42), int((key >> 21) & 0x1fffff), int(key & 0x1fffff)};
+  }
+  static int local_index(int li, int lj, int lk) { return (lk * brick + lj) * brick + li; }
+
+ private:
+  Grid_3 grid_;
+  std::vector<std::uint64_t> keys_;
+  std::unordered_map<std::uint64_t, std::uint32_t> slots_;
+  std::vector<float> values_;
+};
+
+/// \brief The bricks whose nodes can lie within `radius` of some point,
+/// plus their neighbours towards +x, +y and +z, so that every cell of a
+/// band brick has all eight corners allocated. Returned sorted, unique.
+std::vector<std::uint64_t> band_bricks(const Grid_values& values, const std::vector<Point_3>& points,
+                                       double radius);
+
+/// Evaluates a cluster of nearby points: fills values[0..n).
+using Cluster_evaluator = std::function<void(const Point_3* xs, std::size_t n, double* values)>;
+
+/// \brief Fills every allocated brick by calling `evaluate` once per brick
+/// (in parallel over bricks with OpenMP; `threads` = 0: all cores). The
+/// result does not depend on the thread count. `progress(done, total)` is
+/// called from the calling thread now and then; returning false cancels.
+/// \throws Cancelled when the progress callback asked to stop.
+void evaluate_bricks(Grid_values& values, const Cluster_evaluator& evaluate, int threads = 0,
+                     const std::function<bool(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace mlsurf

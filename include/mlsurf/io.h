@@ -1,0 +1,56 @@
+// mlsurf: reading point clouds and writing meshes and point sets.
+#pragma once
+#include <mlsurf/types.h>
+
+#include <string>
+
+namespace mlsurf {
+
+/// \brief Reads an oriented or unoriented point cloud.
+///
+/// The format follows the file extension (case-insensitive):
+/// - `.off`: OFF, NOFF, COFF, CNOFF; counts on the header line or the next;
+///   `#` comments, CRLF and a missing final newline are accepted; faces are
+///   read (to detect truncation) and ignored.
+/// - `.obj`: `v` and `vn` lines, paired by order when their counts match.
+/// - `.ply`: ascii, binary_little_endian, binary_big_endian; float or double
+///   coordinates and normals; other properties and elements are skipped.
+/// - `.xyz`, `.pts`, `.txt`: 3 columns (no normals) or 6 columns.
+///
+/// Normals are normalised; missing, zero or non-finite ones become zero and
+/// are counted in Point_cloud::invalid_normals.
+///
+/// We parse the formats ourselves rather than through CGAL::IO because the
+/// errors must name the file, the line and the problem, and absurd header
+/// counts must be refused before anything is allocated.
+///
+/// \throws Error naming the file (and line, for text formats) when the file
+///   cannot be read, is truncated, has counts that do not match its data,
+///   holds NaN or infinite coordinates, has no points, or has an unknown format.
+Point_cloud read_points(const std::string& path);
+
+/// \brief Writes a triangle mesh; `.off`, `.obj` or `.ply` by extension.
+/// PLY is binary little-endian unless `ascii` is set. Vertex normals are
+/// written when the mesh has them (NOFF, `vn`, PLY nx/ny/nz).
+/// The file is written to a temporary name and renamed when complete, so a
+/// failure never leaves a partial file behind.
+/// \throws Error on an unknown extension or an I/O failure.
+void write_mesh(const std::string& path, const Triangle_mesh& mesh, bool ascii = false);
+
+/// \brief Reads a triangle mesh from `.off`, `.obj` (faces are fan
+/// triangulated) or `.ply`.
+/// \throws Error as read_points(), plus face indices out of range.
+Triangle_mesh read_mesh(const std::string& path);
+
+/// \brief Writes points as binary PLY, with optional normals and colours
+/// (each either empty or one per point). Written whole or not at all.
+/// \throws Error on size mismatches or I/O failure.
+void write_points(const std::string& path, const std::vector<Point_3>& points,
+                  const std::vector<Vector_3>& normals = {},
+                  const std::vector<Rgb>& colors = {});
+
+/// \brief Writes `content` to `path` through a temporary file and a rename.
+/// \throws Error on I/O failure; the target is then left untouched.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+}  // namespace mlsurf

@@ -1,0 +1,112 @@
+// mlsurf: MLS implicit functions (constraint MLS and normal-constraint MLS).
+#pragma once
+#include <mlsurf/constraints.h>
+#include <mlsurf/point_index.h>
+#include <mlsurf/types.h>
+#include <mlsurf/weights.h>
+
+#include <CGAL/Bbox_3.h>
+
+#include <memory>
+#include <string>
+
+namespace mlsurf {
+
+/// \brief Options of Mls_implicit_function_3. Lengths are relative to the
+/// data by default, so they need no tuning from one scale to another.
+struct Mls_options {
+  enum class Method {
+    constraint,  ///< fit f(c_j) = d_j over the 3N constraints of Constraint_set
+    normal       ///< Shen, O'Brien, Shewchuk 2004: blend S_k(x) = (x − p_k)·n_k over the N points
+  };
+  Method method = Method::constraint;
+  /// Polynomial degree 0, 1 or 2 (1, 4 or 10 basis terms; degree 2 has xy, xz, yz).
+  int degree = 1;
+  Weight_function weight;
+  /// The weight's radius h. Default 4 × mean spacing: a support ball then holds
+  /// about 50 points of a uniform sample, enough for a stable degree-2 fit.
+  Relative_length radius{Relative_length::Unit::spacing, 4.0};
+  /// Initial offset ε of constraint MLS (default 1% of the bounding-box diagonal).
+  Relative_length epsilon{Relative_length::Unit::diagonal, 0.01};
+  /// Bound on the per-point halvings of ε.
+  int max_halvings = 30;
+
+  /// \throws Error on a degree outside 0..2 or another impossible value.
+  void validate() const;
+  static Method parse_method(const std::string& name);  ///< \throws Error
+  static const char* method_name(Method method);
+};
+
+/// \brief f: R³ → R, negative inside, zero on the surface, positive outside,
+/// built by moving least squares on an oriented point cloud.
+///
+/// At x, a polynomial P of the chosen degree is fitted to the values d_j at
+/// the sites c_j within the support (w > 0) of x, minimising
+/// Σ w(‖x − c_j‖)·(P(c_j) − d_j)², and f(x) = P(x). Coordinates are centred
+/// on x and scaled by the support radius, and the normal equations are solved
+/// by LDLT; where fewer sites than basis terms are in support, or the system's
+/// reciprocal condition is below 1e-10, the degree drops until the fit is
+/// stable (degree 0 always is). This makes f discontinuous, by tiny amounts,
+/// where the degree changes; it keeps it finite everywhere.
+///
+/// Where no site is in support, f is the far-field value: the signed
+/// distance to the tangent plane of the nearest input point. It has the right
+/// sign away from the data and is defined everywhere, unlike the "large
+/// constant" of the classic exercise, which makes holes and phantom shells.
+///
+/// Guarantees:
+/// - models CGAL's ImplicitFunction: `FT operator()(const Point_3&) const`;
+/// - cheap to copy (the state is shared, immutable);
+/// - every evaluation is const, thread-safe and noexcept, and gives bit-
+///   identical results however it is called (one point, a batch, a cluster,
+///   any number of threads): neighbours are always summed in index order;
+/// - gradient() is the exact derivative of f, including the derivative of the
+///   weights (checked against central differences in the tests).
+class Mls_implicit_function_3 {
+ public:
+  using Geom_traits = Kernel;
+  using FT = Kernel::FT;
+  using Point = Point_3;
+
+  /// \throws Error when the cloud lacks valid normals or the options are invalid.
+  explicit Mls_implicit_function_3(const Point_cloud& cloud, const Mls_options& options = {});
+
+  FT operator()(const Point_3& x) const noexcept { return value_and_gradient(x, nullptr); }
+  Vector_3 gradient(const Point_3& x) const noexcept;
+  /// f(x); also ∇f(x) into *gradient when it is not null.
+  FT value_and_gradient(const Point_3& x, Vector_3* gradient) const noexcept;
+
+  /// \brief f at every point of `xs`, with OpenMP over the points
+  /// (`threads` = 0: all cores). Equal to operator() bit for bit.
+  void evaluate(const std::vector<Point_3>& xs, std::vector<double>& values, int threads = 0) const;
+
+  /// \brief f at `n` points that lie close together (a grid brick): the
+  /// neighbours are gathered once for the whole cluster. Equal to operator()
+  /// bit for bit. Serial; call it from parallel code.
+  void evaluate_cluster(const Point_3* xs, std::size_t n, double* values) const noexcept;
+
+  /// Signed distance to the nearest input point's tangent plane.
+  FT far_field(const Point_3& x) const noexcept;
+
+  CGAL::Bbox_3 bbox() const;
+  /// A sphere around the data and the support. CGAL's surface mesher also needs
+  /// a point where f < 0; pass the sphere with such a centre yourself where
+  /// the bounding box's centre is not inside the shape.
+  Kernel::Sphere_3 bounding_sphere() const;
+
+  const Mls_options& options() const;
+  double radius() const;          ///< h, absolute
+  double support_radius() const;  ///< h × weight support factor
+  double mean_spacing() const;
+  double diagonal() const;
+  std::size_t site_count() const;  ///< 3N − dropped for constraint MLS, N for normal MLS
+  /// The constraint set (constraint method), or null (normal method).
+  const Constraint_set* constraints() const;
+  const Point_index& input_index() const;
+
+ private:
+  struct State;
+  std::shared_ptr<const State> state_;
+};
+
+}  // namespace mlsurf

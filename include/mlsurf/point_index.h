@@ -1,0 +1,48 @@
+// mlsurf: kd-tree neighbourhoods over a point set.
+#pragma once
+#include <mlsurf/types.h>
+
+#include <memory>
+#include <vector>
+
+namespace mlsurf {
+
+/// \brief A CGAL kd-tree (Search_traits_3 through an index adapter) over a
+/// fixed set of points, answering nearest, k-nearest and radius queries by
+/// point index.
+///
+/// The tree is built in the constructor, so every query is const and safe to
+/// call from many threads at once. Copies share the tree.
+class Point_index {
+ public:
+  /// \param points the indexed points (copied). Must not be empty.
+  explicit Point_index(std::vector<Point_3> points);
+
+  std::size_t size() const { return points_->size(); }
+  const std::vector<Point_3>& points() const { return *points_; }
+  const Point_3& point(std::size_t i) const { return (*points_)[i]; }
+
+  /// Index of a point nearest to `q` (the lowest index among exact ties is
+  /// not guaranteed).
+  std::size_t nearest(const Point_3& q) const;
+
+  /// The `k` points nearest to `q`, closest first (fewer if size() < k).
+  void k_nearest(const Point_3& q, std::size_t k, std::vector<std::size_t>& out) const;
+
+  /// Every point with ‖p − q‖ < r, in increasing index order (a fixed order
+  /// keeps sums over neighbourhoods bit-identical however they are found).
+  void within_radius(const Point_3& q, double r, std::vector<std::size_t>& out) const;
+
+ private:
+  struct Tree;
+  std::shared_ptr<const std::vector<Point_3>> points_;
+  std::shared_ptr<const Tree> tree_;
+};
+
+/// \brief Mean distance from each point to its nearest other point: the
+/// scale every data-relative default in mlsurf is measured in.
+/// Duplicate points count with their nonzero nearest distance, so the value
+/// stays positive as long as the points are not all identical.
+double mean_spacing(const Point_index& index);
+
+}  // namespace mlsurf

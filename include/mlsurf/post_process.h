@@ -1,0 +1,29 @@
+// mlsurf: clean-up after marching cubes.
+#pragma once
+#include <mlsurf/types.h>
+
+#include <functional>
+
+namespace mlsurf {
+
+/// f(x), and ∇f(x) into *gradient when it is not null.
+using Value_and_gradient = std::function<double(const Point_3& x, Vector_3* gradient)>;
+
+/// \brief Removes the edge-connected components with fewer than
+/// `min_fraction` × (triangles of the largest component) triangles, and the
+/// vertices no triangle uses any more. `min_fraction` ≤ 0 keeps everything.
+/// \returns the number of components removed.
+std::size_t remove_small_components(Triangle_mesh& mesh, double min_fraction);
+
+/// \brief Moves each vertex towards f = 0 by Newton steps along ∇f
+/// (x ← x − f ∇f / ‖∇f‖²), at most `steps` of them, stopping once |f| is
+/// below 1e-6·max_move; the total move is bounded by `max_move` so a bad
+/// gradient cannot throw a vertex across the shape. Parallel over vertices.
+void project_to_surface(Triangle_mesh& mesh, const Value_and_gradient& f, int steps, double max_move,
+                        int threads = 0);
+
+/// \brief Per-vertex unit normals ∇f/‖∇f‖, falling back to the area-weighted
+/// triangle normals where the gradient vanishes.
+void compute_vertex_normals(Triangle_mesh& mesh, const Value_and_gradient& f, int threads = 0);
+
+}  // namespace mlsurf

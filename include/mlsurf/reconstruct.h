@@ -1,0 +1,78 @@
+// mlsurf: the whole pipeline, points to watertight mesh, behind one call.
+#pragma once
+#include <mlsurf/grid.h>
+#include <mlsurf/grid_values.h>
+#include <mlsurf/mesh_topology.h>
+#include <mlsurf/mls_implicit_function.h>
+#include <mlsurf/types.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mlsurf {
+
+/// Called now and then during long stages with the stage name and the
+/// fraction done (0 to 1); returning false cancels (reconstruct_surface then
+/// throws Cancelled). Called from the calling thread only.
+using Progress = std::function<bool(const std::string& stage, double fraction)>;
+
+struct Reconstruction_options {
+  Mls_options mls;
+  Grid_options grid;
+  /// Remove components with fewer than this fraction of the largest one's
+  /// triangles. On by default at 0.1, as MeshLab does: marching cubes on an MLS
+  /// function leaves small shells where few samples are in support; a real
+  /// part of a shape is rarely a tenth of the main one. 0 keeps everything.
+  double min_component = 0.1;
+  /// Newton projection of the vertices onto f = 0 (off by default: linear
+  /// interpolation on a grid finer than the spacing is already within the
+  /// MLS surface's own accuracy).
+  bool project = false;
+  int threads = 0;     ///< 0: all cores
+  bool dense = false;  ///< evaluate every grid node (reference mode; memory ∝ R³)
+  Progress progress;
+
+  void validate() const;  ///< \throws Error
+};
+
+struct Stage_time {
+  std::string name;
+  double seconds = 0;
+};
+
+/// Everything a person or a script wants to know about one run.
+struct Reconstruction_report {
+  std::string method;
+  std::size_t points = 0;
+  std::size_t constraints = 0;        ///< fitted sites (3N − 2·dropped for constraint MLS; N for normal MLS)
+  std::size_t dropped_offsets = 0;
+  double mean_spacing = 0, diagonal = 0, radius = 0, support = 0;
+  std::array<int, 3> grid_cells{0, 0, 0};
+  std::size_t grid_nodes = 0;         ///< all nodes of the grid
+  std::size_t band_nodes = 0;         ///< nodes actually evaluated
+  std::size_t band_bricks = 0;
+  std::size_t grid_memory_bytes = 0;
+  std::size_t removed_components = 0;
+  std::vector<Stage_time> stages;
+  Mesh_topology topology;
+  double total_seconds() const;
+  std::string to_json() const;
+};
+
+struct Reconstruction {
+  Triangle_mesh mesh;
+  Reconstruction_report report;
+  std::shared_ptr<const Mls_implicit_function_3> function;
+  std::shared_ptr<const Grid_values> values;  ///< the sampled grid, for --save-grid
+};
+
+/// \brief Builds the MLS function, samples it on the band of a grid,
+/// extracts the zero set with marching_cubes(), removes small components,
+/// optionally projects, and computes vertex normals from ∇f.
+/// \throws Error for input no closed surface can come from (see
+///   require_reconstructible()) or invalid options; Cancelled on request.
+Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstruction_options& options = {});
+
+}  // namespace mlsurf

@@ -1,0 +1,48 @@
+// mlsurf: what a point cloud looks like, and whether it can be reconstructed.
+#pragma once
+#include <mlsurf/point_index.h>
+#include <mlsurf/types.h>
+
+#include <CGAL/Bbox_3.h>
+
+#include <array>
+
+namespace mlsurf {
+
+/// \brief Centroid and principal axes of a point set: `axes` are unit,
+/// orthogonal, sorted by decreasing variance, and right-handed
+/// (axes[2] = axes[0] × axes[1]), so a frame built on them never mirrors.
+struct Principal_axes {
+  Point_3 centroid;
+  std::array<Vector_3, 3> axes;
+  std::array<double, 3> variances{};  ///< along each axis, length²
+};
+
+/// \throws Error when `points` is empty.
+Principal_axes principal_axes(const std::vector<Point_3>& points);
+
+struct Cloud_statistics {
+  std::size_t points = 0;
+  CGAL::Bbox_3 bbox;
+  double diagonal = 0;           ///< bounding-box diagonal
+  double mean_spacing = 0;       ///< mean nearest-neighbour distance, see mean_spacing()
+  std::size_t duplicates = 0;    ///< see count_duplicates()
+  bool has_normals = false;
+  std::size_t invalid_normals = 0;
+  Principal_axes principal;
+};
+
+/// Number of points at exactly the position of another, earlier point.
+std::size_t count_duplicates(const std::vector<Point_3>& points);
+
+Cloud_statistics compute_statistics(const Point_cloud& cloud, const Point_index& index);
+
+/// \brief Refuses a cloud no closed surface can come from, with a message
+/// that says why and what to do: fewer than `minimum_points` distinct points,
+/// all points identical, collinear or coplanar, or (when `needs_normals`)
+/// missing or invalid normals.
+/// \throws Error
+void require_reconstructible(const Point_cloud& cloud, const Cloud_statistics& stats, bool needs_normals,
+                             std::size_t minimum_points = 10);
+
+}  // namespace mlsurf

@@ -1,0 +1,47 @@
+#include <mlsurf/point_index.h>
+#include <mlsurf/statistics.h>
+
+#include "arguments.h"
+#include "commands.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace mlsurf::cli {
+
+static const char* info_help = R"(usage: mlsurf info INPUT
+
+Prints what a point cloud holds: point count, bounding box and its diagonal,
+mean nearest-neighbour spacing, whether normals are present and unit length,
+and how many points are duplicates.
+
+INPUT is a .off, .obj, .ply or .xyz file, or builtin:NAME[:COUNT] for a
+sample of an analytic shape (sphere, torus, box; 20000 points by default).
+)";
+
+int info_command(int argc, char** argv) {
+  Arguments args("info", argc, argv, {}, {});
+  if (args.help()) {
+    std::fputs(info_help, stdout);
+    return 0;
+  }
+  const Input input = load_input(args.positional(0, "INPUT"));
+  const Point_cloud& cloud = input.cloud;
+  const Point_index index(cloud.points);
+  const Cloud_statistics s = compute_statistics(cloud, index);
+  std::printf("file:          %s\n", input.name.c_str());
+  std::printf("points:        %zu\n", s.points);
+  std::printf("bounding box:  [%g, %g, %g] - [%g, %g, %g]\n", s.bbox.xmin(), s.bbox.ymin(), s.bbox.zmin(),
+              s.bbox.xmax(), s.bbox.ymax(), s.bbox.zmax());
+  std::printf("diagonal:      %g\n", s.diagonal);
+  std::printf("mean spacing:  %g (mean nearest-neighbour distance)\n", s.mean_spacing);
+  if (!s.has_normals) std::printf("normals:       none\n");
+  else if (s.invalid_normals == 0) std::printf("normals:       present, all unit length (normalised on load)\n");
+  else
+    std::printf("normals:       present; %zu missing, zero or non-finite (the rest normalised on load)\n",
+                s.invalid_normals);
+  std::printf("duplicates:    %zu\n", s.duplicates);
+  return 0;
+}
+
+}  // namespace mlsurf::cli

@@ -1,0 +1,46 @@
+// mlsurf: the command-line tool. Each subcommand lives in its own file.
+#include <mlsurf/error.h>
+
+#include "commands.h"
+
+#include <cstdio>
+#include <cstring>
+#include <new>
+#include <string>
+
+namespace {
+
+const char* usage = R"(usage: mlsurf <command> [options]
+
+Surface reconstruction from point clouds with moving least squares.
+
+commands:
+  info FILE                 what a point cloud holds: count, bounds, spacing, normals
+  reconstruct FILE -o MESH  MLS implicit function + marching cubes -> watertight mesh
+
+INPUT may also be builtin:sphere, builtin:torus or builtin:box (optionally
+builtin:NAME:COUNT), a sample of an analytic shape with a known surface.
+Run 'mlsurf <command> --help' for a command's options.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+    std::fputs(usage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  try {
+    if (command == "info") return mlsurf::cli::info_command(argc - 2, argv + 2);
+    if (command == "reconstruct") return mlsurf::cli::reconstruct_command(argc - 2, argv + 2);
+    std::fprintf(stderr, "mlsurf: unknown command '%s'\n\n%s", command.c_str(), usage);
+    return 2;
+  } catch (const mlsurf::Error& e) {
+    std::fprintf(stderr, "\nmlsurf %s: error: %s\n", command.c_str(), e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "\nmlsurf %s: error: out of memory; try a lower --resolution\n", command.c_str());
+    return 1;
+  }
+}

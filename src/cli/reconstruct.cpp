@@ -1,0 +1,157 @@
+#include <mlsurf/constraints.h>
+#include <mlsurf/grid_io.h>
+#include <mlsurf/io.h>
+#include <mlsurf/reconstruct.h>
+
+#include "arguments.h"
+#include "commands.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace mlsurf::cli {
+
+static const char* reconstruct_help = R"(usage: mlsurf reconstruct INPUT -o OUTPUT [options]
+
+Builds an MLS implicit function on the oriented points of INPUT, samples it on
+the band of a grid around them, and writes the zero set as a closed, oriented
+triangle mesh (OUTPUT: .ply (binary), .off or .obj).
+
+INPUT is a .off, .obj, .ply or .xyz file with normals, or builtin:NAME[:COUNT]
+(sphere, torus, box): then the error against the exact surface is printed.
+
+Lengths accept a unit suffix: s = x mean spacing (default), d = x bounding-box
+diagonal, a = absolute. Defaults follow the data, so no tuning is needed
+between a model 1 unit across and one 1000 units across.
+
+function:
+  --method M         constraint (default) or normal (Shen et al. 2004)
+  --degree D         polynomial degree 0, 1 or 2 (default 1)
+  --weight W         wendland (default), gaussian (cut at 3h) or inverse
+  --power P          exponent of the inverse weight (default 2)
+  --radius L         weight radius h (default 4s)
+  --epsilon L        initial constraint offset (default 0.01d)
+grid:
+  --resolution N     N cells along the longest side, or NX,NY,NZ per axis
+                     (default: about one cell per mean spacing, 64 to 256)
+  --cell-size X      absolute cell size instead of a resolution
+  --align A          axis (default) or pca (principal axes of the points)
+  --dense            evaluate every node, not just the band (reference mode)
+mesh:
+  --min-component F  drop components under F x the largest (default 0.1; 0 keeps all)
+  --project          Newton-project vertices onto f = 0
+  --threads T        worker threads (default 0: all cores)
+output:
+  -o, --output FILE  the mesh (required)
+  --ascii            ascii PLY instead of binary
+  --save-constraints FILE  the constraint points as coloured PLY
+                     (blue surface, red outside, green inside)
+  --save-grid BASE   BASE.ply: evaluated nodes coloured by sign;
+                     BASE.vtk: all node values as a ParaView volume
+  --report FILE      the run's report as JSON
+  --quiet            no summary on stdout
+)";
+
+namespace {
+
+Reconstruction_options parse_options(const Arguments& args) {
+  Reconstruction_options o;
+  if (args.has("--method")) o.mls.method = Mls_options::parse_method(args.get("--method"));
+  o.mls.degree = args.get_int("--degree", o.mls.degree);
+  if (args.has("--weight")) o.mls.weight.kind = Weight_function::parse(args.get("--weight"));
+  o.mls.weight.power = args.get_double("--power", o.mls.weight.power);
+  if (args.has("--radius")) o.mls.radius = Relative_length::parse(args.get("--radius"));
+  if (args.has("--epsilon")) o.mls.epsilon = Relative_length::parse(args.get("--epsilon"));
+  if (args.has("--resolution")) o.grid.resolution = Grid_options::parse_resolution(args.get("--resolution"));
+  o.grid.cell_size = args.get_double("--cell-size", 0);
+  if (args.has("--cell-size") && !(o.grid.cell_size > 0)) throw Error("reconstruct: --cell-size must be positive");
+  if (args.has("--align")) o.grid.alignment = Grid_options::parse_alignment(args.get("--align"));
+  o.dense = args.has("--dense");
+  o.min_component = args.get_double("--min-component", o.min_component);
+  o.project = args.has("--project");
+  o.threads = args.get_int("--threads", 0);
+  o.validate();
+  return o;
+}
+
+void print_summary(const Reconstruction_report& r, const std::string& output) {
+  std::printf("input:       %zu points, mean spacing %g, diagonal %g\n", r.points, r.mean_spacing, r.diagonal);
+  std::printf("function:    %s MLS, %zu sites", r.method.c_str(), r.constraints);
+  if (r.dropped_offsets) std::printf(" (%zu points kept no offsets)", r.dropped_offsets);
+  std::printf(", radius %g, support %g\n", r.radius, r.support);
+  std::printf("grid:        %d x %d x %d cells, %zu band nodes of %zu (%.1f%%), %.1f MiB\n", r.grid_cells[0],
+              r.grid_cells[1], r.grid_cells[2], r.band_nodes, r.grid_nodes,
+              100.0 * double(r.band_nodes) / double(r.grid_nodes), double(r.grid_memory_bytes) / 1048576.0);
+  std::printf("time:       ");
+  for (const Stage_time& s : r.stages) std::printf(" %s %.3fs", s.name.c_str(), s.seconds);
+  std::printf(", total %.3fs\n", r.total_seconds());
+  std::printf("mesh:        %zu vertices, %zu triangles -> %s\n", r.topology.vertices, r.topology.triangles,
+              output.c_str());
+  std::printf("topology:    %s", r.topology.summary().c_str());
+  if (r.removed_components) std::printf(" (%zu small components removed)", r.removed_components);
+  std::printf("\n");
+}
+
+}  // namespace
+
+int reconstruct_command(int argc, char** argv) {
+  Arguments args("reconstruct", argc, argv,
+                 {"-o", "--output", "--method", "--degree", "--weight", "--power", "--radius", "--epsilon",
+                  "--resolution", "--cell-size", "--align", "--min-component", "--threads", "--save-constraints",
+                  "--save-grid", "--report"},
+                 {"--dense", "--project", "--ascii", "--quiet"});
+  if (args.help()) {
+    std::fputs(reconstruct_help, stdout);
+    return 0;
+  }
+  const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
+  if (output.empty()) throw Error("reconstruct: give the output mesh with -o FILE (see --help)");
+  Reconstruction_options options = parse_options(args);
+  const Input input = load_input(args.positional(0, "INPUT"));
+
+  Progress_bar bar;
+  options.progress = [&](const std::string& stage, double fraction) { return bar.update(stage, fraction); };
+  Reconstruction result = reconstruct_surface(input.cloud, options);
+  bar.finish();
+
+  write_mesh(output, result.mesh, args.has("--ascii"));
+  if (args.has("--save-constraints")) {
+    if (!result.function->constraints())
+      throw Error("reconstruct: --save-constraints needs --method constraint (normal MLS has no offset constraints)");
+    write_constraints(args.get("--save-constraints"), *result.function->constraints());
+  }
+  if (args.has("--save-grid")) {
+    std::string base = args.get("--save-grid");
+    if (base.size() > 4 && (base.substr(base.size() - 4) == ".ply" || base.substr(base.size() - 4) == ".vtk"))
+      base.resize(base.size() - 4);
+    write_grid_points(base + ".ply", *result.values, result.function->support_radius());
+    const auto& f = *result.function;
+    write_grid_volume(base + ".vtk", *result.values, [&](const Point_3& x) { return f.far_field(x); });
+  }
+  std::string error_json;
+  if (!args.has("--quiet")) print_summary(result.report, output);
+  if (input.shape) {
+    double sum = 0, worst = 0;
+    for (const Point_3& v : result.mesh.vertices) {
+      const double d = std::abs(input.shape->signed_distance(v));
+      sum += d, worst = std::max(worst, d);
+    }
+    const double mean = result.mesh.vertices.empty() ? 0 : sum / double(result.mesh.vertices.size());
+    if (!args.has("--quiet"))
+      std::printf("error:       mean %.3g, max %.3g vertex distance to the exact %s (%.2f%% / %.2f%% of the diagonal)\n",
+                  mean, worst, input.shape->name().c_str(), 100 * mean / result.report.diagonal,
+                  100 * worst / result.report.diagonal);
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer, ",\n  \"exact_error\": {\"mean\": %.10g, \"max\": %.10g}", mean, worst);
+    error_json = buffer;
+  }
+  if (args.has("--report")) {
+    std::string json = result.report.to_json();
+    const std::size_t close = json.rfind("\n}");
+    json.insert(close, error_json);
+    write_file_atomically(args.get("--report"), json);
+  }
+  return 0;
+}
+
+}  // namespace mlsurf::cli

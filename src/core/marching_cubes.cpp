@@ -1,0 +1,198 @@
+#include <mlsurf/marching_cubes.h>
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace mlsurf {
+
+namespace {
+
+// Corner c of a cell is at offset (c & 1, c >> 1 & 1, c >> 2 & 1).
+// Edge e joins corners edge_corner[e][0] → edge_corner[e][1] along edge_axis[e].
+struct Cube_tables {
+  int edge_corner[12][2];
+  int edge_axis[12];
+  int edge_between[8][8];
+  int face_corner[6][4];  // counter-clockwise seen from outside the cell
+  int face_edge[6][4];    // face_edge[f][q] joins face_corner[f][q] and [q+1]
+  int edge_faces[12][2];
+
+  Cube_tables() {
+    int e = 0;
+    for (int a = 0; a < 8; ++a)
+      for (int b = 0; b < 8; ++b) edge_between[a][b] = -1;
+    for (int axis = 0; axis < 3; ++axis)
+      for (int c = 0; c < 8; ++c)
+        if (!(c >> axis & 1)) {
+          edge_corner[e][0] = c, edge_corner[e][1] = c | (1 << axis), edge_axis[e] = axis;
+          edge_between[c][c | (1 << axis)] = edge_between[c | (1 << axis)][c] = e;
+          ++e;
+        }
+    int f = 0;
+    for (int axis = 0; axis < 3; ++axis)
+      for (int side = 0; side < 2; ++side, ++f) {
+        // The four corners with bit `axis` == side, in a cycle.
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3, base = side << axis;
+        int cycle[4] = {base, base | (1 << u), base | (1 << u) | (1 << v), base | (1 << v)};
+        // (u, v, axis) is right-handed, so this cycle turns about +axis;
+        // outward is +axis on side 1, −axis on side 0.
+        if (side == 0) std::swap(cycle[1], cycle[3]);
+        for (int q = 0; q < 4; ++q) face_corner[f][q] = cycle[q];
+        for (int q = 0; q < 4; ++q) face_edge[f][q] = edge_between[cycle[q]][cycle[(q + 1) % 4]];
+      }
+    int count[12] = {};
+    for (f = 0; f < 6; ++f)
+      for (int q = 0; q < 4; ++q) {
+        const int edge = face_edge[f][q];
+        edge_faces[edge][count[edge]++] = f;
+      }
+  }
+
+  bool share_face(int a, int b) const {
+    for (int p : edge_faces[a])
+      for (int q : edge_faces[b])
+        if (p == q) return true;
+    return false;
+  }
+};
+
+const Cube_tables& tables() {
+  static const Cube_tables t;
+  return t;
+}
+
+class Extractor {
+ public:
+  Extractor(const Grid_values& values, double iso) : values_(values), grid_(values.grid()), iso_(iso) {}
+
+  Triangle_mesh run() {
+    constexpr int B = Grid_values::brick;
+    for (std::size_t s = 0; s < values_.brick_count(); ++s) {
+      const auto b = values_.brick_coordinates(s);
+      for (int lk = 0; lk < B; ++lk)
+        for (int lj = 0; lj < B; ++lj)
+          for (int li = 0; li < B; ++li) cell(b[0] * B + li, b[1] * B + lj, b[2] * B + lk);
+    }
+    return std::move(mesh_);
+  }
+
+ private:
+  void cell(int i, int j, int k) {
+    if (i >= grid_.cells[0] || j >= grid_.cells[1] || k >= grid_.cells[2]) return;
+    const Cube_tables& t = tables();
+    double v[8];
+    int inside = 0;
+    for (int c = 0; c < 8; ++c) {
+      float x;
+      if (!values_.value(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1), x) || std::isnan(x)) return;
+      v[c] = double(x) - iso_;
+      if (v[c] < 0) inside |= 1 << c;
+    }
+    if (inside == 0 || inside == 255) return;
+
+    // next[e]: the contour segment on some face that starts at edge e's
+    // vertex ends at next[e]. Segments run with the inside on their left.
+    int next[12];
+    std::fill(next, next + 12, -1);
+    for (int f = 0; f < 6; ++f) {
+      int exits[2], entries[2], n_exit = 0, n_entry = 0;
+      for (int q = 0; q < 4; ++q) {
+        const bool a_in = inside >> t.face_corner[f][q] & 1, b_in = inside >> t.face_corner[f][(q + 1) % 4] & 1;
+        if (a_in && !b_in) exits[n_exit++] = q;
+        if (!a_in && b_in) entries[n_entry++] = q;
+      }
+      if (n_exit == 1) {
+        next[t.face_edge[f][exits[0]]] = t.face_edge[f][entries[0]];
+      } else if (n_exit == 2) {
+        // Ambiguous face: inside corners alternate. The bilinear interpolant's
+        // saddle decides whether the inside corners are joined across it.
+        const double a = v[t.face_corner[f][0]], b = v[t.face_corner[f][1]], c = v[t.face_corner[f][2]],
+                     d = v[t.face_corner[f][3]];
+        const double denominator = a + c - b - d;
+        const double saddle = denominator != 0 ? (a * c - b * d) / denominator : (a + b + c + d) / 4;
+        const bool join_inside = saddle < 0;
+        for (int x = 0; x < 2; ++x) {
+          // Joined: an exit runs to the next entry in cycle order (cutting off
+          // the outside corner between them); separated: to the previous one.
+          const int q = exits[x];
+          int target = -1;
+          for (int step = 1; step <= 3 && target < 0; ++step) {
+            const int r = join_inside ? (q + step) % 4 : (q + 4 - step) % 4;
+            for (int y = 0; y < 2; ++y)
+              if (entries[y] == r) target = r;
+          }
+          next[t.face_edge[f][q]] = t.face_edge[f][target];
+        }
+      }
+    }
+    bool used[12] = {};
+    int loop[12];
+    for (int start = 0; start < 12; ++start) {
+      if (next[start] < 0 || used[start]) continue;
+      int n = 0;
+      for (int e = start; !used[e]; e = next[e]) used[e] = true, loop[n++] = e;
+      emit_loop(i, j, k, v, loop, n);
+    }
+  }
+
+  // Triangulates one closed loop of edge vertices.
+  void emit_loop(int i, int j, int k, const double* v, const int* loop, int n) {
+    const Cube_tables& t = tables();
+    std::uint32_t ids[12];
+    for (int q = 0; q < n; ++q) ids[q] = edge_vertex(i, j, k, v, loop[q]);
+    if (n == 3) {
+      add(ids[0], ids[1], ids[2]);
+      return;
+    }
+    for (int apex = 0; apex < n; ++apex) {
+      bool safe = true;
+      for (int q = 2; q < n - 1 && safe; ++q) safe = !t.share_face(loop[apex], loop[(apex + q) % n]);
+      if (!safe) continue;
+      for (int q = 1; q < n - 1; ++q) add(ids[apex], ids[(apex + q) % n], ids[(apex + q + 1) % n]);
+      return;
+    }
+    // No safe fan: a vertex at the loop's centre keeps every new edge inside this cell.
+    double c[3] = {0, 0, 0};
+    for (int q = 0; q < n; ++q)
+      for (int a = 0; a < 3; ++a) c[a] += mesh_.vertices[ids[q]][a] / n;
+    const std::uint32_t centre = std::uint32_t(mesh_.vertices.size());
+    mesh_.vertices.emplace_back(c[0], c[1], c[2]);
+    for (int q = 0; q < n; ++q) add(centre, ids[q], ids[(q + 1) % n]);
+  }
+
+  void add(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    // Loops turn with the inside on their left seen from outside the cell,
+    // which makes them clockwise seen from the outside of the surface.
+    mesh_.triangles.push_back({a, c, b});
+  }
+
+  std::uint32_t edge_vertex(int i, int j, int k, const double* v, int e) {
+    const Cube_tables& t = tables();
+    const int c0 = t.edge_corner[e][0], c1 = t.edge_corner[e][1];
+    const long gi = i + (c0 & 1), gj = j + (c0 >> 1 & 1), gk = k + (c0 >> 2 & 1);
+    const std::uint64_t key =
+        ((std::uint64_t(gk) * std::uint64_t(grid_.cells[1] + 1) + std::uint64_t(gj)) *
+             std::uint64_t(grid_.cells[0] + 1) + std::uint64_t(gi)) * 3 + std::uint64_t(t.edge_axis[e]);
+    auto [it, fresh] = vertex_of_edge_.try_emplace(key, std::uint32_t(mesh_.vertices.size()));
+    if (fresh) {
+      const double s = std::clamp(v[c0] / (v[c0] - v[c1]), 1e-3, 1 - 1e-3);
+      const Point_3 a = grid_.node(gi, gj, gk);
+      const Vector_3 step = grid_.cell_size[t.edge_axis[e]] * grid_.axes[t.edge_axis[e]];
+      mesh_.vertices.push_back(a + s * step);
+    }
+    return it->second;
+  }
+
+  const Grid_values& values_;
+  const Grid_3& grid_;
+  double iso_;
+  Triangle_mesh mesh_;
+  std::unordered_map<std::uint64_t, std::uint32_t> vertex_of_edge_;
+};
+
+}  // namespace
+
+Triangle_mesh marching_cubes(const Grid_values& values, double iso) { return Extractor(values, iso).run(); }
+
+}  // namespace mlsurf

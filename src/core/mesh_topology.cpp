@@ -1,0 +1,140 @@
+#include <mlsurf/mesh_topology.h>
+
+#include <algorithm>
+#include <numeric>
+#include <sstream>
+#include <unordered_map>
+
+namespace mlsurf {
+
+namespace {
+
+struct Union_find {
+  std::vector<std::uint32_t> parent;
+  explicit Union_find(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void join(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
+};
+
+std::uint64_t undirected(std::uint32_t a, std::uint32_t b) {
+  return a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
+}
+
+}  // namespace
+
+int Mesh_topology::genus() const {
+  int sum = 0;
+  for (int g : component_genus) {
+    if (g < 0) return -1;
+    sum += g;
+  }
+  return sum;
+}
+
+std::string Mesh_topology::summary() const {
+  std::ostringstream s;
+  s << (closed() ? "closed" : "open (" + std::to_string(boundary_edges) + " boundary edges)") << ", "
+    << (manifold() ? "manifold" : "NON-MANIFOLD") << ", " << (oriented() ? "oriented" : "MISORIENTED") << ", "
+    << components << (components == 1 ? " component" : " components") << ", genus ";
+  if (genus() >= 0) s << genus();
+  else s << "undefined";
+  if (degenerate_triangles) s << ", " << degenerate_triangles << " degenerate triangles";
+  return s.str();
+}
+
+Mesh_topology analyze_topology(const Triangle_mesh& mesh) {
+  Mesh_topology t;
+  t.triangles = mesh.triangles.size();
+  const std::size_t nv = mesh.vertices.size();
+  // Directed edge uses: +1 for a→b with a<b, and a count of uses.
+  struct Edge_use { int uses = 0; int forward = 0; std::uint32_t first_triangle = 0; };
+  std::unordered_map<std::uint64_t, Edge_use> edges;
+  edges.reserve(mesh.triangles.size() * 2);
+  Union_find components(mesh.triangles.size());
+  std::vector<char> used(nv, 0);
+  for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f) {
+    const auto& tri = mesh.triangles[f];
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] ||
+        CGAL::cross_product(mesh.vertices[tri[1]] - mesh.vertices[tri[0]],
+                            mesh.vertices[tri[2]] - mesh.vertices[tri[0]]) == CGAL::NULL_VECTOR)
+      ++t.degenerate_triangles;
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t a = tri[c], b = tri[(c + 1) % 3];
+      used[a] = 1;
+      Edge_use& e = edges[undirected(a, b)];
+      if (e.uses == 0) e.first_triangle = f;
+      else components.join(f, e.first_triangle);
+      ++e.uses;
+      e.forward += a < b ? 1 : -1;
+    }
+  }
+  t.vertices = std::size_t(std::count(used.begin(), used.end(), 1));
+  t.edges = edges.size();
+  for (const auto& [key, e] : edges) {
+    if (e.uses == 1) ++t.boundary_edges;
+    if (e.uses > 2) ++t.non_manifold_edges;
+    if (e.uses == 2 && e.forward != 0) ++t.misoriented_edges;
+  }
+  t.euler_characteristic = int(t.vertices) - int(t.edges) + int(t.triangles);
+
+  // Vertex manifoldness: the edges opposite a vertex must form one connected link.
+  std::vector<std::uint32_t> first(nv + 1, 0);
+  for (const auto& tri : mesh.triangles)
+    for (std::uint32_t v : tri) ++first[v + 1];
+  std::partial_sum(first.begin(), first.end(), first.begin());
+  std::vector<std::uint32_t> incident(first.back());
+  std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+  for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f)
+    for (std::uint32_t v : mesh.triangles[f]) incident[fill[v]++] = f;
+  std::vector<std::uint32_t> link;
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    if (first[v] == first[v + 1]) continue;
+    link.clear();
+    for (std::uint32_t q = first[v]; q < first[v + 1]; ++q)
+      for (std::uint32_t w : mesh.triangles[incident[q]])
+        if (w != v) link.push_back(w);
+    std::sort(link.begin(), link.end());
+    link.erase(std::unique(link.begin(), link.end()), link.end());
+    Union_find link_sets(link.size());
+    auto position = [&](std::uint32_t w) {
+      return std::uint32_t(std::lower_bound(link.begin(), link.end(), w) - link.begin());
+    };
+    for (std::uint32_t q = first[v]; q < first[v + 1]; ++q) {
+      std::uint32_t others[2], n = 0;
+      for (std::uint32_t w : mesh.triangles[incident[q]])
+        if (w != v && n < 2) others[n++] = w;
+      if (n == 2) link_sets.join(position(others[0]), position(others[1]));
+    }
+    std::size_t roots = 0;
+    for (std::uint32_t q = 0; q < link.size(); ++q) roots += link_sets.find(q) == q;
+    if (roots != 1) ++t.non_manifold_vertices;
+  }
+
+  // Components and their genus from χ = V − E + F = 2 − 2g (closed components).
+  std::unordered_map<std::uint32_t, std::size_t> component_of_root;
+  std::vector<std::size_t> component(mesh.triangles.size());
+  for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f) {
+    auto [it, fresh] = component_of_root.try_emplace(components.find(f), component_of_root.size());
+    component[f] = it->second;
+  }
+  t.components = component_of_root.size();
+  std::vector<long> chi(t.components, 0);
+  std::vector<char> open(t.components, 0);
+  for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f) chi[component[f]] += 1;
+  for (const auto& [key, e] : edges) {
+    chi[component[e.first_triangle]] -= 1;
+    if (e.uses != 2) open[component[e.first_triangle]] = 1;
+  }
+  std::vector<long> vertex_component(nv, -1);
+  for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f)
+    for (std::uint32_t v : mesh.triangles[f])
+      if (vertex_component[v] < 0) vertex_component[v] = long(component[f]), chi[component[f]] += 1;
+  for (std::size_t c = 0; c < t.components; ++c)
+    t.component_genus.push_back(open[c] || (2 - chi[c]) % 2 ? -1 : int((2 - chi[c]) / 2));
+  return t;
+}
+
+}  // namespace mlsurf

@@ -1,0 +1,255 @@
+// Mls_implicit_function_3: the local weighted least-squares fit and its gradient.
+#include <mlsurf/error.h>
+#include <mlsurf/mls_implicit_function.h>
+#include <mlsurf/statistics.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace mlsurf {
+
+void Mls_options::validate() const {
+  if (degree < 0 || degree > 2) throw Error("degree must be 0, 1 or 2, got " + std::to_string(degree));
+  if (max_halvings < 0 || max_halvings > 60)
+    throw Error("max_halvings must be in 0..60, got " + std::to_string(max_halvings));
+  weight.validate();
+  if (!(radius.value > 0) || !std::isfinite(radius.value)) throw Error("the radius must be positive");
+  if (!(epsilon.value > 0) || !std::isfinite(epsilon.value)) throw Error("epsilon must be positive");
+}
+
+Mls_options::Method Mls_options::parse_method(const std::string& name) {
+  if (name == "constraint") return Method::constraint;
+  if (name == "normal") return Method::normal;
+  throw Error("unknown MLS method '" + name + "'; use constraint or normal");
+}
+
+const char* Mls_options::method_name(Method method) {
+  return method == Method::constraint ? "constraint" : "normal";
+}
+
+namespace {
+
+// One site of the fit: position, value (constraint MLS) or normal (normal MLS).
+struct Site {
+  double x, y, z;
+  double d;
+  double nx, ny, nz;
+};
+
+// A site in support of the evaluation point, in centred, scaled coordinates.
+struct Neighbour {
+  double u[3];  // (c − x) / s
+  double w, g;  // weight, and ∇ₓw = g (x − c)
+  double d;     // right-hand side at x
+  double dd[3]; // ∂d/∂x (the normal, for normal MLS; zero otherwise)
+};
+
+template <int N>
+Eigen::Matrix<double, N, 1> basis(const double* u) {
+  Eigen::Matrix<double, N, 1> b;
+  b(0) = 1.0;
+  if constexpr (N >= 4) {
+    b(1) = u[0], b(2) = u[1], b(3) = u[2];
+  }
+  if constexpr (N == 10) {
+    b(4) = u[0] * u[0], b(5) = u[1] * u[1], b(6) = u[2] * u[2];
+    b(7) = u[0] * u[1], b(8) = u[0] * u[2], b(9) = u[1] * u[2];
+  }
+  return b;
+}
+
+// Solves the weighted fit with N basis terms; false when it is ill-posed.
+template <int N>
+bool fit(const std::vector<Neighbour>& nb, double s, double& value, Vector_3* gradient) {
+  if (nb.size() < std::size_t(N)) return false;
+  using Matrix = Eigen::Matrix<double, N, N>;
+  using Vector = Eigen::Matrix<double, N, 1>;
+  Matrix M = Matrix::Zero();
+  Vector r = Vector::Zero();
+  for (const Neighbour& n : nb) {
+    const Vector b = basis<N>(n.u);
+    M.template selfadjointView<Eigen::Lower>().rankUpdate(b, n.w);
+    r += (n.w * n.d) * b;
+  }
+  M.template triangularView<Eigen::StrictlyUpper>() = M.transpose();
+  Eigen::LDLT<Matrix> ldlt(M);
+  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-10)) return false;
+  const Vector c = ldlt.solve(r);
+  if (!std::isfinite(c(0))) return false;
+  value = c(0);
+  if (!gradient) return true;
+  // f(x) = P_x(x), so ∇f = ∇P_x(x) + Q(x), where Q is the fit's own change:
+  // M ∂c = Σ b_j (∂w_j e_j + w_j ∂d_j), e_j = d_j − P_x(c_j).
+  Eigen::Matrix<double, N, 3> R = Eigen::Matrix<double, N, 3>::Zero();
+  for (const Neighbour& n : nb) {
+    const Vector b = basis<N>(n.u);
+    const double e = n.d - b.dot(c);
+    for (int k = 0; k < 3; ++k) R.col(k) += (n.g * (-n.u[k] * s) * e + n.w * n.dd[k]) * b;
+  }
+  const Eigen::Matrix<double, N, 3> X = ldlt.solve(R);
+  double g[3];
+  for (int k = 0; k < 3; ++k) g[k] = X(0, k) + (N >= 4 ? c(1 + k) / s : 0.0);
+  *gradient = Vector_3(g[0], g[1], g[2]);
+  return true;
+}
+
+}  // namespace
+
+struct Mls_implicit_function_3::State {
+  Mls_options options;
+  Cloud_statistics stats;
+  double h = 0, support = 0;
+  Point_index input;
+  std::vector<Vector_3> normals;
+  std::unique_ptr<Constraint_set> constraints;  // constraint method only
+  std::unique_ptr<Point_index> site_index;      // constraint method; normal MLS uses `input`
+  std::vector<Site> sites;
+
+  const Point_index& sites_index() const { return site_index ? *site_index : input; }
+
+  State(const Point_cloud& cloud, const Mls_options& o) : options(o), input(cloud.points), normals(cloud.normals) {}
+
+  // Fills `nb` with the candidates (sorted by index) within the support of x.
+  void gather(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb) const {
+    nb.clear();
+    const double s2 = support * support, inv_s = 1.0 / support;
+    const bool normal_method = options.method == Mls_options::Method::normal;
+    for (std::size_t j : candidates) {
+      const Site& c = sites[j];
+      const double dx = c.x - x.x(), dy = c.y - x.y(), dz = c.z - x.z();
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (!(r2 < s2)) continue;
+      Neighbour n;
+      n.u[0] = dx * inv_s, n.u[1] = dy * inv_s, n.u[2] = dz * inv_s;
+      options.weight.evaluate(r2, h, n.w, n.g);
+      if (normal_method) {
+        n.d = -(dx * c.nx + dy * c.ny + dz * c.nz);  // S_k(x) = (x − p_k)·n_k
+        n.dd[0] = c.nx, n.dd[1] = c.ny, n.dd[2] = c.nz;
+      } else {
+        n.d = c.d;
+        n.dd[0] = n.dd[1] = n.dd[2] = 0.0;
+      }
+      nb.push_back(n);
+    }
+  }
+
+  double far_field(const Point_3& x, Vector_3* gradient) const {
+    const std::size_t i = input.nearest(x);
+    if (gradient) *gradient = normals[i];
+    return (x - input.point(i)) * normals[i];
+  }
+
+  double solve(const Point_3& x, const std::vector<Neighbour>& nb, Vector_3* gradient) const {
+    if (nb.empty()) return far_field(x, gradient);
+    double value = 0;
+    switch (options.degree) {
+      case 2: if (fit<10>(nb, support, value, gradient)) return value; [[fallthrough]];
+      case 1: if (fit<4>(nb, support, value, gradient)) return value; [[fallthrough]];
+      default: if (fit<1>(nb, support, value, gradient)) return value;
+    }
+    return far_field(x, gradient);  // all weights vanished numerically
+  }
+};
+
+Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, const Mls_options& options) {
+  options.validate();
+  if (cloud.size() < 2) throw Error("MLS needs at least 2 points");
+  auto state = std::make_shared<State>(cloud, options);
+  state->stats = compute_statistics(cloud, state->input);
+  require_reconstructible(cloud, state->stats, true, 4);
+  state->h = options.radius.resolve(state->stats.mean_spacing, state->stats.diagonal);
+  state->support = state->h * options.weight.support_factor();
+  if (options.method == Mls_options::Method::constraint) {
+    const double eps = options.epsilon.resolve(state->stats.mean_spacing, state->stats.diagonal);
+    state->constraints =
+        std::make_unique<Constraint_set>(build_constraints(cloud, state->input, eps, options.max_halvings));
+    const Constraint_set& set = *state->constraints;
+    state->site_index = std::make_unique<Point_index>(set.positions);
+    state->sites.reserve(set.size());
+    for (std::size_t j = 0; j < set.size(); ++j) {
+      const Point_3& p = set.positions[j];
+      state->sites.push_back({p.x(), p.y(), p.z(), set.values[j], 0, 0, 0});
+    }
+  } else {
+    state->sites.reserve(cloud.size());
+    for (std::size_t j = 0; j < cloud.size(); ++j) {
+      const Point_3& p = cloud.points[j];
+      const Vector_3& n = cloud.normals[j];
+      state->sites.push_back({p.x(), p.y(), p.z(), 0, n.x(), n.y(), n.z()});
+    }
+  }
+  state_ = std::move(state);
+}
+
+Mls_implicit_function_3::FT Mls_implicit_function_3::value_and_gradient(const Point_3& x,
+                                                                       Vector_3* gradient) const noexcept {
+  thread_local std::vector<std::size_t> candidates;
+  thread_local std::vector<Neighbour> nb;
+  // A hair wider than the support, so the exact test in gather() decides.
+  state_->sites_index().within_radius(x, state_->support * (1 + 1e-9), candidates);
+  state_->gather(x, candidates, nb);
+  return state_->solve(x, nb, gradient);
+}
+
+Vector_3 Mls_implicit_function_3::gradient(const Point_3& x) const noexcept {
+  Vector_3 g;
+  value_and_gradient(x, &g);
+  return g;
+}
+
+void Mls_implicit_function_3::evaluate(const std::vector<Point_3>& xs, std::vector<double>& values,
+                                       int threads) const {
+  values.resize(xs.size());
+  const std::ptrdiff_t n = std::ptrdiff_t(xs.size());
+#ifdef _OPENMP
+  const int team = threads > 0 ? threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 64) num_threads(team)
+#endif
+  for (std::ptrdiff_t i = 0; i < n; ++i) values[std::size_t(i)] = (*this)(xs[std::size_t(i)]);
+  (void)threads;
+}
+
+void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n, double* values) const noexcept {
+  if (n == 0) return;
+  thread_local std::vector<std::size_t> candidates;
+  thread_local std::vector<Neighbour> nb;
+  double cx = 0, cy = 0, cz = 0;
+  for (std::size_t i = 0; i < n; ++i) cx += xs[i].x(), cy += xs[i].y(), cz += xs[i].z();
+  const Point_3 centre(cx / double(n), cy / double(n), cz / double(n));
+  double spread2 = 0;
+  for (std::size_t i = 0; i < n; ++i) spread2 = std::max(spread2, CGAL::squared_distance(centre, xs[i]));
+  state_->sites_index().within_radius(centre, (state_->support + std::sqrt(spread2)) * (1 + 1e-9), candidates);
+  for (std::size_t i = 0; i < n; ++i) {
+    state_->gather(xs[i], candidates, nb);
+    values[i] = state_->solve(xs[i], nb, nullptr);
+  }
+}
+
+Mls_implicit_function_3::FT Mls_implicit_function_3::far_field(const Point_3& x) const noexcept {
+  return state_->far_field(x, nullptr);
+}
+
+CGAL::Bbox_3 Mls_implicit_function_3::bbox() const { return state_->stats.bbox; }
+
+Kernel::Sphere_3 Mls_implicit_function_3::bounding_sphere() const {
+  const CGAL::Bbox_3& b = state_->stats.bbox;
+  const Point_3 centre((b.xmin() + b.xmax()) / 2, (b.ymin() + b.ymax()) / 2, (b.zmin() + b.zmax()) / 2);
+  const double r = state_->stats.diagonal / 2 + 2 * state_->support;
+  return Kernel::Sphere_3(centre, r * r);
+}
+
+const Mls_options& Mls_implicit_function_3::options() const { return state_->options; }
+double Mls_implicit_function_3::radius() const { return state_->h; }
+double Mls_implicit_function_3::support_radius() const { return state_->support; }
+double Mls_implicit_function_3::mean_spacing() const { return state_->stats.mean_spacing; }
+double Mls_implicit_function_3::diagonal() const { return state_->stats.diagonal; }
+std::size_t Mls_implicit_function_3::site_count() const { return state_->sites.size(); }
+const Constraint_set* Mls_implicit_function_3::constraints() const { return state_->constraints.get(); }
+const Point_index& Mls_implicit_function_3::input_index() const { return state_->input; }
+
+}  // namespace mlsurf

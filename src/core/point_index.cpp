@@ -1,0 +1,107 @@
+// Point_index: CGAL's kd-tree behind a small index-based interface.
+#include <mlsurf/point_index.h>
+
+#include <CGAL/Fuzzy_sphere.h>
+#include <CGAL/Orthogonal_k_neighbor_search.h>
+#include <CGAL/Search_traits_3.h>
+#include <CGAL/Search_traits_adapter.h>
+#include <boost/iterator/counting_iterator.hpp>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace mlsurf {
+
+namespace {
+
+// Maps a point index to its point, so the tree stores 8-byte indices.
+struct Index_point_map {
+  using key_type = std::size_t;
+  using value_type = Point_3;
+  using reference = const Point_3&;
+  using category = boost::readable_property_map_tag;
+  const std::vector<Point_3>* points = nullptr;
+  friend reference get(const Index_point_map& m, key_type i) { return (*m.points)[i]; }
+};
+
+using Base_traits = CGAL::Search_traits_3<Kernel>;
+using Traits = CGAL::Search_traits_adapter<std::size_t, Index_point_map, Base_traits>;
+using Knn = CGAL::Orthogonal_k_neighbor_search<Traits>;
+using Kd_tree = Knn::Tree;
+using Distance = Knn::Distance;
+using Sphere = CGAL::Fuzzy_sphere<Traits>;
+
+}  // namespace
+
+struct Point_index::Tree {
+  Index_point_map map;
+  Kd_tree tree;
+  explicit Tree(const std::vector<Point_3>& points)
+      : map{&points},
+        tree(boost::counting_iterator<std::size_t>(0), boost::counting_iterator<std::size_t>(points.size()),
+             Kd_tree::Splitter(), Traits(map)) {
+    tree.build();  // built now, so concurrent const queries never race on a lazy build
+  }
+};
+
+Point_index::Point_index(std::vector<Point_3> points)
+    : points_(std::make_shared<const std::vector<Point_3>>(std::move(points))) {
+  assert(!points_->empty());
+  tree_ = std::make_shared<const Tree>(*points_);
+}
+
+std::size_t Point_index::nearest(const Point_3& q) const {
+  Knn search(tree_->tree, q, 1, 0, true, Distance(tree_->map));
+  return search.begin()->first;
+}
+
+void Point_index::k_nearest(const Point_3& q, std::size_t k, std::vector<std::size_t>& out) const {
+  out.clear();
+  if (k == 0) return;
+  Knn search(tree_->tree, q, unsigned(k), 0, true, Distance(tree_->map));
+  for (const auto& item : search) out.push_back(item.first);
+}
+
+void Point_index::within_radius(const Point_3& q, double r, std::vector<std::size_t>& out) const {
+  out.clear();
+  Sphere sphere(q, r, 0, tree_->tree.traits());
+  tree_->tree.search(std::back_inserter(out), sphere);
+  // Fuzzy_sphere may report points exactly on the sphere; keep the strict ball.
+  const double r2 = r * r;
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](std::size_t i) { return CGAL::squared_distance(point(i), q) >= r2; }),
+            out.end());
+  std::sort(out.begin(), out.end());
+}
+
+double mean_spacing(const Point_index& index) {
+  if (index.size() < 2) return 0;
+  const std::ptrdiff_t n = std::ptrdiff_t(index.size());
+  std::vector<double> nearest_distance(index.size(), 0.0);
+#pragma omp parallel
+  {
+    std::vector<std::size_t> nn;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      // A few neighbours, so that a duplicate (distance 0) does not hide the
+      // real spacing.
+      index.k_nearest(index.point(std::size_t(i)), 8, nn);
+      for (std::size_t j : nn) {
+        double d = std::sqrt(CGAL::squared_distance(index.point(std::size_t(i)), index.point(j)));
+        if (d > 0) {
+          nearest_distance[std::size_t(i)] = d;
+          break;
+        }
+      }
+    }
+  }
+  // Summed serially, in index order, so the result does not depend on threads.
+  double sum = 0;
+  std::size_t counted = 0;
+  for (double d : nearest_distance)
+    if (d > 0) sum += d, ++counted;
+  return counted ? sum / double(counted) : 0;
+}
+
+}  // namespace mlsurf

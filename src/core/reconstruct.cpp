@@ -1,0 +1,127 @@
+#include <mlsurf/error.h>
+#include <mlsurf/marching_cubes.h>
+#include <mlsurf/post_process.h>
+#include <mlsurf/reconstruct.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace mlsurf {
+
+void Reconstruction_options::validate() const {
+  mls.validate();
+  grid.validate();
+  if (!(min_component >= 0 && min_component <= 1))
+    throw Error("min_component is a fraction of the largest component, in [0, 1]");
+  if (threads < 0) throw Error("threads must be 0 (all cores) or positive");
+}
+
+double Reconstruction_report::total_seconds() const {
+  double total = 0;
+  for (const Stage_time& s : stages) total += s.seconds;
+  return total;
+}
+
+std::string Reconstruction_report::to_json() const {
+  std::ostringstream s;
+  s.precision(10);
+  s << "{\n  \"method\": \"" << method << "\",\n  \"points\": " << points << ",\n  \"constraints\": " << constraints
+    << ",\n  \"dropped_offsets\": " << dropped_offsets << ",\n  \"mean_spacing\": " << mean_spacing
+    << ",\n  \"diagonal\": " << diagonal << ",\n  \"radius\": " << radius << ",\n  \"support\": " << support
+    << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
+    << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
+    << ",\n  \"band_bricks\": " << band_bricks << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
+    << ",\n  \"removed_components\": " << removed_components << ",\n  \"stages\": {";
+  for (std::size_t i = 0; i < stages.size(); ++i)
+    s << (i ? ", " : "") << "\"" << stages[i].name << "\": " << stages[i].seconds;
+  s << "},\n  \"total_seconds\": " << total_seconds() << ",\n  \"mesh\": {\"vertices\": " << topology.vertices
+    << ", \"triangles\": " << topology.triangles << ", \"closed\": " << (topology.closed() ? "true" : "false")
+    << ", \"manifold\": " << (topology.manifold() ? "true" : "false")
+    << ", \"oriented\": " << (topology.oriented() ? "true" : "false") << ", \"components\": " << topology.components
+    << ", \"genus\": " << topology.genus() << "}\n}\n";
+  return s.str();
+}
+
+namespace {
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(Reconstruction_report& report) : report_(report) {}
+  void lap(const std::string& name) {
+    const auto now = std::chrono::steady_clock::now();
+    report_.stages.push_back({name, std::chrono::duration<double>(now - last_).count()});
+    last_ = now;
+  }
+
+ private:
+  Reconstruction_report& report_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstruction_options& options) {
+  options.validate();
+  auto report_progress = [&](const std::string& stage, double fraction) {
+    if (options.progress && !options.progress(stage, fraction)) throw Cancelled();
+  };
+  Reconstruction result;
+  Reconstruction_report& report = result.report;
+  Stopwatch watch(report);
+
+  report_progress("fit", 0);
+  auto function = std::make_shared<const Mls_implicit_function_3>(cloud, options.mls);
+  watch.lap("fit");
+  report.method = Mls_options::method_name(options.mls.method);
+  report.points = cloud.size();
+  report.constraints = function->site_count();
+  report.dropped_offsets = function->constraints() ? function->constraints()->dropped_offsets : 0;
+  report.mean_spacing = function->mean_spacing();
+  report.diagonal = function->diagonal();
+  report.radius = function->radius();
+  report.support = function->support_radius();
+
+  // The band: every node within the support of an input point gets the full
+  // fit; the margin keeps that band, and so the zero set, inside the grid.
+  const double band = function->support_radius();
+  const Grid_3 grid = make_grid(cloud.points, options.grid, band, function->mean_spacing());
+  auto values = std::make_shared<Grid_values>(grid);
+  if (options.dense) values->allocate_all();
+  else values->allocate(band_bricks(*values, cloud.points, band));
+  report.grid_cells = grid.cells;
+  report.grid_nodes = grid.node_count();
+  report.band_bricks = values->brick_count();
+  report.band_nodes = values->node_count();
+  report.grid_memory_bytes = values->memory_bytes();
+  watch.lap("grid");
+
+  evaluate_bricks(
+      *values, [&](const Point_3* xs, std::size_t n, double* out) { function->evaluate_cluster(xs, n, out); },
+      options.threads,
+      [&](std::size_t done, std::size_t total) {
+        return !options.progress || options.progress("evaluate", double(done) / double(total));
+      });
+  watch.lap("evaluate");
+
+  report_progress("mesh", 0);
+  result.mesh = marching_cubes(*values);
+  report.removed_components = remove_small_components(result.mesh, options.min_component);
+  watch.lap("marching_cubes");
+
+  const Value_and_gradient f = [&](const Point_3& x, Vector_3* g) { return function->value_and_gradient(x, g); };
+  if (options.project) {
+    const double cell = std::min({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
+    project_to_surface(result.mesh, f, 5, 0.5 * cell, options.threads);
+    watch.lap("project");
+  }
+  compute_vertex_normals(result.mesh, f, options.threads);
+  watch.lap("normals");
+  report.topology = analyze_topology(result.mesh);
+  report_progress("done", 1);
+  result.function = std::move(function);
+  result.values = std::move(values);
+  return result;
+}
+
+}  // namespace mlsurf

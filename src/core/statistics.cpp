@@ -1,0 +1,79 @@
+#include <mlsurf/error.h>
+#include <mlsurf/statistics.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+
+namespace mlsurf {
+
+Principal_axes principal_axes(const std::vector<Point_3>& points) {
+  if (points.empty()) throw Error("principal axes of an empty point set");
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Point_3& p : points) mean += Eigen::Vector3d(p.x(), p.y(), p.z());
+  mean /= double(points.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const Point_3& p : points) {
+    Eigen::Vector3d d = Eigen::Vector3d(p.x(), p.y(), p.z()) - mean;
+    covariance += d * d.transpose();
+  }
+  covariance /= double(points.size());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  Principal_axes result;
+  result.centroid = Point_3(mean.x(), mean.y(), mean.z());
+  for (int k = 0; k < 3; ++k) {  // eigenvalues come in increasing order
+    const Eigen::Vector3d v = solver.eigenvectors().col(2 - k);
+    result.axes[k] = Vector_3(v.x(), v.y(), v.z());
+    result.variances[k] = std::max(0.0, solver.eigenvalues()(2 - k));
+  }
+  result.axes[2] = CGAL::cross_product(result.axes[0], result.axes[1]);
+  return result;
+}
+
+std::size_t count_duplicates(const std::vector<Point_3>& points) {
+  std::vector<Point_3> sorted = points;
+  std::sort(sorted.begin(), sorted.end());
+  std::size_t duplicates = 0;
+  for (std::size_t i = 1; i < sorted.size(); ++i) duplicates += sorted[i] == sorted[i - 1];
+  return duplicates;
+}
+
+Cloud_statistics compute_statistics(const Point_cloud& cloud, const Point_index& index) {
+  Cloud_statistics s;
+  s.points = cloud.size();
+  s.bbox = CGAL::bbox_3(cloud.points.begin(), cloud.points.end());
+  s.diagonal = std::sqrt(CGAL::square(s.bbox.xmax() - s.bbox.xmin()) + CGAL::square(s.bbox.ymax() - s.bbox.ymin()) +
+                         CGAL::square(s.bbox.zmax() - s.bbox.zmin()));
+  s.mean_spacing = mean_spacing(index);
+  s.has_normals = cloud.has_normals();
+  s.invalid_normals = cloud.invalid_normals;
+  s.principal = principal_axes(cloud.points);
+  s.duplicates = count_duplicates(cloud.points);
+  return s;
+}
+
+void require_reconstructible(const Point_cloud& cloud, const Cloud_statistics& stats, bool needs_normals,
+                             std::size_t minimum_points) {
+  const std::size_t distinct = stats.points - stats.duplicates;
+  if (distinct < minimum_points)
+    throw Error("only " + std::to_string(distinct) + " distinct points; a surface needs at least " +
+                std::to_string(minimum_points));
+  const auto& v = stats.principal.variances;
+  // Relative to the largest variance, so the test is scale-free; 1e-12 is far
+  // above double rounding of float input yet below any real thin shape.
+  if (!(v[0] > 0)) throw Error("all points are at the same position; nothing to reconstruct");
+  if (v[1] < 1e-12 * v[0])
+    throw Error("the points lie on a line; a closed surface needs points spread over a 3D shape");
+  if (v[2] < 1e-12 * v[0])
+    throw Error("the points lie in a plane; a closed surface needs points spread over a 3D shape "
+                "(an open patch cannot be made watertight)");
+  if (needs_normals && !cloud.has_normals())
+    throw Error("the input has no normals; estimate them first (mlsurf normals, or "
+                "mlsurf reconstruct --estimate-normals once available) or give a file with normals");
+  if (needs_normals && cloud.invalid_normals > 0)
+    throw Error(std::to_string(cloud.invalid_normals) + " of " + std::to_string(cloud.size()) +
+                " points have a missing, zero or non-finite normal; fix or remove them, or re-estimate the normals");
+}
+
+}  // namespace mlsurf

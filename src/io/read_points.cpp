@@ -1,0 +1,87 @@
+// Format dispatch, validation and normal normalisation for the readers.
+#include <mlsurf/error.h>
+#include <mlsurf/io.h>
+
+#include "raw_geometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace mlsurf {
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::size_t dot = path.find_last_of('.');
+  std::size_t slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+std::string read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open the file (does it exist, and is it readable?)");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw Error(path + ": read error");
+  return buffer.str();
+}
+
+internal::Raw_geometry read_raw(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  using Reader = internal::Raw_geometry (*)(const std::string&, std::string_view);
+  Reader reader = nullptr;
+  if (ext == "off") reader = internal::read_off;
+  else if (ext == "obj") reader = internal::read_obj;
+  else if (ext == "ply") reader = internal::read_ply;
+  else if (ext == "xyz" || ext == "pts" || ext == "txt") reader = internal::read_xyz;
+  else
+    throw Error(path + ": unknown format '." + ext + "'; mlsurf reads .off, .obj, .ply and .xyz (.pts, .txt)");
+  const std::string text = read_whole_file(path);
+  internal::Raw_geometry g = reader(path, text);
+  if (g.points.empty()) throw Error(path + ": the file holds no points");
+  for (std::size_t i = 0; i < g.points.size(); ++i) {
+    const Point_3& p = g.points[i];
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+      throw Error(path + ": point " + std::to_string(i) + " has a NaN or infinite coordinate; fix or remove it");
+  }
+  return g;
+}
+
+}  // namespace
+
+Point_cloud read_points(const std::string& path) {
+  internal::Raw_geometry g = read_raw(path);
+  Point_cloud cloud;
+  cloud.points = std::move(g.points);
+  cloud.normals = std::move(g.normals);
+  for (Vector_3& n : cloud.normals) {
+    const double length = std::sqrt(n.squared_length());
+    if (std::isfinite(length) && length > 1e-30) {
+      n = n / length;
+    } else {
+      n = Vector_3(0, 0, 0);
+      ++cloud.invalid_normals;
+    }
+  }
+  return cloud;
+}
+
+Triangle_mesh read_mesh(const std::string& path) {
+  internal::Raw_geometry g = read_raw(path);
+  for (const auto& t : g.triangles)
+    for (std::uint32_t v : t)
+      if (v >= g.points.size())
+        throw Error(path + ": a face uses vertex " + std::to_string(v) + " but there are only " +
+                    std::to_string(g.points.size()) + " vertices");
+  Triangle_mesh mesh;
+  mesh.vertices = std::move(g.points);
+  mesh.triangles = std::move(g.triangles);
+  return mesh;
+}
+
+}  // namespace mlsurf

@@ -1,0 +1,154 @@
+// Mesh and point writers; every file goes through a temporary name and a rename.
+#include <mlsurf/error.h>
+#include <mlsurf/io.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace mlsurf {
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos) return "";
+  std::string ext = path.substr(dot + 1);
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+template <class T>
+void put(std::string& out, T value) {
+  static_assert(sizeof(T) == 4 || sizeof(T) == 1, "PLY writer stores 32-bit and 8-bit values");
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));  // x86 and arm64 Linux are little-endian, as the header says
+  out.append(bytes, sizeof(T));
+}
+
+std::string mesh_as_off(const Triangle_mesh& m) {
+  std::ostringstream s;
+  s.precision(17);
+  const bool normals = !m.normals.empty();
+  s << (normals ? "NOFF\n" : "OFF\n") << m.vertices.size() << ' ' << m.triangles.size() << " 0\n";
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    s << m.vertices[i].x() << ' ' << m.vertices[i].y() << ' ' << m.vertices[i].z();
+    if (normals) s << ' ' << m.normals[i].x() << ' ' << m.normals[i].y() << ' ' << m.normals[i].z();
+    s << '\n';
+  }
+  for (const auto& t : m.triangles) s << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  return s.str();
+}
+
+std::string mesh_as_obj(const Triangle_mesh& m) {
+  std::ostringstream s;
+  s.precision(17);
+  const bool normals = !m.normals.empty();
+  for (const Point_3& p : m.vertices) s << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  for (const Vector_3& n : m.normals) s << "vn " << n.x() << ' ' << n.y() << ' ' << n.z() << '\n';
+  for (const auto& t : m.triangles) {
+    s << 'f';
+    for (std::uint32_t v : t) {
+      s << ' ' << v + 1;
+      if (normals) s << "//" << v + 1;
+    }
+    s << '\n';
+  }
+  return s.str();
+}
+
+std::string ply_header(const char* format, std::size_t n_vertices, bool normals, bool colors, std::size_t n_faces,
+                       bool with_faces, const char* coordinate_type) {
+  std::ostringstream s;
+  s << "ply\nformat " << format << " 1.0\ncomment written by mlsurf\nelement vertex " << n_vertices << '\n';
+  for (const char* c : {"x", "y", "z"}) s << "property " << coordinate_type << ' ' << c << '\n';
+  if (normals)
+    for (const char* c : {"nx", "ny", "nz"}) s << "property " << coordinate_type << ' ' << c << '\n';
+  if (colors)
+    for (const char* c : {"red", "green", "blue"}) s << "property uchar " << c << '\n';
+  if (with_faces) s << "element face " << n_faces << "\nproperty list uchar int vertex_indices\n";
+  s << "end_header\n";
+  return s.str();
+}
+
+std::string mesh_as_ply(const Triangle_mesh& m, bool ascii) {
+  const bool normals = !m.normals.empty();
+  if (ascii) {
+    std::ostringstream s;
+    s.precision(17);
+    s << ply_header("ascii", m.vertices.size(), normals, false, m.triangles.size(), true, "double");
+    for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+      s << m.vertices[i].x() << ' ' << m.vertices[i].y() << ' ' << m.vertices[i].z();
+      if (normals) s << ' ' << m.normals[i].x() << ' ' << m.normals[i].y() << ' ' << m.normals[i].z();
+      s << '\n';
+    }
+    for (const auto& t : m.triangles) s << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+    return s.str();
+  }
+  std::string out = ply_header("binary_little_endian", m.vertices.size(), normals, false, m.triangles.size(), true,
+                               "float");
+  out.reserve(out.size() + m.vertices.size() * 24 + m.triangles.size() * 13);
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    for (int c = 0; c < 3; ++c) put(out, float(m.vertices[i][c]));
+    if (normals)
+      for (int c = 0; c < 3; ++c) put(out, float(m.normals[i][c]));
+  }
+  for (const auto& t : m.triangles) {
+    put(out, std::uint8_t(3));
+    for (std::uint32_t v : t) put(out, std::int32_t(v));
+  }
+  return out;
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(path + ": cannot create the file (" + std::strerror(errno) + "); is the folder writable?");
+    out.write(content.data(), std::streamsize(content.size()));
+    out.flush();
+    if (!out) {
+      std::remove(temporary.c_str());
+      throw Error(path + ": write failed (disk full?)");
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(temporary.c_str());
+    throw Error(path + ": cannot move the finished file into place (" + reason + ")");
+  }
+}
+
+void write_mesh(const std::string& path, const Triangle_mesh& mesh, bool ascii) {
+  if (!mesh.normals.empty() && mesh.normals.size() != mesh.vertices.size())
+    throw Error(path + ": the mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
+                std::to_string(mesh.vertices.size()) + " vertices");
+  const std::string ext = lower_extension(path);
+  if (ext == "off") write_file_atomically(path, mesh_as_off(mesh));
+  else if (ext == "obj") write_file_atomically(path, mesh_as_obj(mesh));
+  else if (ext == "ply") write_file_atomically(path, mesh_as_ply(mesh, ascii));
+  else throw Error(path + ": unknown mesh format '." + ext + "'; use .off, .obj or .ply");
+}
+
+void write_points(const std::string& path, const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
+                  const std::vector<Rgb>& colors) {
+  if ((!normals.empty() && normals.size() != points.size()) || (!colors.empty() && colors.size() != points.size()))
+    throw Error(path + ": normals and colours must be empty or one per point");
+  std::string out = ply_header("binary_little_endian", points.size(), !normals.empty(), !colors.empty(), 0, false,
+                               "float");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (int c = 0; c < 3; ++c) put(out, float(points[i][c]));
+    if (!normals.empty())
+      for (int c = 0; c < 3; ++c) put(out, float(normals[i][c]));
+    if (!colors.empty())
+      for (std::uint8_t c : colors[i]) put(out, c);
+  }
+  write_file_atomically(path, out);
+}
+
+}  // namespace mlsurf
