@@ -22,6 +22,7 @@ struct Constraint_set {
 
   enum class Kind : std::uint8_t { surface, outside, inside };
   std::vector<Kind> kinds;
+  std::vector<std::uint32_t> sources;  ///< the input point each constraint comes from
 
   std::size_t size() const { return positions.size(); }
 };

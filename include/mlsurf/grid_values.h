@@ -46,6 +46,10 @@ class Grid_values {
   /// Value at node (i,j,k); false where the node lies outside allocated bricks.
   bool value(int i, int j, int k, float& v) const;
   void set(int i, int j, int k, float v);  ///< the node's brick must be allocated
+  /// Raises the nodes on the grid's outer faces to at least `v`: they lie
+  /// outside the data's bounding box by the band's width, so outside the shape,
+  /// and the mesh can then never run into the grid's boundary.
+  void raise_boundary(float v);
 
   static std::uint64_t brick_key(int bi, int bj, int bk) {
     return (std::uint64_t(bi) << 42) | (std::uint64_t(bj) << 21) | std::uint64_t(bk);
@@ -62,21 +66,16 @@ class Grid_values {
   std::vector<float> values_;
 };
 
-/// \brief The bricks whose nodes can lie within `radius` of some point,
-/// plus their neighbours towards +x, +y and +z, so that every cell of a
-/// band brick has all eight corners allocated. Returned sorted, unique.
-std::vector<std::uint64_t> band_bricks(const Grid_values& values, const std::vector<Point_3>& points,
-                                       double radius);
-
 /// Evaluates a cluster of nearby points: fills values[0..n).
 using Cluster_evaluator = std::function<void(const Point_3* xs, std::size_t n, double* values)>;
 
-/// \brief Fills every allocated brick by calling `evaluate` once per brick
+/// \brief Fills the allocated bricks `keys` (all when empty) by calling `evaluate` once per brick
 /// (in parallel over bricks with OpenMP; `threads` = 0: all cores). The
 /// result does not depend on the thread count. `progress(done, total)` is
 /// called from the calling thread now and then; returning false cancels.
 /// \throws Cancelled when the progress callback asked to stop.
-void evaluate_bricks(Grid_values& values, const Cluster_evaluator& evaluate, int threads = 0,
+void evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys,
+                     const Cluster_evaluator& evaluate, int threads = 0,
                      const std::function<bool(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace mlsurf

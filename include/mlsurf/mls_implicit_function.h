@@ -23,13 +23,23 @@ struct Mls_options {
   /// Polynomial degree 0, 1 or 2 (1, 4 or 10 basis terms; degree 2 has xy, xz, yz).
   int degree = 1;
   Weight_function weight;
-  /// The weight's radius h. Default 4 × mean spacing: a support ball then holds
-  /// about 50 points of a uniform sample, enough for a stable degree-2 fit.
-  Relative_length radius{Relative_length::Unit::spacing, 4.0};
+  /// The weight's radius h. Default 10 × mean spacing: a support ball then
+  /// holds about 300 points of a uniform sample. Smaller radii keep finer
+  /// detail but start to resolve folds and cavities of real scans as tunnels
+  /// (hound.off has genus 25 at 4×, 1 at 9×, 0 from 10× on; doc/parameters.md).
+  Relative_length radius{Relative_length::Unit::spacing, 10.0};
+  /// Grow each site's radius where the sampling is sparse: h_i = h ×
+  /// clamp(d₆(p_i) / mean d₆, 1, 3), d₆ the distance to the 6th nearest
+  /// neighbour, for samples of uneven density. Dense regions keep h.
+  bool adaptive_radius = false;
   /// Initial offset ε of constraint MLS (default 1% of the bounding-box diagonal).
   Relative_length epsilon{Relative_length::Unit::diagonal, 0.01};
   /// Bound on the per-point halvings of ε.
   int max_halvings = 30;
+  /// Weight λ₀ of the far-field prior where no site is in support, relative
+  /// to the median total weight at the input points (see the class comment).
+  /// 0 gives the textbook fit everywhere.
+  double far_field_weight = 0.1;
 
   /// \throws Error on a degree outside 0..2 or another impossible value.
   void validate() const;
@@ -49,10 +59,24 @@ struct Mls_options {
 /// stable (degree 0 always is). This makes f discontinuous, by tiny amounts,
 /// where the degree changes; it keeps it finite everywhere.
 ///
-/// Where no site is in support, f is the far-field value: the signed
-/// distance to the tangent plane of the nearest input point. It has the right
-/// sign away from the data and is defined everywhere, unlike the "large
-/// constant" of the classic exercise, which makes holes and phantom shells.
+/// The far field F(x) blends the tangent-plane distances (x − p_i)·n_i of
+/// the 8 input points nearest to x, with weights that vanish as a point
+/// leaves those 8, so F is continuous, has the right sign away from the data,
+/// and is defined everywhere, unlike the "large constant" of the classic
+/// exercise, which makes holes and phantom shells.
+///
+/// Where the support holds little weight, a polynomial fitted to a few
+/// distant sites extrapolates wildly: that is where plain constraint MLS grows
+/// spurious sheets and shells. So the fit carries F as a prior: a Tikhonov
+/// term λ‖c − π‖² pulling the fit's coefficients c towards F's own linear
+/// polynomial π at x (value F(x), slope ∇F, no curvature), with weight
+/// λ = λ₀·(1 − W/(½W_ref))², where W is the
+/// total weight at x, W_ref the median of W over the input points and
+/// λ₀ = far_field_weight·W_ref. Where W ≥ ½W_ref (everywhere near a
+/// well-sampled surface) λ = 0 and the fit is the textbook one, which
+/// reproduces polynomials of its degree exactly; towards the edge of the
+/// support f goes smoothly to F, and where no site is in support f = F. So f is
+/// continuous across the edge of the support.
 ///
 /// Guarantees:
 /// - models CGAL's ImplicitFunction: `FT operator()(const Point_3&) const`;
@@ -61,7 +85,9 @@ struct Mls_options {
 ///   identical results however it is called (one point, a batch, a cluster,
 ///   any number of threads): neighbours are always summed in index order;
 /// - gradient() is the exact derivative of f, including the derivative of the
-///   weights (checked against central differences in the tests).
+///   weights (checked against central differences in the tests), wherever the
+///   prior is inactive (W ≥ ½W_ref); where it is active, ∇F is approximated by
+///   the blended normal.
 class Mls_implicit_function_3 {
  public:
   using Geom_traits = Kernel;
@@ -95,8 +121,10 @@ class Mls_implicit_function_3 {
   Kernel::Sphere_3 bounding_sphere() const;
 
   const Mls_options& options() const;
-  double radius() const;          ///< h, absolute
-  double support_radius() const;  ///< h × weight support factor
+  double radius() const;          ///< the base radius h, absolute
+  /// The largest support of any site (h_i × weight support factor): no site
+  /// farther than this from x influences f(x).
+  double support_radius() const;
   double mean_spacing() const;
   double diagonal() const;
   std::size_t site_count() const;  ///< 3N − dropped for constraint MLS, N for normal MLS

@@ -22,12 +22,12 @@ Arguments::Arguments(const std::string& command, int argc, char** argv, const st
         flags_.insert(name);
       } else if (value_options.count(name)) {
         if (!inline_value) {
-          if (i + 1 >= argc) throw Error(command_ + ": option " + name + " needs a value (see --help)");
+          if (i + 1 >= argc) throw Error("option " + name + " needs a value (see --help)");
           value = argv[++i];
         }
         values_[name] = value;
       } else {
-        throw Error(command_ + ": unknown option '" + name + "' (see mlsurf " + command_ + " --help)");
+        throw Error("unknown option '" + name + "' (see mlsurf " + command_ + " --help)");
       }
     } else {
       positionals_.push_back(a);
@@ -51,7 +51,7 @@ int Arguments::get_int(const std::string& name, int fallback) const {
     used = 0;
   }
   if (used == 0 || used != it->second.size())
-    throw Error(command_ + ": " + name + " takes a whole number, got '" + it->second + "'");
+    throw Error(name + " takes a whole number, got '" + it->second + "'");
   return v;
 }
 
@@ -66,13 +66,13 @@ double Arguments::get_double(const std::string& name, double fallback) const {
     used = 0;
   }
   if (used == 0 || used != it->second.size() || !std::isfinite(v))
-    throw Error(command_ + ": " + name + " takes a number, got '" + it->second + "'");
+    throw Error(name + " takes a number, got '" + it->second + "'");
   return v;
 }
 
 const std::string& Arguments::positional(std::size_t index, const char* what) const {
   if (index >= positionals_.size())
-    throw Error(command_ + ": missing " + what + " (see mlsurf " + command_ + " --help)");
+    throw Error("missing " + std::string(what) + " (see mlsurf " + command_ + " --help)");
   return positionals_[index];
 }
 

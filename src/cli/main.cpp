@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mlsurf: unknown command '%s'\n\n%s", command.c_str(), usage);
     return 2;
   } catch (const mlsurf::Error& e) {
-    std::fprintf(stderr, "\nmlsurf %s: error: %s\n", command.c_str(), e.what());
+    std::fprintf(stderr, "mlsurf %s: error: %s\n", command.c_str(), e.what());
     return 1;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "\nmlsurf %s: error: out of memory; try a lower --resolution\n", command.c_str());

@@ -29,8 +29,12 @@ function:
   --degree D         polynomial degree 0, 1 or 2 (default 1)
   --weight W         wendland (default), gaussian (cut at 3h) or inverse
   --power P          exponent of the inverse weight (default 2)
-  --radius L         weight radius h (default 4s)
+  --radius L         weight radius h (default 10s)
+  --adaptive-radius  grow each point's radius up to 3x where the sampling
+                     is sparse (default: one radius everywhere)
   --epsilon L        initial constraint offset (default 0.01d)
+  --far-field-weight W  pull towards the far field where data is thin
+                     (default 0.1; 0: textbook MLS, see the docs)
 grid:
   --resolution N     N cells along the longest side, or NX,NY,NZ per axis
                      (default: about one cell per mean spacing, 64 to 256)
@@ -60,11 +64,13 @@ Reconstruction_options parse_options(const Arguments& args) {
   o.mls.degree = args.get_int("--degree", o.mls.degree);
   if (args.has("--weight")) o.mls.weight.kind = Weight_function::parse(args.get("--weight"));
   o.mls.weight.power = args.get_double("--power", o.mls.weight.power);
+  o.mls.adaptive_radius = args.has("--adaptive-radius");
   if (args.has("--radius")) o.mls.radius = Relative_length::parse(args.get("--radius"));
+  o.mls.far_field_weight = args.get_double("--far-field-weight", o.mls.far_field_weight);
   if (args.has("--epsilon")) o.mls.epsilon = Relative_length::parse(args.get("--epsilon"));
   if (args.has("--resolution")) o.grid.resolution = Grid_options::parse_resolution(args.get("--resolution"));
   o.grid.cell_size = args.get_double("--cell-size", 0);
-  if (args.has("--cell-size") && !(o.grid.cell_size > 0)) throw Error("reconstruct: --cell-size must be positive");
+  if (args.has("--cell-size") && !(o.grid.cell_size > 0)) throw Error("--cell-size must be positive");
   if (args.has("--align")) o.grid.alignment = Grid_options::parse_alignment(args.get("--align"));
   o.dense = args.has("--dense");
   o.min_component = args.get_double("--min-component", o.min_component);
@@ -96,16 +102,16 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
 
 int reconstruct_command(int argc, char** argv) {
   Arguments args("reconstruct", argc, argv,
-                 {"-o", "--output", "--method", "--degree", "--weight", "--power", "--radius", "--epsilon",
+                 {"-o", "--output", "--method", "--degree", "--weight", "--power", "--radius", "--epsilon", "--far-field-weight",
                   "--resolution", "--cell-size", "--align", "--min-component", "--threads", "--save-constraints",
                   "--save-grid", "--report"},
-                 {"--dense", "--project", "--ascii", "--quiet"});
+                 {"--dense", "--adaptive-radius", "--project", "--ascii", "--quiet"});
   if (args.help()) {
     std::fputs(reconstruct_help, stdout);
     return 0;
   }
   const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
-  if (output.empty()) throw Error("reconstruct: give the output mesh with -o FILE (see --help)");
+  if (output.empty()) throw Error("give the output mesh with -o FILE (see --help)");
   Reconstruction_options options = parse_options(args);
   const Input input = load_input(args.positional(0, "INPUT"));
 
@@ -117,7 +123,7 @@ int reconstruct_command(int argc, char** argv) {
   write_mesh(output, result.mesh, args.has("--ascii"));
   if (args.has("--save-constraints")) {
     if (!result.function->constraints())
-      throw Error("reconstruct: --save-constraints needs --method constraint (normal MLS has no offset constraints)");
+      throw Error("--save-constraints needs --method constraint (normal MLS has no offset constraints)");
     write_constraints(args.get("--save-constraints"), *result.function->constraints());
   }
   if (args.has("--save-grid")) {

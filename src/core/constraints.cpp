@@ -35,10 +35,12 @@ Constraint_set build_constraints(const Point_cloud& cloud, const Point_index& in
   set.positions.reserve(3 * n);
   set.values.reserve(3 * n);
   set.kinds.reserve(3 * n);
+  set.sources.reserve(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
     set.positions.push_back(cloud.points[i]);
     set.values.push_back(0.0);
     set.kinds.push_back(Constraint_set::Kind::surface);
+    set.sources.push_back(std::uint32_t(i));
     if (eps[i] == 0.0) {
       ++set.dropped_offsets;
       continue;
@@ -46,9 +48,11 @@ Constraint_set build_constraints(const Point_cloud& cloud, const Point_index& in
     set.positions.push_back(cloud.points[i] + eps[i] * cloud.normals[i]);
     set.values.push_back(eps[i]);
     set.kinds.push_back(Constraint_set::Kind::outside);
+    set.sources.push_back(std::uint32_t(i));
     set.positions.push_back(cloud.points[i] - eps[i] * cloud.normals[i]);
     set.values.push_back(-eps[i]);
     set.kinds.push_back(Constraint_set::Kind::inside);
+    set.sources.push_back(std::uint32_t(i));
   }
   set.epsilons = std::move(eps);
   return set;

@@ -50,39 +50,36 @@ void Grid_values::set(int i, int j, int k, float v) {
   brick_values(std::size_t(s))[local_index(i % brick, j % brick, k % brick)] = v;
 }
 
-std::vector<std::uint64_t> band_bricks(const Grid_values& values, const std::vector<Point_3>& points,
-                                       double radius) {
-  const Grid_3& grid = values.grid();
-  const auto counts = values.brick_counts();
-  std::vector<std::uint64_t> keys;
-  keys.reserve(points.size() * 2);
-  for (const Point_3& p : points) {
-    const auto g = grid.to_grid(p);
-    int lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) {
-      const double r = radius / grid.cell_size[a];
-      // Nodes within the ball's bounding box; the +1 brick covers cells whose
-      // lower corner is in this brick (see the header).
-      lo[a] = std::clamp(int(std::floor((g[a] - r) / Grid_values::brick)), 0, counts[a] - 1);
-      hi[a] = std::clamp(int(std::floor((g[a] + r) / Grid_values::brick)) + 1, 0, counts[a] - 1);
-    }
-    for (int i = lo[0]; i <= hi[0]; ++i)
-      for (int j = lo[1]; j <= hi[1]; ++j)
-        for (int k = lo[2]; k <= hi[2]; ++k) keys.push_back(Grid_values::brick_key(i, j, k));
-    if (keys.size() > 4 * points.size() + 1024) {  // keep the list from growing with duplicates
-      std::sort(keys.begin(), keys.end());
-      keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-    }
+void Grid_values::raise_boundary(float v) {
+  for (std::size_t s = 0; s < keys_.size(); ++s) {
+    const auto b = brick_coordinates(s);
+    float* values = brick_values(s);
+    for (int lk = 0; lk < brick; ++lk)
+      for (int lj = 0; lj < brick; ++lj)
+        for (int li = 0; li < brick; ++li) {
+          const int n[3] = {b[0] * brick + li, b[1] * brick + lj, b[2] * brick + lk};
+          bool on_boundary = false;
+          for (int a = 0; a < 3; ++a) on_boundary |= n[a] == 0 || n[a] == grid_.cells[a];
+          float& x = values[local_index(li, lj, lk)];
+          if (on_boundary && !(x >= v)) x = v;
+        }
   }
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  return keys;
 }
 
-void evaluate_bricks(Grid_values& values, const Cluster_evaluator& evaluate, int threads,
-                     const std::function<bool(std::size_t, std::size_t)>& progress) {
+void evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys, const Cluster_evaluator& evaluate,
+                     int threads, const std::function<bool(std::size_t, std::size_t)>& progress) {
   const Grid_3& grid = values.grid();
-  const std::ptrdiff_t n = std::ptrdiff_t(values.brick_count());
+  std::vector<std::size_t> slots;
+  if (keys.empty()) {
+    for (std::size_t s = 0; s < values.brick_count(); ++s) slots.push_back(s);
+  } else {
+    for (std::uint64_t key : keys) {
+      const auto b = Grid_values::decode(key);
+      const long s = values.slot(b[0], b[1], b[2]);
+      if (s >= 0) slots.push_back(std::size_t(s));
+    }
+  }
+  const std::ptrdiff_t n = std::ptrdiff_t(slots.size());
   std::atomic<std::size_t> done{0};
   std::atomic<bool> cancelled{false};
 #ifdef _OPENMP
@@ -96,9 +93,10 @@ void evaluate_bricks(Grid_values& values, const Cluster_evaluator& evaluate, int
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 4)
 #endif
-    for (std::ptrdiff_t s = 0; s < n; ++s) {
+    for (std::ptrdiff_t q = 0; q < n; ++q) {
       if (cancelled.load(std::memory_order_relaxed)) continue;
-      const auto b = values.brick_coordinates(std::size_t(s));
+      const std::size_t s = slots[std::size_t(q)];
+      const auto b = values.brick_coordinates(s);
       // Only nodes inside the grid; bricks at the far boundary are partial.
       xs.clear();
       local.clear();
@@ -113,8 +111,8 @@ void evaluate_bricks(Grid_values& values, const Cluster_evaluator& evaluate, int
           }
       out.resize(xs.size());
       evaluate(xs.data(), xs.size(), out.data());
-      float* v = values.brick_values(std::size_t(s));
-      for (std::size_t q = 0; q < xs.size(); ++q) v[local[q]] = float(out[q]);
+      float* v = values.brick_values(s);
+      for (std::size_t m = 0; m < xs.size(); ++m) v[local[m]] = float(out[m]);
       const std::size_t finished = ++done;
 #ifdef _OPENMP
       const bool reporter = omp_get_thread_num() == 0;

@@ -20,6 +20,8 @@ void Mls_options::validate() const {
   weight.validate();
   if (!(radius.value > 0) || !std::isfinite(radius.value)) throw Error("the radius must be positive");
   if (!(epsilon.value > 0) || !std::isfinite(epsilon.value)) throw Error("epsilon must be positive");
+  if (!(far_field_weight >= 0) || !std::isfinite(far_field_weight))
+    throw Error("the far-field weight must be zero or positive");
 }
 
 Mls_options::Method Mls_options::parse_method(const std::string& name) {
@@ -38,7 +40,9 @@ namespace {
 struct Site {
   double x, y, z;
   double d;
-  double nx, ny, nz;
+  double nx, ny, nz;  // normal (of the source point, for constraint MLS)
+  double h;         // weight radius
+  double support2;  // squared support radius
 };
 
 // A site in support of the evaluation point, in centred, scaled coordinates.
@@ -63,10 +67,21 @@ Eigen::Matrix<double, N, 1> basis(const double* u) {
   return b;
 }
 
+// The far-field prior: Tikhonov regularisation of the fit's coefficients
+// towards the far field's own linear polynomial at x, π = (F, s∇F, 0…),
+// with weight λ. Where the data is thin it damps the slope and curvature a
+// few distant sites would otherwise extrapolate from, not just the value.
+struct Prior {
+  double weight = 0;
+  double value = 0;
+  Vector_3 gradient = CGAL::NULL_VECTOR;         // ∇F
+  Vector_3 weight_gradient = CGAL::NULL_VECTOR;  // ∇λ
+};
+
 // Solves the weighted fit with N basis terms; false when it is ill-posed.
 template <int N>
-bool fit(const std::vector<Neighbour>& nb, double s, double& value, Vector_3* gradient) {
-  if (nb.size() < std::size_t(N)) return false;
+bool fit(const std::vector<Neighbour>& nb, const Prior& prior, double s, double& value, Vector_3* gradient) {
+  if (nb.size() < std::size_t(N) && N > 1) return false;
   using Matrix = Eigen::Matrix<double, N, N>;
   using Vector = Eigen::Matrix<double, N, 1>;
   Matrix M = Matrix::Zero();
@@ -75,6 +90,14 @@ bool fit(const std::vector<Neighbour>& nb, double s, double& value, Vector_3* gr
     const Vector b = basis<N>(n.u);
     M.template selfadjointView<Eigen::Lower>().rankUpdate(b, n.w);
     r += (n.w * n.d) * b;
+  }
+  Vector target = Vector::Zero();
+  if (prior.weight > 0) {
+    target(0) = prior.value;
+    if constexpr (N >= 4)
+      for (int k = 0; k < 3; ++k) target(1 + k) = s * prior.gradient[k];
+    M.diagonal().array() += prior.weight;
+    r += prior.weight * target;
   }
   M.template triangularView<Eigen::StrictlyUpper>() = M.transpose();
   Eigen::LDLT<Matrix> ldlt(M);
@@ -90,6 +113,14 @@ bool fit(const std::vector<Neighbour>& nb, double s, double& value, Vector_3* gr
     const Vector b = basis<N>(n.u);
     const double e = n.d - b.dot(c);
     for (int k = 0; k < 3; ++k) R.col(k) += (n.g * (-n.u[k] * s) * e + n.w * n.dd[k]) * b;
+  }
+  if (prior.weight > 0) {
+    // ∂/∂x of λ(π − c): ∇λ (π − c) + λ ∂π, with ∂π ≈ (∇F, 0…).
+    const Vector residual = target - c;
+    for (int k = 0; k < 3; ++k) {
+      R.col(k) += prior.weight_gradient[k] * residual;
+      R(0, k) += prior.weight * prior.gradient[k];
+    }
   }
   const Eigen::Matrix<double, N, 3> X = ldlt.solve(R);
   double g[3];
@@ -109,6 +140,10 @@ struct Mls_implicit_function_3::State {
   std::unique_ptr<Constraint_set> constraints;  // constraint method only
   std::unique_ptr<Point_index> site_index;      // constraint method; normal MLS uses `input`
   std::vector<Site> sites;
+  static constexpr std::size_t far_field_neighbours = 8;
+  static constexpr double prior_fade = 0.5;  // τ: the prior is gone where W ≥ τ·W_ref
+  double typical_weight = 0;  // W_ref: median total weight at the input points
+  double prior_weight = 0;    // λ₀ = far_field_weight × W_ref
 
   const Point_index& sites_index() const { return site_index ? *site_index : input; }
 
@@ -117,16 +152,16 @@ struct Mls_implicit_function_3::State {
   // Fills `nb` with the candidates (sorted by index) within the support of x.
   void gather(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb) const {
     nb.clear();
-    const double s2 = support * support, inv_s = 1.0 / support;
+    const double inv_s = 1.0 / support;
     const bool normal_method = options.method == Mls_options::Method::normal;
     for (std::size_t j : candidates) {
       const Site& c = sites[j];
       const double dx = c.x - x.x(), dy = c.y - x.y(), dz = c.z - x.z();
       const double r2 = dx * dx + dy * dy + dz * dz;
-      if (!(r2 < s2)) continue;
+      if (!(r2 < c.support2)) continue;
       Neighbour n;
       n.u[0] = dx * inv_s, n.u[1] = dy * inv_s, n.u[2] = dz * inv_s;
-      options.weight.evaluate(r2, h, n.w, n.g);
+      options.weight.evaluate(r2, c.h, n.w, n.g);
       if (normal_method) {
         n.d = -(dx * c.nx + dy * c.ny + dz * c.nz);  // S_k(x) = (x − p_k)·n_k
         n.dd[0] = c.nx, n.dd[1] = c.ny, n.dd[2] = c.nz;
@@ -138,21 +173,103 @@ struct Mls_implicit_function_3::State {
     }
   }
 
+  // The far field: the tangent-plane distances of the k nearest input
+  // points, blended with weights (1 − d²/d²_{k+1})² that vanish as a point
+  // leaves the k nearest, so F is continuous. One nearest plane alone (the
+  // textbook choice) jumps at every Voronoi boundary and has the wrong sign
+  // beside sharp edges, where the nearest sample may lie on the other face.
+  // The gradient returned is the blend of the normals (the weights' own
+  // derivative is left out; documented).
   double far_field(const Point_3& x, Vector_3* gradient) const {
-    const std::size_t i = input.nearest(x);
-    if (gradient) *gradient = normals[i];
-    return (x - input.point(i)) * normals[i];
+    constexpr std::size_t k = far_field_neighbours;
+    thread_local std::vector<std::size_t> nn;
+    input.k_nearest(x, k + 1, nn);
+    const double outer2 = CGAL::squared_distance(x, input.point(nn.back()));
+    double sum = 0, weight = 0;
+    Vector_3 normal = CGAL::NULL_VECTOR;
+    for (std::size_t q = 0; q + 1 < nn.size(); ++q) {
+      const double d2 = CGAL::squared_distance(x, input.point(nn[q]));
+      const double t = outer2 > 0 ? 1 - d2 / outer2 : 0, w = t * t;
+      sum += w * ((x - input.point(nn[q])) * normals[nn[q]]);
+      normal = normal + w * normals[nn[q]];
+      weight += w;
+    }
+    if (!(weight > 0)) {  // k + 1 equidistant points: take the nearest plane
+      if (gradient) *gradient = normals[nn[0]];
+      return (x - input.point(nn[0])) * normals[nn[0]];
+    }
+    if (gradient) *gradient = normal / weight;
+    return sum / weight;
   }
 
-  double solve(const Point_3& x, const std::vector<Neighbour>& nb, Vector_3* gradient) const {
+  // f(x) from the candidate sites (a superset of those in support, sorted).
+  double evaluate(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb,
+                  Vector_3* gradient) const {
+    gather(x, candidates, nb);
     if (nb.empty()) return far_field(x, gradient);
+    // The prior's weight fades from λ₀ at W = 0 to nothing at W = τ·W_ref,
+    // so well-supported points get the plain fit (and skip the far field).
+    Prior prior;
+    double total = 0;
+    for (const Neighbour& n : nb) total += n.w;
+    const double fade = 1 - total / (prior_fade * typical_weight);
+    if (prior_weight > 0 && fade > 0) {
+      prior.weight = prior_weight * fade * fade;
+      prior.value = far_field(x, &prior.gradient);
+      if (gradient) {
+        // ∇λ = −2 λ₀ fade ∇W / (τ W_ref), ∇W = Σ g_j (x − c_j)
+        Vector_3 grad_total = CGAL::NULL_VECTOR;
+        for (const Neighbour& n : nb) grad_total = grad_total - (n.g * support) * Vector_3(n.u[0], n.u[1], n.u[2]);
+        prior.weight_gradient = (-2 * prior_weight * fade / (prior_fade * typical_weight)) * grad_total;
+      }
+    }
     double value = 0;
     switch (options.degree) {
-      case 2: if (fit<10>(nb, support, value, gradient)) return value; [[fallthrough]];
-      case 1: if (fit<4>(nb, support, value, gradient)) return value; [[fallthrough]];
-      default: if (fit<1>(nb, support, value, gradient)) return value;
+      case 2: if (fit<10>(nb, prior, support, value, gradient)) return value; [[fallthrough]];
+      case 1: if (fit<4>(nb, prior, support, value, gradient)) return value; [[fallthrough]];
+      default: if (fit<1>(nb, prior, support, value, gradient)) return value;
     }
     return far_field(x, gradient);  // all weights vanished numerically
+  }
+
+  // The weight radius of each input point's sites (see Mls_options::adaptive_radius).
+  std::vector<double> point_radii(const Point_cloud& cloud) const {
+    std::vector<double> radii(cloud.size(), h);
+    if (!options.adaptive_radius || cloud.size() < 7) return radii;
+    std::vector<double> d6(cloud.size());
+    const std::ptrdiff_t n = std::ptrdiff_t(cloud.size());
+#pragma omp parallel
+    {
+      std::vector<std::size_t> nn;
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t i = 0; i < n; ++i) {
+        input.k_nearest(cloud.points[std::size_t(i)], 7, nn);
+        d6[std::size_t(i)] = std::sqrt(CGAL::squared_distance(cloud.points[std::size_t(i)], input.point(nn.back())));
+      }
+    }
+    double mean = 0;
+    for (double d : d6) mean += d;
+    mean /= double(d6.size());
+    if (!(mean > 0)) return radii;
+    for (std::size_t i = 0; i < radii.size(); ++i) radii[i] = h * std::clamp(d6[i] / mean, 1.0, 3.0);
+    return radii;
+  }
+
+  // Median total weight at the input points: what "fully supported" means here.
+  double typical_weight_sum() const {
+    const std::size_t n = input.size(), stride = std::max<std::size_t>(1, n / 1000);
+    std::vector<double> sums;
+    std::vector<std::size_t> candidates;
+    std::vector<Neighbour> nb;
+    for (std::size_t i = 0; i < n; i += stride) {
+      sites_index().within_radius(input.point(i), support * (1 + 1e-9), candidates);
+      gather(input.point(i), candidates, nb);
+      double w = 0;
+      for (const Neighbour& q : nb) w += q.w;
+      sums.push_back(w);
+    }
+    std::nth_element(sums.begin(), sums.begin() + long(sums.size() / 2), sums.end());
+    return sums[sums.size() / 2];
   }
 };
 
@@ -163,7 +280,9 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, const
   state->stats = compute_statistics(cloud, state->input);
   require_reconstructible(cloud, state->stats, true, 4);
   state->h = options.radius.resolve(state->stats.mean_spacing, state->stats.diagonal);
-  state->support = state->h * options.weight.support_factor();
+  const std::vector<double> point_radius = state->point_radii(cloud);
+  const double factor = options.weight.support_factor();
+  state->support = *std::max_element(point_radius.begin(), point_radius.end()) * factor;
   if (options.method == Mls_options::Method::constraint) {
     const double eps = options.epsilon.resolve(state->stats.mean_spacing, state->stats.diagonal);
     state->constraints =
@@ -173,16 +292,22 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, const
     state->sites.reserve(set.size());
     for (std::size_t j = 0; j < set.size(); ++j) {
       const Point_3& p = set.positions[j];
-      state->sites.push_back({p.x(), p.y(), p.z(), set.values[j], 0, 0, 0});
+      const std::uint32_t i = set.sources[j];
+      const double h = point_radius[i];
+      const Vector_3& n = cloud.normals[i];
+      state->sites.push_back({p.x(), p.y(), p.z(), set.values[j], n.x(), n.y(), n.z(), h, CGAL::square(h * factor)});
     }
   } else {
     state->sites.reserve(cloud.size());
     for (std::size_t j = 0; j < cloud.size(); ++j) {
       const Point_3& p = cloud.points[j];
       const Vector_3& n = cloud.normals[j];
-      state->sites.push_back({p.x(), p.y(), p.z(), 0, n.x(), n.y(), n.z()});
+      const double h = point_radius[j];
+      state->sites.push_back({p.x(), p.y(), p.z(), 0, n.x(), n.y(), n.z(), h, CGAL::square(h * factor)});
     }
   }
+  state->typical_weight = state->typical_weight_sum();
+  state->prior_weight = options.far_field_weight * state->typical_weight;
   state_ = std::move(state);
 }
 
@@ -192,8 +317,7 @@ Mls_implicit_function_3::FT Mls_implicit_function_3::value_and_gradient(const Po
   thread_local std::vector<Neighbour> nb;
   // A hair wider than the support, so the exact test in gather() decides.
   state_->sites_index().within_radius(x, state_->support * (1 + 1e-9), candidates);
-  state_->gather(x, candidates, nb);
-  return state_->solve(x, nb, gradient);
+  return state_->evaluate(x, candidates, nb, gradient);
 }
 
 Vector_3 Mls_implicit_function_3::gradient(const Point_3& x) const noexcept {
@@ -225,8 +349,7 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
   for (std::size_t i = 0; i < n; ++i) spread2 = std::max(spread2, CGAL::squared_distance(centre, xs[i]));
   state_->sites_index().within_radius(centre, (state_->support + std::sqrt(spread2)) * (1 + 1e-9), candidates);
   for (std::size_t i = 0; i < n; ++i) {
-    state_->gather(xs[i], candidates, nb);
-    values[i] = state_->solve(xs[i], nb, nullptr);
+    values[i] = state_->evaluate(xs[i], candidates, nb, nullptr);
   }
 }
 

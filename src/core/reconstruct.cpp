@@ -1,8 +1,10 @@
 #include <mlsurf/error.h>
 #include <mlsurf/marching_cubes.h>
+#include <mlsurf/narrow_band.h>
 #include <mlsurf/post_process.h>
 #include <mlsurf/reconstruct.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -44,6 +46,23 @@ std::string Reconstruction_report::to_json() const {
 }
 
 namespace {
+
+// Nodes of the given bricks (all allocated ones when empty) inside the grid.
+std::size_t count_nodes_inside(const Grid_3& grid, const std::vector<std::uint64_t>& keys, const Grid_values& values) {
+  auto inside = [&](std::uint64_t key) {
+    const auto b = Grid_values::decode(key);
+    std::size_t n = 1;
+    for (int a = 0; a < 3; ++a)
+      n *= std::size_t(std::clamp(grid.cells[a] + 1 - b[a] * Grid_values::brick, 0, Grid_values::brick));
+    return n;
+  };
+  std::size_t total = 0;
+  if (keys.empty())
+    for (std::size_t s = 0; s < values.brick_count(); ++s) total += inside(values.key(s));
+  else
+    for (std::uint64_t key : keys) total += inside(key);
+  return total;
+}
 
 class Stopwatch {
  public:
@@ -87,21 +106,36 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
   const double band = function->support_radius();
   const Grid_3 grid = make_grid(cloud.points, options.grid, band, function->mean_spacing());
   auto values = std::make_shared<Grid_values>(grid);
-  if (options.dense) values->allocate_all();
-  else values->allocate(band_bricks(*values, cloud.points, band));
+  Narrow_band narrow;
+  if (options.dense) {
+    values->allocate_all();
+  } else {
+    narrow = build_narrow_band(grid, cloud.points, band, [&](const Point_3& x) { return function->far_field(x); });
+    std::vector<std::uint64_t> keys = narrow.band;
+    keys.insert(keys.end(), narrow.shell.begin(), narrow.shell.end());
+    values->allocate(std::move(keys));
+    // The shell takes its region's sign; its magnitude is the band's width.
+    for (std::size_t q = 0; q < narrow.shell.size(); ++q) {
+      const auto b = Grid_values::decode(narrow.shell[q]);
+      float* v = values->brick_values(std::size_t(values->slot(b[0], b[1], b[2])));
+      std::fill(v, v + Grid_values::brick_nodes, float(narrow.shell_sign[q] * band));
+    }
+  }
   report.grid_cells = grid.cells;
   report.grid_nodes = grid.node_count();
-  report.band_bricks = values->brick_count();
-  report.band_nodes = values->node_count();
+  report.band_bricks = options.dense ? values->brick_count() : narrow.band.size();
+  report.band_nodes = count_nodes_inside(grid, options.dense ? std::vector<std::uint64_t>() : narrow.band, *values);
   report.grid_memory_bytes = values->memory_bytes();
   watch.lap("grid");
 
   evaluate_bricks(
-      *values, [&](const Point_3* xs, std::size_t n, double* out) { function->evaluate_cluster(xs, n, out); },
+      *values, narrow.band,
+      [&](const Point_3* xs, std::size_t n, double* out) { function->evaluate_cluster(xs, n, out); },
       options.threads,
       [&](std::size_t done, std::size_t total) {
         return !options.progress || options.progress("evaluate", double(done) / double(total));
       });
+  values->raise_boundary(float(band));
   watch.lap("evaluate");
 
   report_progress("mesh", 0);

@@ -1,0 +1,34 @@
+// mlsurf: which bricks of a grid to evaluate, and the signs of everything else.
+#pragma once
+#include <mlsurf/grid_values.h>
+
+#include <functional>
+#include <vector>
+
+namespace mlsurf {
+
+/// \brief The band of bricks around the data that gets the full fit, and a
+/// one-brick shell around it whose nodes take a constant sign.
+///
+/// The space outside the band falls into connected regions of bricks. The
+/// region that touches the grid's boundary is outside (+); each enclosed
+/// region (the inside of a large solid, or a hollow's cavity) takes the
+/// majority sign of the far field at its shell bricks' centres. All nodes of
+/// a region then share one sign, so no zero crossing can hide there, and every
+/// crossing lies in a cell that marching cubes meshes: the mesh is closed by
+/// construction, however the function behaves at the band's edge.
+///
+/// The region labels need one int per brick (4 bytes per 512 nodes: 8 MiB at
+/// 1024³), the only storage that grows with the grid's volume.
+struct Narrow_band {
+  std::vector<std::uint64_t> band;   ///< sorted brick keys
+  std::vector<std::uint64_t> shell;  ///< sorted brick keys, disjoint from band
+  std::vector<signed char> shell_sign;  ///< +1 or −1 per shell brick
+};
+
+/// \param radius bricks with a node possibly within `radius` of a point are band
+/// \param far_field sign source for enclosed regions (evaluated at few points)
+Narrow_band build_narrow_band(const Grid_3& grid, const std::vector<Point_3>& points, double radius,
+                              const std::function<double(const Point_3&)>& far_field);
+
+}  // namespace mlsurf
