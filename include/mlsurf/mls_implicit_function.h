@@ -97,6 +97,12 @@ class Mls_implicit_function_3 {
   /// \throws Error when the cloud lacks valid normals or the options are invalid.
   explicit Mls_implicit_function_3(const Point_cloud& cloud, const Mls_options& options = {});
 
+  /// \brief Constraint MLS on a given constraint set (any values: a sampled
+  /// field, edited constraints) instead of the one built from `cloud`; the
+  /// cloud still gives the far field, the spacing and the radii.
+  /// \throws Error as above, or when the set is inconsistent with the cloud.
+  Mls_implicit_function_3(const Point_cloud& cloud, Constraint_set constraints, const Mls_options& options);
+
   FT operator()(const Point_3& x) const noexcept { return value_and_gradient(x, nullptr); }
   Vector_3 gradient(const Point_3& x) const noexcept;
   /// f(x); also ∇f(x) into *gradient when it is not null.
@@ -133,6 +139,8 @@ class Mls_implicit_function_3 {
   const Point_index& input_index() const;
 
  private:
+  Mls_implicit_function_3(const Point_cloud& cloud, std::unique_ptr<Constraint_set> given,
+                          const Mls_options& options);
   struct State;
   std::shared_ptr<const State> state_;
 };

@@ -40,7 +40,7 @@ namespace {
 struct Site {
   double x, y, z;
   double d;
-  double nx, ny, nz;  // normal (of the source point, for constraint MLS)
+  double nx, ny, nz;  // normal (normal MLS)
   double h;         // weight radius
   double support2;  // squared support radius
 };
@@ -141,7 +141,7 @@ struct Mls_implicit_function_3::State {
   std::unique_ptr<Point_index> site_index;      // constraint method; normal MLS uses `input`
   std::vector<Site> sites;
   static constexpr std::size_t far_field_neighbours = 8;
-  static constexpr double prior_fade = 0.5;  // τ: the prior is gone where W ≥ τ·W_ref
+  static constexpr double prior_fade = 0.2;  // τ: the prior is gone where W ≥ τ·W_ref
   double typical_weight = 0;  // W_ref: median total weight at the input points
   double prior_weight = 0;    // λ₀ = far_field_weight × W_ref
 
@@ -273,7 +273,15 @@ struct Mls_implicit_function_3::State {
   }
 };
 
-Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, const Mls_options& options) {
+Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, const Mls_options& options)
+    : Mls_implicit_function_3(cloud, nullptr, options) {}
+
+Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, Constraint_set constraints,
+                                                 const Mls_options& options)
+    : Mls_implicit_function_3(cloud, std::make_unique<Constraint_set>(std::move(constraints)), options) {}
+
+Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, std::unique_ptr<Constraint_set> given,
+                                                 const Mls_options& options) {
   options.validate();
   if (cloud.size() < 2) throw Error("MLS needs at least 2 points");
   auto state = std::make_shared<State>(cloud, options);
@@ -284,20 +292,28 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, const
   const double factor = options.weight.support_factor();
   state->support = *std::max_element(point_radius.begin(), point_radius.end()) * factor;
   if (options.method == Mls_options::Method::constraint) {
-    const double eps = options.epsilon.resolve(state->stats.mean_spacing, state->stats.diagonal);
-    state->constraints =
-        std::make_unique<Constraint_set>(build_constraints(cloud, state->input, eps, options.max_halvings));
+    if (given) {
+      const Constraint_set& set = *given;
+      if (set.values.size() != set.size() || set.sources.size() != set.size() || set.size() == 0)
+        throw Error("a constraint set needs one value and one source point per position");
+      for (std::uint32_t i : set.sources)
+        if (i >= cloud.size()) throw Error("a constraint's source point is not in the cloud");
+      state->constraints = std::move(given);
+    } else {
+      const double eps = options.epsilon.resolve(state->stats.mean_spacing, state->stats.diagonal);
+      state->constraints =
+          std::make_unique<Constraint_set>(build_constraints(cloud, state->input, eps, options.max_halvings));
+    }
     const Constraint_set& set = *state->constraints;
     state->site_index = std::make_unique<Point_index>(set.positions);
     state->sites.reserve(set.size());
     for (std::size_t j = 0; j < set.size(); ++j) {
       const Point_3& p = set.positions[j];
-      const std::uint32_t i = set.sources[j];
-      const double h = point_radius[i];
-      const Vector_3& n = cloud.normals[i];
-      state->sites.push_back({p.x(), p.y(), p.z(), set.values[j], n.x(), n.y(), n.z(), h, CGAL::square(h * factor)});
+      const double h = point_radius[set.sources[j]];
+      state->sites.push_back({p.x(), p.y(), p.z(), set.values[j], 0, 0, 0, h, CGAL::square(h * factor)});
     }
   } else {
+    if (given) throw Error("a constraint set is only used by the constraint method");
     state->sites.reserve(cloud.size());
     for (std::size_t j = 0; j < cloud.size(); ++j) {
       const Point_3& p = cloud.points[j];

@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Third-party data lives beside the project checkout; tests skip without it.
+set(MLSURF_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared test data")
+
+function(mlsurf_test name)
+  add_executable(${name} ${name}.cpp test_support.cpp)
+  target_link_libraries(${name} PRIVATE mlsurf GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE MLSURF_SHARED_DATA="${MLSURF_SHARED_DATA}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+mlsurf_test(test_io)
+mlsurf_test(test_point_index)
+mlsurf_test(test_weights)
+mlsurf_test(test_constraints)
+mlsurf_test(test_mls_implicit_function)
+mlsurf_test(test_cgal_mesher)
+mlsurf_test(test_grid)
+mlsurf_test(test_marching_cubes)
+mlsurf_test(test_mesh_topology)
+mlsurf_test(test_reconstruct)
+
+# The command-line tool, as a user runs it.
+add_test(NAME cli COMMAND ${CMAKE_COMMAND} -DMLSURF=$<TARGET_FILE:mlsurf_cli> -DDATA=${MLSURF_SHARED_DATA}
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
+
+# cmake --install into a temporary prefix, then build an outside project against it.
+add_test(NAME install_and_consume COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+         -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_work
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)

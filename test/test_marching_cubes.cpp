@@ -1,0 +1,117 @@
+// Marching cubes: closed, manifold, oriented output on random fields and SDFs.
+#include <mlsurf/marching_cubes.h>
+#include <mlsurf/mesh_topology.h>
+#include <mlsurf/shapes.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+using namespace mlsurf;
+
+namespace {
+
+Grid_values dense_values(int n, double size, const std::function<double(int, int, int)>& value) {
+  Grid_3 grid;
+  grid.origin = Point_3(-size / 2, -size / 2, -size / 2);
+  grid.cell_size = {size / n, size / n, size / n};
+  grid.cells = {n, n, n};
+  Grid_values values(grid);
+  values.allocate_all();
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) values.set(i, j, k, float(value(i, j, k)));
+  return values;
+}
+
+double signed_volume(const Triangle_mesh& m) {
+  double v = 0;
+  for (const auto& t : m.triangles)
+    v += CGAL::cross_product(m.vertices[t[1]] - CGAL::ORIGIN, m.vertices[t[2]] - CGAL::ORIGIN) *
+         (m.vertices[t[0]] - CGAL::ORIGIN);
+  return v / 6;
+}
+
+std::size_t crossing_edges(const Grid_values& values) {
+  const auto& cells = values.grid().cells;
+  std::size_t count = 0;
+  for (int k = 0; k <= cells[2]; ++k)
+    for (int j = 0; j <= cells[1]; ++j)
+      for (int i = 0; i <= cells[0]; ++i) {
+        float a, b;
+        values.value(i, j, k, a);
+        for (int axis = 0; axis < 3; ++axis) {
+          if (!values.value(i + (axis == 0), j + (axis == 1), k + (axis == 2), b)) continue;
+          count += (a < 0) != (b < 0);
+        }
+      }
+  return count;
+}
+
+void expect_watertight(const Triangle_mesh& mesh, const std::string& what) {
+  const Mesh_topology t = analyze_topology(mesh);
+  EXPECT_TRUE(t.closed()) << what << ": " << t.summary();
+  EXPECT_TRUE(t.manifold()) << what << ": " << t.summary();
+  EXPECT_TRUE(t.oriented()) << what << ": " << t.summary();
+  EXPECT_EQ(t.degenerate_triangles, 0u) << what;
+}
+
+}  // namespace
+
+TEST(MarchingCubes, RandomFieldsGiveWatertightOutwardMeshes) {
+  std::mt19937 rng(1);
+  int meshed = 0;
+  for (int trial = 0; trial < 1200; ++trial) {
+    const int n = 3 + trial % 6;
+    // A third of the fields take values in {−1, 0, 1}: many nodes exactly at the iso-value.
+    const bool integer = trial % 3 == 0;
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::uniform_int_distribution<int> z(-1, 1);
+    const Grid_values values = dense_values(n, 1.0, [&](int i, int j, int k) {
+      if (i == 0 || j == 0 || k == 0 || i == n || j == n || k == n) return 1.0;  // keep the zero set inside
+      return integer ? double(z(rng)) : u(rng);
+    });
+    const Triangle_mesh mesh = marching_cubes(values);
+    EXPECT_GE(mesh.vertices.size(), crossing_edges(values));
+    if (mesh.triangles.empty()) continue;  // no inside node drawn
+    ++meshed;
+    const std::string what = "trial " + std::to_string(trial);
+    expect_watertight(mesh, what);
+    EXPECT_GT(signed_volume(mesh), 0) << what << ": normals must point outward";
+  }
+  EXPECT_GE(meshed, 1000);
+}
+
+TEST(MarchingCubes, SphereAndTorusSdf) {
+  for (const auto& shape : {make_sphere(0.7), make_torus(0.6, 0.25)}) {
+    const int n = 48;
+    const double size = 2.0, h = size / n;
+    const Grid_values values = dense_values(n, size, [&](int i, int j, int k) {
+      return shape->signed_distance(Point_3(-1 + i * h, -1 + j * h, -1 + k * h));
+    });
+    const Triangle_mesh mesh = marching_cubes(values);
+    expect_watertight(mesh, shape->name());
+    const Mesh_topology t = analyze_topology(mesh);
+    EXPECT_EQ(t.components, 1u);
+    EXPECT_EQ(t.genus(), shape->genus()) << shape->name();
+    EXPECT_GT(signed_volume(mesh), 0);
+    // One vertex per crossing edge, welded across cells.
+    EXPECT_EQ(mesh.vertices.size(), crossing_edges(values)) << shape->name();
+    for (const Point_3& p : mesh.vertices) EXPECT_LT(std::abs(shape->signed_distance(p)), 0.05 * h);
+  }
+}
+
+TEST(MarchingCubes, CellsWithMissingCornersAreSkipped) {
+  Grid_3 grid;
+  grid.cells = {16, 8, 8};
+  Grid_values values(grid);
+  values.allocate({Grid_values::brick_key(0, 0, 0)});  // only one brick of two along x
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) values.set(i, j, k, float(i) - 3.5f);
+  const Triangle_mesh mesh = marching_cubes(values);
+  EXPECT_FALSE(mesh.triangles.empty());
+  for (const Point_3& p : mesh.vertices) EXPECT_NEAR(p.x(), 3.5, 1e-6);
+}

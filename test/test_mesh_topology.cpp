@@ -1,0 +1,104 @@
+// analyze_topology on meshes whose answer is known.
+#include <mlsurf/mesh_topology.h>
+
+#include <gtest/gtest.h>
+
+using namespace mlsurf;
+
+namespace {
+
+Triangle_mesh tetrahedron() {
+  Triangle_mesh m;
+  m.vertices = {Point_3(0, 0, 0), Point_3(1, 0, 0), Point_3(0, 1, 0), Point_3(0, 0, 1)};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  return m;
+}
+
+// A quad-grid torus with n × m vertices, triangulated.
+Triangle_mesh torus(int n, int m) {
+  Triangle_mesh t;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const double u = 2 * 3.14159265358979 * i / n, v = 2 * 3.14159265358979 * j / m;
+      t.vertices.emplace_back((2 + std::cos(v)) * std::cos(u), (2 + std::cos(v)) * std::sin(u), std::sin(v));
+    }
+  auto id = [&](int i, int j) { return std::uint32_t(((i + n) % n) * m + (j + m) % m); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      t.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      t.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return t;
+}
+
+}  // namespace
+
+TEST(MeshTopology, TetrahedronIsAClosedSphere) {
+  const Mesh_topology t = analyze_topology(tetrahedron());
+  EXPECT_TRUE(t.watertight());
+  EXPECT_EQ(t.euler_characteristic, 2);
+  EXPECT_EQ(t.genus(), 0);
+  EXPECT_EQ(t.components, 1u);
+}
+
+TEST(MeshTopology, TorusHasGenusOne) {
+  const Mesh_topology t = analyze_topology(torus(12, 8));
+  EXPECT_TRUE(t.watertight());
+  EXPECT_EQ(t.genus(), 1);
+}
+
+TEST(MeshTopology, OpenMisorientedAndNonManifold) {
+  Triangle_mesh open = tetrahedron();
+  open.triangles.pop_back();
+  Mesh_topology t = analyze_topology(open);
+  EXPECT_FALSE(t.closed());
+  EXPECT_EQ(t.boundary_edges, 3u);
+  EXPECT_EQ(t.genus(), -1);
+
+  Triangle_mesh flipped = tetrahedron();
+  std::swap(flipped.triangles[0][1], flipped.triangles[0][2]);
+  t = analyze_topology(flipped);
+  EXPECT_TRUE(t.closed());
+  EXPECT_FALSE(t.oriented());
+  EXPECT_EQ(t.misoriented_edges, 3u);
+
+  Triangle_mesh fin = tetrahedron();
+  fin.vertices.emplace_back(1, 1, 1);
+  fin.triangles.push_back({0, 1, 4});  // a third triangle on edge 0-1
+  t = analyze_topology(fin);
+  EXPECT_EQ(t.non_manifold_edges, 1u);
+  EXPECT_FALSE(t.manifold());
+
+  // Two tetrahedra sharing one vertex: closed, edge-manifold, but the vertex is not.
+  Triangle_mesh bowtie = tetrahedron();
+  for (const Point_3& p : tetrahedron().vertices) bowtie.vertices.push_back(Point_3(-p.x(), -p.y(), -p.z()));
+  for (auto tri : tetrahedron().triangles) {
+    for (auto& v : tri) v = v == 0 ? 0 : v + 4;
+    std::swap(tri[1], tri[2]);
+    bowtie.triangles.push_back(tri);
+  }
+  t = analyze_topology(bowtie);
+  EXPECT_TRUE(t.closed());
+  EXPECT_TRUE(t.edge_manifold());
+  EXPECT_EQ(t.non_manifold_vertices, 1u);
+}
+
+TEST(MeshTopology, DegenerateTriangles) {
+  Triangle_mesh m = tetrahedron();
+  m.triangles.push_back({0, 0, 1});
+  m.vertices.emplace_back(2, 0, 0);
+  m.triangles.push_back({0, 1, 4});  // collinear: zero area
+  EXPECT_EQ(analyze_topology(m).degenerate_triangles, 2u);
+}
+
+TEST(MeshTopology, ComponentsAndTheirGenus) {
+  Triangle_mesh two = torus(10, 6);
+  const Triangle_mesh tet = tetrahedron();
+  const auto offset = std::uint32_t(two.vertices.size());
+  for (const Point_3& p : tet.vertices) two.vertices.push_back(p + Vector_3(10, 0, 0));
+  for (auto tri : tet.triangles) two.triangles.push_back({tri[0] + offset, tri[1] + offset, tri[2] + offset});
+  const Mesh_topology t = analyze_topology(two);
+  EXPECT_EQ(t.components, 2u);
+  EXPECT_EQ(t.component_genus, (std::vector<int>{1, 0}));
+  EXPECT_EQ(t.genus(), 1);
+}

@@ -1,0 +1,205 @@
+// MLS implicit functions: exact reproduction, accuracy, signs, gradients, threads.
+#include <mlsurf/error.h>
+#include <mlsurf/mls_implicit_function.h>
+#include <mlsurf/shapes.h>
+
+#include "test_support.h"
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+using namespace mlsurf;
+
+namespace {
+
+using Method = Mls_options::Method;
+
+Mls_options options(Method method, int degree) {
+  Mls_options o;
+  o.method = method;
+  o.degree = degree;
+  return o;
+}
+
+// A polynomial of the given degree with all its terms (xy, xz, yz included).
+double polynomial(int degree, const Point_3& p, Vector_3* gradient = nullptr) {
+  const double x = p.x(), y = p.y(), z = p.z();
+  double v = 0.3, gx = 0, gy = 0, gz = 0;
+  if (degree >= 1) v += 1.1 * x - 0.7 * y + 0.4 * z, gx += 1.1, gy -= 0.7, gz += 0.4;
+  if (degree >= 2) {
+    v += 0.5 * x * x - 0.2 * y * y + 0.9 * z * z + 0.3 * x * y - 0.6 * x * z + 0.25 * y * z;
+    gx += x + 0.3 * y - 0.6 * z, gy += -0.4 * y + 0.3 * x + 0.25 * z, gz += 1.8 * z - 0.6 * x + 0.25 * y;
+  }
+  if (gradient) *gradient = Vector_3(gx, gy, gz);
+  return v;
+}
+
+std::vector<Point_3> random_points(std::size_t n, double half, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-half, half);
+  std::vector<Point_3> p;
+  for (std::size_t i = 0; i < n; ++i) p.emplace_back(u(rng), u(rng), u(rng));
+  return p;
+}
+
+std::vector<Point_3> surface_points(const Analytic_shape& shape, std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Point_3> points;
+  for (std::size_t i = 0; i < n; ++i) {
+    Point_3 p;
+    Vector_3 normal;
+    shape.sample(rng, p, normal);
+    points.push_back(p);
+  }
+  return points;
+}
+
+}  // namespace
+
+TEST(MlsImplicitFunction, ConstraintMlsReproducesPolynomialsOfItsDegree) {
+  const Point_cloud cloud = sample_shape(*make_sphere(2.0), {2000, 1});  // gives the far field only
+  Constraint_set set;
+  set.positions = random_points(6000, 1.0, 2);
+  for (int degree = 0; degree <= 2; ++degree) {
+    set.values.clear();
+    for (const Point_3& c : set.positions) set.values.push_back(polynomial(degree, c));
+    set.sources.assign(set.size(), 0);
+    set.kinds.assign(set.size(), Constraint_set::Kind::surface);
+    Mls_options o = options(Method::constraint, degree);
+    o.far_field_weight = 0;  // the textbook fit
+    o.radius = Relative_length{Relative_length::Unit::absolute, 0.4};
+    const Mls_implicit_function_3 f(cloud, set, o);
+    for (const Point_3& x : random_points(200, 0.6, 3)) {
+      Vector_3 expected_gradient, gradient;
+      const double expected = polynomial(degree, x, &expected_gradient);
+      const double value = f.value_and_gradient(x, &gradient);
+      EXPECT_NEAR(value, expected, 1e-9 * (1 + std::abs(expected))) << "degree " << degree;
+      EXPECT_NEAR(std::sqrt((gradient - expected_gradient).squared_length()), 0, 1e-8) << "degree " << degree;
+    }
+  }
+}
+
+TEST(MlsImplicitFunction, SmallValuesOnTheTrueSurface) {
+  // |f| on the exact surface, in units of the sample's mean spacing.
+  for (const auto& shape : {make_sphere(), make_torus()})
+    for (Method method : {Method::constraint, Method::normal})
+      for (int degree = 0; degree <= 2; ++degree) {
+        const Point_cloud cloud = sample_shape(*shape, {20000, 5});
+        const Mls_implicit_function_3 f(cloud, options(method, degree));
+        double sum = 0, worst = 0;
+        const auto probes = surface_points(*shape, 2000, 6);
+        for (const Point_3& p : probes) {
+          const double v = std::abs(f(p)) / f.mean_spacing();
+          sum += v, worst = std::max(worst, v);
+        }
+        const double mean = sum / double(probes.size());
+        // Constraint MLS below degree 2 cannot bend with the surface inside its
+        // (large, 10-spacing) support and is off by a tenth of the spacing;
+        // degree 2, and normal MLS from degree 1 (its right-hand sides carry the
+        // tangent planes), follow curvature and are a hundred times closer.
+        const bool follows_curvature = degree == 2 || (method == Method::normal && degree >= 1);
+        const double mean_bound = follows_curvature ? 0.005 : 0.15, max_bound = follows_curvature ? 0.02 : 0.3;
+        EXPECT_LT(mean, mean_bound) << shape->name() << " " << Mls_options::method_name(method) << " " << degree;
+        EXPECT_LT(worst, max_bound) << shape->name() << " " << Mls_options::method_name(method) << " " << degree;
+      }
+}
+
+TEST(MlsImplicitFunction, SignsRightFarFromTheSurface) {
+  for (const auto& shape : {make_sphere(), make_torus()})
+    for (Method method : {Method::constraint, Method::normal})
+      for (int degree = 0; degree <= 2; ++degree) {
+        const Point_cloud cloud = sample_shape(*shape, {8000, 7});
+        const Mls_implicit_function_3 f(cloud, options(method, degree));
+        const double h = f.radius(), reach = 1.6 + 6 * h;
+        std::size_t checked = 0, wrong = 0;
+        const int n = 40;
+        for (int i = 0; i <= n; ++i)
+          for (int j = 0; j <= n; ++j)
+            for (int k = 0; k <= n; ++k) {
+              const Point_3 x(-reach + 2 * reach * i / n, -reach + 2 * reach * j / n, -reach + 2 * reach * k / n);
+              const double d = shape->signed_distance(x);
+              if (std::abs(d) <= 2 * h) continue;
+              ++checked;
+              wrong += (f(x) < 0) != (d < 0);
+            }
+        EXPECT_GT(checked, 1000u);
+        EXPECT_EQ(wrong, 0u) << shape->name() << " " << Mls_options::method_name(method) << " " << degree;
+      }
+}
+
+TEST(MlsImplicitFunction, GradientMatchesCentralDifferences) {
+  const auto shape = make_torus();
+  const Point_cloud cloud = sample_shape(*shape, {10000, 8});
+  for (Method method : {Method::constraint, Method::normal})
+    for (int degree = 0; degree <= 2; ++degree)
+      for (auto weight : {Weight_function::Kind::wendland, Weight_function::Kind::gaussian}) {
+        Mls_options o = options(method, degree);
+        o.weight.kind = weight;
+        o.radius.value = weight == Weight_function::Kind::gaussian ? 3.0 : 8.0;
+        const Mls_implicit_function_3 f(cloud, o);
+        std::mt19937 rng(9);
+        std::uniform_real_distribution<double> offset(-0.1, 0.1);
+        const double e = 1e-5 * f.radius();
+        for (const Point_3& p : surface_points(*shape, 40, 10)) {
+          // Near the surface, within the full support, where f is smooth.
+          const Point_3 x = p + f.radius() * Vector_3(offset(rng), offset(rng), offset(rng));
+          Vector_3 g;
+          f.value_and_gradient(x, &g);
+          for (int a = 0; a < 3; ++a) {
+            Vector_3 step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
+            const double numeric = (f(x + step) - f(x - step)) / (2 * e);
+            EXPECT_NEAR(g[a], numeric, 1e-4 * std::max(1.0, std::abs(numeric)))
+                << Mls_options::method_name(method) << " degree " << degree << " axis " << a;
+          }
+        }
+      }
+}
+
+TEST(MlsImplicitFunction, ThreadsAndClustersAreBitIdentical) {
+  const Point_cloud cloud = sample_shape(*make_torus(), {20000, 11});
+  const Mls_implicit_function_3 f(cloud);
+  const std::vector<Point_3> xs = random_points(100000, 1.5, 12);
+  std::vector<double> one, two;
+  f.evaluate(xs, one, 1);
+  f.evaluate(xs, two, 2);
+  ASSERT_EQ(one.size(), xs.size());
+  EXPECT_EQ(0, std::memcmp(one.data(), two.data(), one.size() * sizeof(double)));
+  // A cluster (one neighbour gather for many points) gives the same values.
+  std::vector<Point_3> cluster;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) cluster.push_back(Point_3(1.4 + 0.01 * i, 0.01 * j, 0.02));
+  std::vector<double> clustered(cluster.size());
+  f.evaluate_cluster(cluster.data(), cluster.size(), clustered.data());
+  for (std::size_t i = 0; i < cluster.size(); ++i) EXPECT_EQ(clustered[i], f(cluster[i]));
+}
+
+TEST(MlsImplicitFunction, ContinuousAcrossTheEdgeOfTheSupport) {
+  // Walk out of the sphere along a ray, through the band's edge into the far field.
+  const Point_cloud cloud = sample_shape(*make_sphere(), {5000, 13});
+  const Mls_implicit_function_3 f(cloud);
+  const Vector_3 direction = Vector_3(0.3, 0.5, 0.81) / std::sqrt(0.09 + 0.25 + 0.6561);
+  const double step = f.radius() / 400;
+  double previous = f(CGAL::ORIGIN + 1.0 * direction), largest_jump = 0;
+  for (double t = 1.0 + step; t < 1.0 + 3 * f.support_radius(); t += step) {
+    const double value = f(CGAL::ORIGIN + t * direction);
+    largest_jump = std::max(largest_jump, std::abs(value - previous));
+    EXPECT_GT(value, 0);
+    previous = value;
+  }
+  // A continuous f with slope ≈ 1 moves about `step` per step; a jump (the
+  // classic far-field constant, or a hard switch) moves far more.
+  EXPECT_LT(largest_jump, 20 * step);
+}
+
+TEST(MlsImplicitFunction, RefusesBadInput) {
+  Point_cloud no_normals = sample_shape(*make_sphere(), {100, 1});
+  no_normals.normals.clear();
+  EXPECT_THROW(Mls_implicit_function_3{no_normals}, Error);
+  Mls_options bad;
+  bad.degree = 3;
+  EXPECT_THROW(Mls_implicit_function_3(sample_shape(*make_sphere(), {100, 1}), bad), Error);
+  Point_cloud flat;
+  for (int i = 0; i < 100; ++i) flat.points.emplace_back(i % 10, i / 10, 0), flat.normals.emplace_back(0, 0, 1);
+  EXPECT_THROW(Mls_implicit_function_3{flat}, Error);
+}

@@ -1,0 +1,44 @@
+#include "test_support.h"
+
+#include <cstdlib>
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+
+namespace mlsurf::test {
+
+std::string shared_data(const std::string& relative) {
+  const std::filesystem::path p = std::filesystem::path(MLSURF_SHARED_DATA) / relative;
+  return std::filesystem::exists(p) ? p.string() : std::string();
+}
+
+namespace {
+
+struct Temporary_directory {
+  std::string path;
+  Temporary_directory() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "mlsurf-test-XXXXXX").string();
+    const char* made = ::mkdtemp(pattern.data());
+    if (!made) throw std::runtime_error("cannot make a temporary directory");
+    path = made;
+  }
+  ~Temporary_directory() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+};
+
+}  // namespace
+
+std::string temp_dir() {
+  static const Temporary_directory dir;
+  return dir.path;
+}
+
+std::string write_temp(const std::string& name, const std::string& content) {
+  const std::string path = temp_dir() + "/" + name;
+  std::ofstream(path, std::ios::binary) << content;
+  return path;
+}
+
+}  // namespace mlsurf::test

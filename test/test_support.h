@@ -1,0 +1,25 @@
+// Helpers shared by the tests: the shared data folder and temporary files.
+#pragma once
+#include <mlsurf/types.h>
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace mlsurf::test {
+
+/// Path of a file in ../shared/data, or "" when the folder is absent.
+std::string shared_data(const std::string& relative);
+
+/// A fresh temporary directory for this test, removed at exit.
+std::string temp_dir();
+
+/// Writes `content` to `name` in temp_dir() and returns the path.
+std::string write_temp(const std::string& name, const std::string& content);
+
+}  // namespace mlsurf::test
+
+/// Skips the test when the shared data file is absent.
+#define MLSURF_REQUIRE_DATA(path_variable, relative)                                \
+  const std::string path_variable = ::mlsurf::test::shared_data(relative);          \
+  if (path_variable.empty()) GTEST_SKIP() << "../shared/data not present: " << relative
