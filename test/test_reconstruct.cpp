@@ -1,0 +1,143 @@
+// The whole pipeline: analytic shapes, the assignment files, determinism, bad input.
+#include <mlsurf/error.h>
+#include <mlsurf/io.h>
+#include <mlsurf/reconstruct.h>
+#include <mlsurf/shapes.h>
+
+#include "test_support.h"
+
+#include <cmath>
+
+using namespace mlsurf;
+
+namespace {
+
+// Mean and max |sdf| over the mesh vertices.
+std::pair<double, double> vertex_error(const Triangle_mesh& mesh, const Analytic_shape& shape) {
+  double sum = 0, worst = 0;
+  for (const Point_3& p : mesh.vertices) {
+    const double d = std::abs(shape.signed_distance(p));
+    sum += d, worst = std::max(worst, d);
+  }
+  return {sum / double(mesh.vertices.size()), worst};
+}
+
+}  // namespace
+
+TEST(Reconstruct, AnalyticShapesCloseAndAccurate) {
+  for (const auto& shape : {make_sphere(), make_torus()}) {
+    const Point_cloud cloud = sample_shape(*shape, {20000, 31});
+    const Reconstruction r = reconstruct_surface(cloud);
+    const Mesh_topology& t = r.report.topology;
+    EXPECT_TRUE(t.watertight()) << shape->name() << ": " << t.summary();
+    EXPECT_EQ(t.components, 1u) << shape->name();
+    EXPECT_EQ(t.genus(), shape->genus()) << shape->name();
+    const auto [mean, worst] = vertex_error(r.mesh, *shape);
+    // In units of the mean sample spacing (0.012 for the sphere).
+    EXPECT_LT(mean, 0.2 * r.report.mean_spacing) << shape->name();
+    EXPECT_LT(worst, 0.6 * r.report.mean_spacing) << shape->name();
+    ASSERT_EQ(r.mesh.normals.size(), r.mesh.vertices.size());
+    for (std::size_t i = 0; i < r.mesh.vertices.size(); i += 97) {  // ∇f normals point outward
+      const Point_3& p = r.mesh.vertices[i];
+      const double e = 1e-4;
+      const double outward = shape->signed_distance(p + e * r.mesh.normals[i]) - shape->signed_distance(p);
+      EXPECT_GT(outward, 0);
+    }
+  }
+}
+
+TEST(Reconstruct, SameMeshWithOneAndTwoThreads) {
+  const Point_cloud cloud = sample_shape(*make_torus(), {10000, 32});
+  Reconstruction_options one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const Reconstruction a = reconstruct_surface(cloud, one), b = reconstruct_surface(cloud, two);
+  EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+  ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size());
+  for (std::size_t i = 0; i < a.mesh.vertices.size(); ++i) EXPECT_EQ(a.mesh.vertices[i], b.mesh.vertices[i]);
+}
+
+TEST(Reconstruct, DenseReferenceModeAgreesWithTheBand) {
+  const Point_cloud cloud = sample_shape(*make_sphere(), {5000, 33});
+  Reconstruction_options dense;
+  dense.dense = true;
+  const Reconstruction band = reconstruct_surface(cloud), full = reconstruct_surface(cloud, dense);
+  EXPECT_LT(band.report.band_nodes, full.report.band_nodes);
+  EXPECT_EQ(band.mesh.triangles, full.mesh.triangles);
+}
+
+TEST(Reconstruct, ProjectionAndOptionsVariants) {
+  const auto shape = make_sphere();
+  const Point_cloud cloud = sample_shape(*shape, {10000, 34});
+  Reconstruction_options o;
+  o.project = true;
+  o.mls.degree = 2;
+  o.mls.method = Mls_options::Method::normal;
+  o.grid.alignment = Grid_options::Alignment::pca;
+  o.grid.resolution = {40, 0, 0};
+  const Reconstruction r = reconstruct_surface(cloud, o);
+  EXPECT_TRUE(r.report.topology.watertight());
+  EXPECT_LT(vertex_error(r.mesh, *shape).second, 0.01 * r.report.mean_spacing);  // projected onto f = 0
+}
+
+TEST(Reconstruct, ProgressCanCancel) {
+  const Point_cloud cloud = sample_shape(*make_sphere(), {5000, 35});
+  Reconstruction_options o;
+  int calls = 0;
+  o.progress = [&](const std::string&, double) { return ++calls < 3; };
+  EXPECT_THROW(reconstruct_surface(cloud, o), Cancelled);
+}
+
+TEST(Reconstruct, RefusesCloudsWithoutASurface) {
+  auto expect_error = [](const Point_cloud& c, const std::string& needle) {
+    try {
+      reconstruct_surface(c);
+      ADD_FAILURE() << "expected an error mentioning " << needle;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  Point_cloud plane, line, same, few;
+  for (int i = 0; i < 400; ++i) {
+    plane.points.emplace_back(i % 20, i / 20, 0), plane.normals.emplace_back(0, 0, 1);
+    line.points.emplace_back(i, 2 * i, 3 * i), line.normals.emplace_back(0, 0, 1);
+    same.points.emplace_back(1, 1, 1), same.normals.emplace_back(0, 0, 1);
+  }
+  few = sample_shape(*make_sphere(), {3, 1});
+  expect_error(plane, "plane");
+  expect_error(line, "line");
+  expect_error(same, "distinct");
+  expect_error(few, "distinct");
+  Point_cloud no_normals = sample_shape(*make_sphere(), {500, 1});
+  no_normals.normals.clear();
+  expect_error(no_normals, "no normals");
+  Point_cloud zero = sample_shape(*make_sphere(), {500, 1});
+  zero.normals[3] = Vector_3(0, 0, 0);
+  zero.invalid_normals = 1;
+  expect_error(zero, "1 of 500 points");
+  Reconstruction_options bad;
+  bad.min_component = 2;
+  EXPECT_THROW(reconstruct_surface(sample_shape(*make_sphere(), {500, 1}), bad), Error);
+}
+
+TEST(Reconstruct, AssignmentFilesGiveOneClosedManifoldComponent) {
+  // Default parameters, no per-file tuning. luigi's genus is not asserted.
+  const std::pair<const char*, int> files[] = {{"sphere.off", 0}, {"cat.off", 0},   {"luigi.off", -1},
+                                               {"hound.off", 0},  {"horse.off", 0}, {"bunny-1000.off", 0}};
+  for (const auto& [name, genus] : files) {
+    MLSURF_REQUIRE_DATA(path, std::string("assignment/") + name);
+    const Reconstruction r = reconstruct_surface(read_points(path));
+    const Mesh_topology& t = r.report.topology;
+    EXPECT_TRUE(t.watertight()) << name << ": " << t.summary();
+    EXPECT_EQ(t.components, 1u) << name << ": " << t.summary();
+    if (genus >= 0) EXPECT_EQ(t.genus(), genus) << name << ": " << t.summary();
+  }
+}
+
+TEST(Reconstruct, AssignmentSphereIsCloseToItsOwnMesh) {
+  MLSURF_REQUIRE_DATA(path, "assignment/sphere.off");
+  const Reconstruction r = reconstruct_surface(read_points(path));
+  // sphere.off samples the unit sphere (642 points, diagonal 3.46).
+  for (const Point_3& p : r.mesh.vertices)
+    EXPECT_NEAR(std::sqrt((p - CGAL::ORIGIN).squared_length()), 1.0, 0.02);
+}

@@ -21,12 +21,15 @@ struct Mls_options {
   };
   Method method = Method::constraint;
   /// Polynomial degree 0, 1 or 2 (1, 4 or 10 basis terms; degree 2 has xy, xz, yz).
-  int degree = 1;
+  /// Default 2: with the default support of 10 spacings, lower degrees cannot
+  /// bend with the surface and shrink it (sphere.off: radius 0.88 at degree 1,
+  /// 0.9997 at degree 2).
+  int degree = 2;
   Weight_function weight;
   /// The weight's radius h. Default 10 × mean spacing: a support ball then
   /// holds about 300 points of a uniform sample. Smaller radii keep finer
   /// detail but start to resolve folds and cavities of real scans as tunnels
-  /// (hound.off has genus 25 at 4×, 1 at 9×, 0 from 10× on; doc/parameters.md).
+  /// (hound.off: genus 25 at 4×, 5 at 8×, 0 at 10× and 12×; doc/parameters.md).
   Relative_length radius{Relative_length::Unit::spacing, 10.0};
   /// Grow each site's radius where the sampling is sparse: h_i = h ×
   /// clamp(d₆(p_i) / mean d₆, 1, 3), d₆ the distance to the 6th nearest

@@ -26,7 +26,7 @@ between a model 1 unit across and one 1000 units across.
 
 function:
   --method M         constraint (default) or normal (Shen et al. 2004)
-  --degree D         polynomial degree 0, 1 or 2 (default 1)
+  --degree D         polynomial degree 0, 1 or 2 (default 2)
   --weight W         wendland (default), gaussian (cut at 3h) or inverse
   --power P          exponent of the inverse weight (default 2)
   --radius L         weight radius h (default 10s)

@@ -141,7 +141,7 @@ struct Mls_implicit_function_3::State {
   std::unique_ptr<Point_index> site_index;      // constraint method; normal MLS uses `input`
   std::vector<Site> sites;
   static constexpr std::size_t far_field_neighbours = 8;
-  static constexpr double prior_fade = 0.2;  // τ: the prior is gone where W ≥ τ·W_ref
+  static constexpr double prior_fade = 0.5;  // τ: the prior is gone where W ≥ τ·W_ref
   double typical_weight = 0;  // W_ref: median total weight at the input points
   double prior_weight = 0;    // λ₀ = far_field_weight × W_ref
 
