@@ -37,6 +37,10 @@ Point_cloud read_points(const std::string& path);
 /// \throws Error on an unknown extension or an I/O failure.
 void write_mesh(const std::string& path, const Triangle_mesh& mesh, bool ascii = false);
 
+/// True when write_mesh() knows the extension of `path` (.off, .obj, .ply):
+/// check it before long work, so a typo fails at once.
+bool is_mesh_path(const std::string& path);
+
 /// \brief Reads a triangle mesh from `.off`, `.obj` (faces are fan
 /// triangulated) or `.ply`.
 /// \throws Error as read_points(), plus face indices out of range.

@@ -112,6 +112,7 @@ int reconstruct_command(int argc, char** argv) {
   }
   const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
   if (output.empty()) throw Error("give the output mesh with -o FILE (see --help)");
+  if (!is_mesh_path(output)) throw Error(output + ": unknown mesh format; use .ply, .off or .obj");
   Reconstruction_options options = parse_options(args);
   const Input input = load_input(args.positional(0, "INPUT"));
 

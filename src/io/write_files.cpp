@@ -124,6 +124,11 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   }
 }
 
+bool is_mesh_path(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == "off" || ext == "obj" || ext == "ply";
+}
+
 void write_mesh(const std::string& path, const Triangle_mesh& mesh, bool ascii) {
   if (!mesh.normals.empty() && mesh.normals.size() != mesh.vertices.size())
     throw Error(path + ": the mesh has " + std::to_string(mesh.normals.size()) + " normals for " +

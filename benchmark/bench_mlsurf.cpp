@@ -1,0 +1,95 @@
+// Micro-benchmarks: kd-tree queries, MLS evaluations per method and degree on
+// hound.off, and marching cubes. Run: build/benchmark/bench_mlsurf
+#include <mlsurf/io.h>
+#include <mlsurf/marching_cubes.h>
+#include <mlsurf/mls_implicit_function.h>
+#include <mlsurf/shapes.h>
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <random>
+
+using namespace mlsurf;
+
+namespace {
+
+// hound.off from ../shared/data, or a built-in torus sample of the same size.
+const Point_cloud& input() {
+  static const Point_cloud cloud = [] {
+    const std::string path = std::string(MLSURF_SHARED_DATA) + "/assignment/hound.off";
+    if (std::filesystem::exists(path)) return read_points(path);
+    return sample_shape(*make_torus(), {12515, 1});
+  }();
+  return cloud;
+}
+
+// Evaluation points near the surface, where the full fit runs.
+std::vector<Point_3> near_surface(const Point_cloud& cloud, double offset, std::size_t n) {
+  std::mt19937 rng(1);
+  std::uniform_int_distribution<std::size_t> pick(0, cloud.size() - 1);
+  std::uniform_real_distribution<double> u(-offset, offset);
+  std::vector<Point_3> xs;
+  for (std::size_t i = 0; i < n; ++i) xs.push_back(cloud.points[pick(rng)] + Vector_3(u(rng), u(rng), u(rng)));
+  return xs;
+}
+
+void BM_kd_tree_radius(benchmark::State& state) {
+  const Point_index index(input().points);
+  const double r = 10 * mean_spacing(index);
+  const auto xs = near_surface(input(), r / 4, 1024);
+  std::vector<std::size_t> out;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    index.within_radius(xs[i++ % xs.size()], r, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_kd_tree_radius);
+
+void BM_kd_tree_nearest(benchmark::State& state) {
+  const Point_index index(input().points);
+  const auto xs = near_surface(input(), 0.01, 1024);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(index.nearest(xs[i++ % xs.size()]));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_kd_tree_nearest);
+
+// One evaluation of f (through operator()) per iteration; args: method, degree.
+void BM_mls_evaluate(benchmark::State& state) {
+  Mls_options o;
+  o.method = state.range(0) == 0 ? Mls_options::Method::constraint : Mls_options::Method::normal;
+  o.degree = int(state.range(1));
+  const Mls_implicit_function_3 f(input(), o);
+  const auto xs = near_surface(input(), f.radius() / 4, 1024);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(f(xs[i++ % xs.size()]));
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(std::string(Mls_options::method_name(o.method)) + " degree " + std::to_string(o.degree));
+}
+BENCHMARK(BM_mls_evaluate)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+
+void BM_marching_cubes(benchmark::State& state) {
+  const int n = int(state.range(0));
+  Grid_3 grid;
+  grid.origin = Point_3(-1, -1, -1);
+  grid.cell_size = {2.0 / n, 2.0 / n, 2.0 / n};
+  grid.cells = {n, n, n};
+  Grid_values values(grid);
+  values.allocate_all();
+  const auto torus = make_torus(0.6, 0.25);
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) values.set(i, j, k, float(torus->signed_distance(grid.node(i, j, k))));
+  std::size_t triangles = 0;
+  for (auto _ : state) triangles = marching_cubes(values).triangles.size();
+  state.counters["triangles"] = double(triangles);
+  state.SetItemsProcessed(state.iterations() * std::int64_t(triangles));
+}
+BENCHMARK(BM_marching_cubes)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
