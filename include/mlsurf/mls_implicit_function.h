@@ -115,10 +115,12 @@ class Mls_implicit_function_3 {
   /// (`threads` = 0: all cores). Equal to operator() bit for bit.
   void evaluate(const std::vector<Point_3>& xs, std::vector<double>& values, int threads = 0) const;
 
-  /// \brief f at `n` points that lie close together (a grid brick): the
-  /// neighbours are gathered once for the whole cluster. Equal to operator()
-  /// bit for bit. Serial; call it from parallel code.
-  void evaluate_cluster(const Point_3* xs, std::size_t n, double* values) const noexcept;
+  /// \brief f (into `values`) and ∇f (into `gradients`; either may be null)
+  /// at `n` points that lie close together (a grid brick): the neighbours are
+  /// gathered once for the whole cluster. Equal to value_and_gradient() bit
+  /// for bit. Serial; call it from parallel code.
+  void evaluate_cluster(const Point_3* xs, std::size_t n, double* values,
+                        Vector_3* gradients = nullptr) const noexcept;
 
   /// Signed distance to the nearest input point's tangent plane.
   FT far_field(const Point_3& x) const noexcept;

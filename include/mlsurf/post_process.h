@@ -22,8 +22,14 @@ std::size_t remove_small_components(Triangle_mesh& mesh, double min_fraction);
 void project_to_surface(Triangle_mesh& mesh, const Value_and_gradient& f, int steps, double max_move,
                         int threads = 0);
 
+/// ∇f at `n` points that lie close together, into gradients[0..n).
+using Cluster_gradient = std::function<void(const Point_3* xs, std::size_t n, Vector_3* gradients)>;
+
 /// \brief Per-vertex unit normals ∇f/‖∇f‖, falling back to the area-weighted
-/// triangle normals where the gradient vanishes.
-void compute_vertex_normals(Triangle_mesh& mesh, const Value_and_gradient& f, int threads = 0);
+/// triangle normals where the gradient vanishes. Vertices are handed to
+/// `gradient` in clusters of cubes of side `cluster_size` (the grid's brick),
+/// so the neighbour search runs once per cluster; parallel over clusters.
+void compute_vertex_normals(Triangle_mesh& mesh, const Cluster_gradient& gradient, double cluster_size,
+                            int threads = 0);
 
 }  // namespace mlsurf

@@ -354,7 +354,8 @@ void Mls_implicit_function_3::evaluate(const std::vector<Point_3>& xs, std::vect
   (void)threads;
 }
 
-void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n, double* values) const noexcept {
+void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n, double* values,
+                                               Vector_3* gradients) const noexcept {
   if (n == 0) return;
   thread_local std::vector<std::size_t> candidates;
   thread_local std::vector<Neighbour> nb;
@@ -365,7 +366,8 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
   for (std::size_t i = 0; i < n; ++i) spread2 = std::max(spread2, CGAL::squared_distance(centre, xs[i]));
   state_->sites_index().within_radius(centre, (state_->support + std::sqrt(spread2)) * (1 + 1e-9), candidates);
   for (std::size_t i = 0; i < n; ++i) {
-    values[i] = state_->evaluate(xs[i], candidates, nb, nullptr);
+    const double v = state_->evaluate(xs[i], candidates, nb, gradients ? gradients + i : nullptr);
+    if (values) values[i] = v;
   }
 }
 

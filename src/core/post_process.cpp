@@ -101,25 +101,52 @@ void project_to_surface(Triangle_mesh& mesh, const Value_and_gradient& f, int st
   }
 }
 
-void compute_vertex_normals(Triangle_mesh& mesh, const Value_and_gradient& f, int threads) {
-  std::vector<Vector_3> area_normals(mesh.vertices.size(), CGAL::NULL_VECTOR);
+void compute_vertex_normals(Triangle_mesh& mesh, const Cluster_gradient& gradient, double cluster_size,
+                            int threads) {
+  const std::size_t nv = mesh.vertices.size();
+  std::vector<Vector_3> area_normals(nv, CGAL::NULL_VECTOR);
   for (const auto& t : mesh.triangles) {
     const Vector_3 n = CGAL::cross_product(mesh.vertices[t[1]] - mesh.vertices[t[0]],
                                            mesh.vertices[t[2]] - mesh.vertices[t[0]]);
     for (std::uint32_t v : t) area_normals[v] = area_normals[v] + n;
   }
-  mesh.normals.assign(mesh.vertices.size(), CGAL::NULL_VECTOR);
-  const std::ptrdiff_t n = std::ptrdiff_t(mesh.vertices.size());
-#pragma omp parallel for schedule(dynamic, 256) num_threads(team_size(threads))
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    Vector_3 g;
-    f(mesh.vertices[std::size_t(i)], &g);
-    double length = std::sqrt(g.squared_length());
-    if (!(length > 0) || !std::isfinite(length)) {
-      g = area_normals[std::size_t(i)];
-      length = std::sqrt(g.squared_length());
+  // Sort the vertices by the cube they fall in; each run of equal keys is a cluster.
+  std::vector<std::pair<std::array<long, 3>, std::uint32_t>> keyed(nv);
+  for (std::uint32_t i = 0; i < nv; ++i) {
+    const Point_3& p = mesh.vertices[i];
+    keyed[i] = {{long(std::floor(p.x() / cluster_size)), long(std::floor(p.y() / cluster_size)),
+                 long(std::floor(p.z() / cluster_size))},
+                i};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::size_t> starts;
+  for (std::size_t q = 0; q < nv; ++q)
+    if (q == 0 || keyed[q].first != keyed[q - 1].first) starts.push_back(q);
+  starts.push_back(nv);
+  mesh.normals.assign(nv, CGAL::NULL_VECTOR);
+  const std::ptrdiff_t clusters = std::ptrdiff_t(starts.size()) - 1;
+#pragma omp parallel num_threads(team_size(threads))
+  {
+    std::vector<Point_3> xs;
+    std::vector<Vector_3> gs;
+#pragma omp for schedule(dynamic, 4)
+    for (std::ptrdiff_t c = 0; c < clusters; ++c) {
+      const std::size_t begin = starts[std::size_t(c)], end = starts[std::size_t(c) + 1];
+      xs.clear();
+      for (std::size_t q = begin; q < end; ++q) xs.push_back(mesh.vertices[keyed[q].second]);
+      gs.resize(xs.size());
+      gradient(xs.data(), xs.size(), gs.data());
+      for (std::size_t q = begin; q < end; ++q) {
+        const std::uint32_t v = keyed[q].second;
+        Vector_3 g = gs[q - begin];
+        double length = std::sqrt(g.squared_length());
+        if (!(length > 0) || !std::isfinite(length)) {
+          g = area_normals[v];
+          length = std::sqrt(g.squared_length());
+        }
+        mesh.normals[v] = length > 0 ? g / length : Vector_3(0, 0, 1);
+      }
     }
-    mesh.normals[std::size_t(i)] = length > 0 ? g / length : Vector_3(0, 0, 1);
   }
 }
 

@@ -143,13 +143,18 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
   report.removed_components = remove_small_components(result.mesh, options.min_component);
   watch.lap("marching_cubes");
 
-  const Value_and_gradient f = [&](const Point_3& x, Vector_3* g) { return function->value_and_gradient(x, g); };
   if (options.project) {
+    const Value_and_gradient f = [&](const Point_3& x, Vector_3* g) { return function->value_and_gradient(x, g); };
     const double cell = std::min({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
     project_to_surface(result.mesh, f, 5, 0.5 * cell, options.threads);
     watch.lap("project");
   }
-  compute_vertex_normals(result.mesh, f, options.threads);
+  const double brick_size =
+      Grid_values::brick * std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
+  compute_vertex_normals(
+      result.mesh,
+      [&](const Point_3* xs, std::size_t n, Vector_3* g) { function->evaluate_cluster(xs, n, nullptr, g); },
+      brick_size, options.threads);
   watch.lap("normals");
   report.topology = analyze_topology(result.mesh);
   report_progress("done", 1);
