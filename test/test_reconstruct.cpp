@@ -66,6 +66,22 @@ TEST(Reconstruct, DenseReferenceModeAgreesWithTheBand) {
   EXPECT_EQ(band.mesh.triangles, full.mesh.triangles);
 }
 
+TEST(Reconstruct, InterpolatingProvenNodesKeepsTheMesh) {
+  // Nodes whose sign every second node proves are interpolated; the mesh must
+  // be the one of exact evaluation (same triangles, vertices within 1e-6).
+  const Point_cloud cloud = sample_shape(*make_torus(), {10000, 36});
+  Reconstruction_options exact;
+  exact.lipschitz = 0;
+  exact.grid.resolution = {160, 0, 0};
+  Reconstruction_options fast = exact;
+  fast.lipschitz = 2;
+  const Reconstruction a = reconstruct_surface(cloud, exact), b = reconstruct_surface(cloud, fast);
+  EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+  ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size());
+  for (std::size_t i = 0; i < a.mesh.vertices.size(); ++i)
+    EXPECT_LT(std::sqrt(CGAL::squared_distance(a.mesh.vertices[i], b.mesh.vertices[i])), 1e-6);
+}
+
 TEST(Reconstruct, ProjectionAndOptionsVariants) {
   const auto shape = make_sphere();
   const Point_cloud cloud = sample_shape(*shape, {10000, 34});

@@ -69,13 +69,21 @@ class Grid_values {
 /// Evaluates a cluster of nearby points: fills values[0..n).
 using Cluster_evaluator = std::function<void(const Point_3* xs, std::size_t n, double* values)>;
 
-/// \brief Fills the allocated bricks `keys` (all when empty) by calling `evaluate` once per brick
-/// (in parallel over bricks with OpenMP; `threads` = 0: all cores). The
-/// result does not depend on the thread count. `progress(done, total)` is
+/// \brief Fills the allocated bricks `keys` (all when empty), calling
+/// `evaluate` on clusters of each brick's nodes, in parallel over bricks with
+/// OpenMP (`threads` = 0: all cores). The result does not depend on the
+/// thread count.
+///
+/// With `lipschitz` > 0 (a bound on |∇f|), a node whose sign the values at
+/// every second node already prove is interpolated instead of evaluated:
+/// the full evaluation then runs only within a few cells of the zero set, so
+/// the cost follows the surface rather than the band's volume. Every grid
+/// edge with a sign change still has exact values at both ends. 0 evaluates
+/// every node. `progress(done, total)` is
 /// called from the calling thread now and then; returning false cancels.
 /// \throws Cancelled when the progress callback asked to stop.
 void evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys,
-                     const Cluster_evaluator& evaluate, int threads = 0,
+                     const Cluster_evaluator& evaluate, double lipschitz = 0, int threads = 0,
                      const std::function<bool(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace mlsurf

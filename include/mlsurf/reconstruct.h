@@ -30,8 +30,13 @@ struct Reconstruction_options {
   /// interpolation on a grid finer than the spacing is already within the
   /// MLS surface's own accuracy).
   bool project = false;
+  /// Bound on |∇f| that lets nodes far from the zero set be interpolated from
+  /// every second node (see evaluate_bricks). MLS functions are close to a
+  /// signed distance (|∇f| ≈ 1) where they matter; 2 leaves a margin of two.
+  /// 0 evaluates every band node.
+  double lipschitz = 2.0;
   int threads = 0;     ///< 0: all cores
-  bool dense = false;  ///< evaluate every grid node (reference mode; memory ∝ R³)
+  bool dense = false;  ///< evaluate every grid node exactly (reference mode; memory ∝ R³)
   Progress progress;
 
   void validate() const;  ///< \throws Error

@@ -40,7 +40,9 @@ grid:
                      (default: about one cell per mean spacing, 64 to 256)
   --cell-size X      absolute cell size instead of a resolution
   --align A          axis (default) or pca (principal axes of the points)
-  --dense            evaluate every node, not just the band (reference mode)
+  --dense            evaluate every node exactly, not just the band (reference mode)
+  --lipschitz L      interpolate band nodes whose sign every second node proves,
+                     assuming |grad f| <= L (default 2; 0 evaluates every band node)
 mesh:
   --min-component F  drop components under F x the largest (default 0.1; 0 keeps all)
   --project          Newton-project vertices onto f = 0
@@ -73,6 +75,7 @@ Reconstruction_options parse_options(const Arguments& args) {
   if (args.has("--cell-size") && !(o.grid.cell_size > 0)) throw Error("--cell-size must be positive");
   if (args.has("--align")) o.grid.alignment = Grid_options::parse_alignment(args.get("--align"));
   o.dense = args.has("--dense");
+  o.lipschitz = args.get_double("--lipschitz", o.lipschitz);
   o.min_component = args.get_double("--min-component", o.min_component);
   o.project = args.has("--project");
   o.threads = args.get_int("--threads", 0);
@@ -103,7 +106,7 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
 int reconstruct_command(int argc, char** argv) {
   Arguments args("reconstruct", argc, argv,
                  {"-o", "--output", "--method", "--degree", "--weight", "--power", "--radius", "--epsilon", "--far-field-weight",
-                  "--resolution", "--cell-size", "--align", "--min-component", "--threads", "--save-constraints",
+                  "--resolution", "--cell-size", "--lipschitz", "--align", "--min-component", "--threads", "--save-constraints",
                   "--save-grid", "--report"},
                  {"--dense", "--adaptive-radius", "--project", "--ascii", "--quiet"});
   if (args.help()) {

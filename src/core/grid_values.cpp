@@ -66,8 +66,106 @@ void Grid_values::raise_boundary(float v) {
   }
 }
 
+namespace {
+
+// Per-thread buffers for fill_brick.
+struct Scratch {
+  std::vector<Point_3> xs;
+  std::vector<double> out;
+  std::vector<int> local;
+  std::vector<double> coarse;
+  std::vector<char> known;
+};
+
+// Fills one brick. With lipschitz > 0 it first evaluates every second node
+// (a coarse lattice, the brick's +1 face included), then each remaining node
+// exactly only where its coarse cell cannot prove the node's sign: all eight
+// coarse corners share a sign and |f| > lipschitz × (the coarse cell's
+// diagonal) at each, so f cannot reach zero inside if |∇f| ≤ lipschitz.
+// Proven nodes get the trilinear interpolation of the corners, which has the
+// same sign; no grid edge with a sign change ever touches one, so marching
+// cubes sees exact values wherever it places a vertex.
+void fill_brick(const Grid_3& grid, const std::array<int, 3>& b, const Cluster_evaluator& evaluate,
+                double lipschitz, float* v, Scratch& s) {
+  constexpr int B = Grid_values::brick;
+  int first[3], last[3];
+  for (int a = 0; a < 3; ++a) first[a] = b[a] * B, last[a] = std::min(first[a] + B - 1, grid.cells[a]);
+  s.xs.clear();
+  s.local.clear();
+  if (lipschitz <= 0) {
+    for (int k = first[2]; k <= last[2]; ++k)
+      for (int j = first[1]; j <= last[1]; ++j)
+        for (int i = first[0]; i <= last[0]; ++i) {
+          s.xs.push_back(grid.node(i, j, k));
+          s.local.push_back(Grid_values::local_index(i - first[0], j - first[1], k - first[2]));
+        }
+    s.out.resize(s.xs.size());
+    evaluate(s.xs.data(), s.xs.size(), s.out.data());
+    for (std::size_t m = 0; m < s.xs.size(); ++m) v[s.local[m]] = float(s.out[m]);
+    return;
+  }
+  // Coarse lattice: first + 2m, clamped to the grid (5 per axis at most).
+  int coarse[3][5], n_coarse[3];
+  for (int a = 0; a < 3; ++a) {
+    n_coarse[a] = 0;
+    for (int m = 0; m <= B / 2; ++m) {
+      const int c = std::min(first[a] + 2 * m, grid.cells[a]);
+      if (n_coarse[a] == 0 || coarse[a][n_coarse[a] - 1] != c) coarse[a][n_coarse[a]++] = c;
+    }
+  }
+  for (int z = 0; z < n_coarse[2]; ++z)
+    for (int y = 0; y < n_coarse[1]; ++y)
+      for (int x = 0; x < n_coarse[0]; ++x) s.xs.push_back(grid.node(coarse[0][x], coarse[1][y], coarse[2][z]));
+  s.coarse.resize(s.xs.size());
+  evaluate(s.xs.data(), s.xs.size(), s.coarse.data());
+  auto coarse_value = [&](int x, int y, int z) { return s.coarse[std::size_t((z * n_coarse[1] + y) * n_coarse[0] + x)]; };
+
+  s.xs.clear();
+  for (int k = first[2]; k <= last[2]; ++k)
+    for (int j = first[1]; j <= last[1]; ++j)
+      for (int i = first[0]; i <= last[0]; ++i) {
+        const int node[3] = {i, j, k};
+        int lo[3], hi[3];  // indices into coarse[a] bracketing the node
+        double t[3], extent2 = 0;
+        for (int a = 0; a < 3; ++a) {
+          int q = 0;
+          while (q + 1 < n_coarse[a] && coarse[a][q + 1] <= node[a]) ++q;
+          lo[a] = q;
+          hi[a] = coarse[a][q] == node[a] || q + 1 >= n_coarse[a] ? q : q + 1;
+          const int span = coarse[a][hi[a]] - coarse[a][lo[a]];
+          t[a] = span ? double(node[a] - coarse[a][lo[a]]) / span : 0.0;
+          extent2 += CGAL::square(span * grid.cell_size[a]);
+        }
+        const int local = Grid_values::local_index(i - first[0], j - first[1], k - first[2]);
+        if (lo[0] == hi[0] && lo[1] == hi[1] && lo[2] == hi[2]) {  // a coarse node itself
+          v[local] = float(coarse_value(lo[0], lo[1], lo[2]));
+          continue;
+        }
+        const double bound = lipschitz * std::sqrt(extent2);
+        double corner[8], interpolated = 0;
+        bool proven = true;
+        for (int c = 0; c < 8 && proven; ++c) {
+          const int cx = c & 1 ? hi[0] : lo[0], cy = c & 2 ? hi[1] : lo[1], cz = c & 4 ? hi[2] : lo[2];
+          corner[c] = coarse_value(cx, cy, cz);
+          proven = std::abs(corner[c]) > bound && (corner[c] < 0) == (corner[0] < 0);
+          interpolated += corner[c] * (c & 1 ? t[0] : 1 - t[0]) * (c & 2 ? t[1] : 1 - t[1]) * (c & 4 ? t[2] : 1 - t[2]);
+        }
+        if (proven) {
+          v[local] = float(interpolated);
+        } else {
+          s.xs.push_back(grid.node(i, j, k));
+          s.local.push_back(local);
+        }
+      }
+  s.out.resize(s.xs.size());
+  evaluate(s.xs.data(), s.xs.size(), s.out.data());
+  for (std::size_t m = 0; m < s.xs.size(); ++m) v[s.local[m]] = float(s.out[m]);
+}
+
+}  // namespace
+
 void evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys, const Cluster_evaluator& evaluate,
-                     int threads, const std::function<bool(std::size_t, std::size_t)>& progress) {
+                     double lipschitz, int threads, const std::function<bool(std::size_t, std::size_t)>& progress) {
   const Grid_3& grid = values.grid();
   std::vector<std::size_t> slots;
   if (keys.empty()) {
@@ -87,32 +185,14 @@ void evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys
 #pragma omp parallel num_threads(team)
 #endif
   {
-    std::vector<Point_3> xs(Grid_values::brick_nodes);
-    std::vector<double> out(Grid_values::brick_nodes);
-    std::vector<int> local;
+    Scratch scratch;
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 4)
 #endif
     for (std::ptrdiff_t q = 0; q < n; ++q) {
       if (cancelled.load(std::memory_order_relaxed)) continue;
       const std::size_t s = slots[std::size_t(q)];
-      const auto b = values.brick_coordinates(s);
-      // Only nodes inside the grid; bricks at the far boundary are partial.
-      xs.clear();
-      local.clear();
-      for (int lk = 0; lk < Grid_values::brick; ++lk)
-        for (int lj = 0; lj < Grid_values::brick; ++lj)
-          for (int li = 0; li < Grid_values::brick; ++li) {
-            const int i = b[0] * Grid_values::brick + li, j = b[1] * Grid_values::brick + lj,
-                      k = b[2] * Grid_values::brick + lk;
-            if (i > grid.cells[0] || j > grid.cells[1] || k > grid.cells[2]) continue;
-            xs.push_back(grid.node(i, j, k));
-            local.push_back(Grid_values::local_index(li, lj, lk));
-          }
-      out.resize(xs.size());
-      evaluate(xs.data(), xs.size(), out.data());
-      float* v = values.brick_values(s);
-      for (std::size_t m = 0; m < xs.size(); ++m) v[local[m]] = float(out[m]);
+      fill_brick(grid, values.brick_coordinates(s), evaluate, lipschitz, values.brick_values(s), scratch);
       const std::size_t finished = ++done;
 #ifdef _OPENMP
       const bool reporter = omp_get_thread_num() == 0;

@@ -84,12 +84,25 @@ bool fit(const std::vector<Neighbour>& nb, const Prior& prior, double s, double&
   if (nb.size() < std::size_t(N) && N > 1) return false;
   using Matrix = Eigen::Matrix<double, N, N>;
   using Vector = Eigen::Matrix<double, N, 1>;
-  Matrix M = Matrix::Zero();
-  Vector r = Vector::Zero();
+  // The normal equations' upper triangle, packed in plain arrays: the
+  // compiler unrolls and vectorises this hot loop, Eigen's rankUpdate on a
+  // fixed 10×10 it does not (it was 30% of a whole reconstruction).
+  constexpr int packed = N * (N + 1) / 2;
+  double m[packed] = {}, rhs[N] = {};
   for (const Neighbour& n : nb) {
     const Vector b = basis<N>(n.u);
-    M.template selfadjointView<Eigen::Lower>().rankUpdate(b, n.w);
-    r += (n.w * n.d) * b;
+    double wb[N];
+    for (int i = 0; i < N; ++i) wb[i] = n.w * b(i);
+    int q = 0;
+    for (int i = 0; i < N; ++i)
+      for (int j = i; j < N; ++j) m[q++] += wb[i] * b(j);
+    for (int i = 0; i < N; ++i) rhs[i] += wb[i] * n.d;
+  }
+  Matrix M;
+  Vector r;
+  for (int i = 0, q = 0; i < N; ++i) {
+    r(i) = rhs[i];
+    for (int j = i; j < N; ++j, ++q) M(i, j) = M(j, i) = m[q];
   }
   Vector target = Vector::Zero();
   if (prior.weight > 0) {
@@ -99,7 +112,6 @@ bool fit(const std::vector<Neighbour>& nb, const Prior& prior, double s, double&
     M.diagonal().array() += prior.weight;
     r += prior.weight * target;
   }
-  M.template triangularView<Eigen::StrictlyUpper>() = M.transpose();
   Eigen::LDLT<Matrix> ldlt(M);
   if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-10)) return false;
   const Vector c = ldlt.solve(r);

@@ -17,6 +17,7 @@ void Reconstruction_options::validate() const {
   if (!(min_component >= 0 && min_component <= 1))
     throw Error("min_component is a fraction of the largest component, in [0, 1]");
   if (threads < 0) throw Error("threads must be 0 (all cores) or positive");
+  if (!(lipschitz >= 0) || !std::isfinite(lipschitz)) throw Error("lipschitz must be 0 (off) or positive");
 }
 
 double Reconstruction_report::total_seconds() const {
@@ -131,7 +132,7 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
   evaluate_bricks(
       *values, narrow.band,
       [&](const Point_3* xs, std::size_t n, double* out) { function->evaluate_cluster(xs, n, out); },
-      options.threads,
+      options.dense ? 0.0 : options.lipschitz, options.threads,
       [&](std::size_t done, std::size_t total) {
         return !options.progress || options.progress("evaluate", double(done) / double(total));
       });
