@@ -22,7 +22,7 @@ endfunction()
 
 run(0 out --help)
 expect_text("${out}" "reconstruct")
-foreach(command info reconstruct)
+foreach(command info reconstruct normals)
   run(0 out ${command} --help)
   expect_text("${out}" "usage: mlsurf ${command}")
 endforeach()
@@ -53,6 +53,14 @@ if(NOT closed STREQUAL "ON" OR NOT genus EQUAL 0)
   message(FATAL_ERROR "report says closed=${closed} genus=${genus}")
 endif()
 string(JSON mean GET "${json}" exact_error mean)
+
+run(0 out normals builtin:torus:5000 -o "${WORK}/n.ply" --compare)
+expect_text("${out}" "5000 normals estimated")
+expect_text("${out}" "0.00% flipped")
+run(0 out reconstruct "${WORK}/n.ply" -o "${WORK}/n_mesh.ply" --estimate-normals --k 16)
+expect_text("${out}" "closed, manifold, oriented, 1 component, genus 1")
+run(FAIL out normals builtin:torus -o "${WORK}/v.ply" --orient viewpoint)
+expect_text("${out}" "needs --viewpoint")
 
 # Failures: a message, a non-zero exit, and no output file.
 file(WRITE "${WORK}/nan.xyz" "0 0 0 0 0 1\nnan 1 1 0 0 1\n")

@@ -1,5 +1,6 @@
 // The mlsurf subcommands; each returns the process exit code.
 #pragma once
+#include <mlsurf/normals.h>
 #include <mlsurf/shapes.h>
 #include <mlsurf/types.h>
 
@@ -10,6 +11,12 @@ namespace mlsurf::cli {
 
 int info_command(int argc, char** argv);
 int reconstruct_command(int argc, char** argv);
+int normals_command(int argc, char** argv);
+
+class Arguments;
+/// The normal-estimation options shared by `normals` and `reconstruct
+/// --estimate-normals`; the estimator's option is `method_option`.
+Normal_estimation_options parse_normal_options(const Arguments& args, const std::string& method_option);
 
 /// Input named on the command line: a file, or `builtin:NAME[:COUNT]` for a
 /// sample of one of the analytic shapes (sphere, torus, box).

@@ -17,6 +17,7 @@ Surface reconstruction from point clouds with moving least squares.
 commands:
   info FILE                 what a point cloud holds: count, bounds, spacing, normals
   reconstruct FILE -o MESH  MLS implicit function + marching cubes -> watertight mesh
+  normals FILE -o PLY       estimate and orient normals (PCA or jet, MST orientation)
 
 INPUT may also be builtin:sphere, builtin:torus or builtin:box (optionally
 builtin:NAME:COUNT), a sample of an analytic shape with a known surface.
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   try {
     if (command == "info") return mlsurf::cli::info_command(argc - 2, argv + 2);
     if (command == "reconstruct") return mlsurf::cli::reconstruct_command(argc - 2, argv + 2);
+    if (command == "normals") return mlsurf::cli::normals_command(argc - 2, argv + 2);
     std::fprintf(stderr, "mlsurf: unknown command '%s'\n\n%s", command.c_str(), usage);
     return 2;
   } catch (const mlsurf::Error& e) {

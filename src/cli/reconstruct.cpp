@@ -47,6 +47,10 @@ mesh:
   --min-component F  drop components under F x the largest (default 0.1; 0 keeps all)
   --project          Newton-project vertices onto f = 0
   --threads T        worker threads (default 0: all cores)
+normals:
+  --estimate-normals estimate and orient normals first (for files with none
+                     or untrusted ones); --normal-method (pca, jet), --k,
+                     --orient, --viewpoint as in 'mlsurf normals'
 output:
   -o, --output FILE  the mesh (required)
   --ascii            ascii PLY instead of binary
@@ -107,8 +111,8 @@ int reconstruct_command(int argc, char** argv) {
   Arguments args("reconstruct", argc, argv,
                  {"-o", "--output", "--method", "--degree", "--weight", "--power", "--radius", "--epsilon", "--far-field-weight",
                   "--resolution", "--cell-size", "--lipschitz", "--align", "--min-component", "--threads", "--save-constraints",
-                  "--save-grid", "--report"},
-                 {"--dense", "--adaptive-radius", "--project", "--ascii", "--quiet"});
+                  "--save-grid", "--report", "--k", "--orient", "--viewpoint", "--normal-method"},
+                 {"--estimate-normals", "--dense", "--adaptive-radius", "--project", "--ascii", "--quiet"});
   if (args.help()) {
     std::fputs(reconstruct_help, stdout);
     return 0;
@@ -117,7 +121,12 @@ int reconstruct_command(int argc, char** argv) {
   if (output.empty()) throw Error("give the output mesh with -o FILE (see --help)");
   if (!is_mesh_path(output)) throw Error(output + ": unknown mesh format; use .ply, .off or .obj");
   Reconstruction_options options = parse_options(args);
-  const Input input = load_input(args.positional(0, "INPUT"));
+  Input input = load_input(args.positional(0, "INPUT"));
+  if (args.has("--estimate-normals")) {
+    const Normal_estimation_report report = estimate_normals(input.cloud, parse_normal_options(args, "--normal-method"));
+    if (!args.has("--quiet"))
+      std::printf("normals:     %zu estimated (k = %d)\n", report.points, args.get_int("--k", 12));
+  }
 
   Progress_bar bar;
   options.progress = [&](const std::string& stage, double fraction) { return bar.update(stage, fraction); };

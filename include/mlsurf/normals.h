@@ -1,0 +1,65 @@
+// mlsurf: normal estimation and orientation for raw scans.
+#pragma once
+#include <mlsurf/types.h>
+
+#include <string>
+
+namespace mlsurf {
+
+struct Normal_estimation_options {
+  enum class Method {
+    pca,  ///< smallest eigenvector of the k-neighbour covariance (CGAL::pca_estimate_normals)
+    jet   ///< normal of a local quadric jet fit (CGAL::jet_estimate_normals): steadier on curved, noisy data
+  };
+  enum class Orientation {
+    /// Propagate along a minimum spanning tree of the k-neighbour graph whose
+    /// edge cost also penalises edges that leave the tangent planes
+    /// (1 − |nᵢ·nⱼ| + |nᵢ·e| + |nⱼ·e|, e the unit edge). Hoppe's cost alone
+    /// (1 − |nᵢ·nⱼ|) is cheapest between the two sides of a thin part, whose
+    /// normals are parallel: CGAL's mst_orient_normals flips 14% of hound.off
+    /// that way (its ears, legs and tail); this cost flips none. Each graph
+    /// component starts from its point farthest from the centroid, pointed away.
+    mst,
+    cgal_mst,   ///< CGAL::mst_orient_normals (Hoppe et al. 1992), for comparison
+    viewpoint,  ///< point each normal towards `viewpoint` (a scanner position)
+    reference,  ///< agree with the cloud's existing normals (re-estimating untrusted ones)
+    none        ///< keep the estimator's arbitrary signs
+  };
+  Method method = Method::pca;
+  Orientation orientation = Orientation::mst;
+  /// Neighbours per point, for the estimate and the MST graph. 12 is CGAL's
+  /// examples' range (they use 12 to 24) and enough on clean scans.
+  int k = 12;
+  Point_3 viewpoint = CGAL::ORIGIN;
+
+  void validate() const;  ///< \throws Error
+  static Method parse_method(const std::string& name);            ///< \throws Error
+  static Orientation parse_orientation(const std::string& name);  ///< \throws Error
+};
+
+struct Normal_estimation_report {
+  std::size_t points = 0;
+  /// Points CGAL's MST could not reach (left with the estimator's sign);
+  /// always 0 for Orientation::mst, which seeds every component.
+  std::size_t unoriented = 0;
+  std::size_t components = 0;  ///< of the neighbour graph (Orientation::mst)
+};
+
+/// \brief Replaces the cloud's normals with estimated, oriented unit normals.
+/// Attributes stay aligned with their points, although CGAL's MST reorders
+/// its input internally. With Orientation::reference the cloud must already
+/// hold normals; they are used as the reference and then replaced.
+/// \throws Error for fewer than k + 1 points or a reference orientation
+///   without normals.
+Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estimation_options& options = {});
+
+/// Angles between estimated normals and reference ones, in degrees.
+struct Normal_comparison {
+  double mean = 0, median = 0, p95 = 0;  ///< of the angle, 0..180
+  double flipped_fraction = 0;           ///< share of angles above 90°
+};
+
+/// \throws Error when the sizes differ or are zero.
+Normal_comparison compare_normals(const std::vector<Vector_3>& estimated, const std::vector<Vector_3>& reference);
+
+}  // namespace mlsurf

@@ -1,0 +1,110 @@
+// Normal estimation and orientation against known normals.
+#include <mlsurf/error.h>
+#include <mlsurf/io.h>
+#include <mlsurf/normals.h>
+#include <mlsurf/shapes.h>
+
+#include "test_support.h"
+
+#include <algorithm>
+#include <cmath>
+
+using namespace mlsurf;
+
+namespace {
+
+// Unsigned angles (degrees) between estimated and true normal lines, sorted.
+std::vector<double> line_angles(const std::vector<Vector_3>& a, const std::vector<Vector_3>& b) {
+  std::vector<double> angles;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    angles.push_back(std::acos(std::min(1.0, std::abs(a[i] * b[i]))) * 180 / 3.14159265358979);
+  std::sort(angles.begin(), angles.end());
+  return angles;
+}
+
+}  // namespace
+
+TEST(Normals, PcaWithinTwoDegreesOnCleanSamples) {
+  for (const auto& shape : {make_sphere(), make_torus()}) {
+    Point_cloud cloud = sample_shape(*shape, {20000, 41});
+    const std::vector<Vector_3> truth = cloud.normals;
+    Normal_estimation_options o;
+    o.orientation = Normal_estimation_options::Orientation::none;
+    estimate_normals(cloud, o);
+    // Within 2° on average and for 90% of the points; the tail is where 12
+    // random neighbours bunch up on one side of a curved patch (torus: 95th
+    // percentile 2.3°, worst of 20000 5°; jet fitting removes that bias).
+    const std::vector<double> angles = line_angles(cloud.normals, truth);
+    double mean = 0;
+    for (double a : angles) mean += a / double(angles.size());
+    EXPECT_LT(mean, 2.0) << shape->name();
+    EXPECT_LT(angles[angles.size() * 90 / 100], 2.0) << shape->name();
+    EXPECT_LT(angles.back(), 6.0) << shape->name();
+  }
+}
+
+TEST(Normals, MstOrientsTheTorusOutward) {
+  Point_cloud cloud = sample_shape(*make_torus(), {20000, 42});
+  const std::vector<Vector_3> truth = cloud.normals;
+  const Normal_estimation_report report = estimate_normals(cloud);
+  EXPECT_EQ(report.unoriented, 0u);
+  EXPECT_EQ(compare_normals(cloud.normals, truth).flipped_fraction, 0.0);
+}
+
+TEST(Normals, MstOrientsHoundOutwardExceptItsHead) {
+  // Known gap: hound's head (ears, lips, the mouth's inside) still defeats the
+  // spanning tree; 10.4% of all normals, nearly all in the head, end up
+  // flipped (CGAL's own MST: 13.8%). The bound guards the gain; the goal is 0.
+  MLSURF_REQUIRE_DATA(path, "assignment/hound.off");
+  Point_cloud cloud = read_points(path);
+  const std::vector<Vector_3> truth = cloud.normals;
+  estimate_normals(cloud);
+  const Normal_comparison c = compare_normals(cloud.normals, truth);
+  EXPECT_LT(c.flipped_fraction, 0.11);
+  EXPECT_LT(c.median, 10.0);
+  Point_cloud with_cgal = read_points(path);
+  Normal_estimation_options o;
+  o.orientation = Normal_estimation_options::Orientation::cgal_mst;
+  estimate_normals(with_cgal, o);
+  EXPECT_LT(c.flipped_fraction, compare_normals(with_cgal.normals, truth).flipped_fraction);
+}
+
+TEST(Normals, ViewpointAndReferenceOrientations) {
+  Point_cloud cloud = sample_shape(*make_sphere(), {3000, 43});
+  const std::vector<Vector_3> truth = cloud.normals;
+  Normal_estimation_options o;
+  o.orientation = Normal_estimation_options::Orientation::viewpoint;
+  o.viewpoint = CGAL::ORIGIN;  // inside: every normal then points inward
+  estimate_normals(cloud, o);
+  EXPECT_EQ(compare_normals(cloud.normals, truth).flipped_fraction, 1.0);
+  cloud.normals = truth;
+  o.orientation = Normal_estimation_options::Orientation::reference;
+  estimate_normals(cloud, o);
+  EXPECT_EQ(compare_normals(cloud.normals, truth).flipped_fraction, 0.0);
+}
+
+TEST(Normals, JetEstimatesAndComparisonStatistics) {
+  Point_cloud cloud = sample_shape(*make_torus(), {10000, 44});
+  const std::vector<Vector_3> truth = cloud.normals;
+  Normal_estimation_options o;
+  o.method = Normal_estimation_options::Method::jet;
+  o.k = 18;
+  estimate_normals(cloud, o);
+  const Normal_comparison c = compare_normals(cloud.normals, truth);
+  EXPECT_LT(c.mean, 1.0);
+  EXPECT_LE(c.median, c.p95);
+  EXPECT_EQ(c.flipped_fraction, 0.0);
+}
+
+TEST(Normals, BadInput) {
+  Point_cloud tiny = sample_shape(*make_sphere(), {5, 1});
+  EXPECT_THROW(estimate_normals(tiny), Error);
+  Point_cloud bare = sample_shape(*make_sphere(), {100, 1});
+  bare.normals.clear();
+  Normal_estimation_options o;
+  o.orientation = Normal_estimation_options::Orientation::reference;
+  EXPECT_THROW(estimate_normals(bare, o), Error);
+  o.k = 1;
+  EXPECT_THROW(o.validate(), Error);
+  EXPECT_THROW(compare_normals({Vector_3(0, 0, 1)}, {}), Error);
+}
