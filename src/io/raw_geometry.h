@@ -21,6 +21,9 @@ Raw_geometry read_obj(const std::string& path, std::string_view text);
 Raw_geometry read_xyz(const std::string& path, std::string_view text);
 Raw_geometry read_ply(const std::string& path, std::string_view text);
 
+/// The file extension of `path`, lower-cased, without the dot ("" if none).
+std::string lower_extension(const std::string& path);
+
 /// Appends a fan triangulation of polygon `ids` to `triangles`.
 void append_fan(const std::uint32_t* ids, std::size_t n,
                 std::vector<std::array<std::uint32_t, 3>>& triangles);

@@ -13,15 +13,6 @@ namespace mlsurf {
 
 namespace {
 
-std::string lower_extension(const std::string& path) {
-  std::size_t dot = path.find_last_of('.');
-  std::size_t slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string ext = path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
-
 std::string read_whole_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open the file (does it exist, and is it readable?)");
@@ -32,7 +23,7 @@ std::string read_whole_file(const std::string& path) {
 }
 
 internal::Raw_geometry read_raw(const std::string& path) {
-  const std::string ext = lower_extension(path);
+  const std::string ext = internal::lower_extension(path);
   using Reader = internal::Raw_geometry (*)(const std::string&, std::string_view);
   Reader reader = nullptr;
   if (ext == "off") reader = internal::read_off;
@@ -83,5 +74,17 @@ Triangle_mesh read_mesh(const std::string& path) {
   mesh.triangles = std::move(g.triangles);
   return mesh;
 }
+
+namespace internal {
+
+std::string lower_extension(const std::string& path) {
+  const std::size_t dot = path.find_last_of('.'), slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot + 1);
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace internal
 
 }  // namespace mlsurf

@@ -2,6 +2,8 @@
 #include <mlsurf/error.h>
 #include <mlsurf/io.h>
 
+#include "raw_geometry.h"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -13,14 +15,6 @@ namespace mlsurf {
 
 namespace {
 
-std::string lower_extension(const std::string& path) {
-  std::size_t dot = path.find_last_of('.');
-  if (dot == std::string::npos) return "";
-  std::string ext = path.substr(dot + 1);
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 template <class T>
 void put(std::string& out, T value) {
   static_assert(sizeof(T) == 4 || sizeof(T) == 1, "PLY writer stores 32-bit and 8-bit values");
@@ -29,17 +23,23 @@ void put(std::string& out, T value) {
   out.append(bytes, sizeof(T));
 }
 
-std::string mesh_as_off(const Triangle_mesh& m) {
-  std::ostringstream s;
-  s.precision(17);
+// "x y z [nx ny nz]" vertex lines, then "3 a b c" face lines: the body
+// that OFF and ascii PLY share.
+void put_text_body(std::ostringstream& s, const Triangle_mesh& m) {
   const bool normals = !m.normals.empty();
-  s << (normals ? "NOFF\n" : "OFF\n") << m.vertices.size() << ' ' << m.triangles.size() << " 0\n";
   for (std::size_t i = 0; i < m.vertices.size(); ++i) {
     s << m.vertices[i].x() << ' ' << m.vertices[i].y() << ' ' << m.vertices[i].z();
     if (normals) s << ' ' << m.normals[i].x() << ' ' << m.normals[i].y() << ' ' << m.normals[i].z();
     s << '\n';
   }
   for (const auto& t : m.triangles) s << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+}
+
+std::string mesh_as_off(const Triangle_mesh& m) {
+  std::ostringstream s;
+  s.precision(17);
+  s << (m.normals.empty() ? "OFF\n" : "NOFF\n") << m.vertices.size() << ' ' << m.triangles.size() << " 0\n";
+  put_text_body(s, m);
   return s.str();
 }
 
@@ -80,12 +80,7 @@ std::string mesh_as_ply(const Triangle_mesh& m, bool ascii) {
     std::ostringstream s;
     s.precision(17);
     s << ply_header("ascii", m.vertices.size(), normals, false, m.triangles.size(), true, "double");
-    for (std::size_t i = 0; i < m.vertices.size(); ++i) {
-      s << m.vertices[i].x() << ' ' << m.vertices[i].y() << ' ' << m.vertices[i].z();
-      if (normals) s << ' ' << m.normals[i].x() << ' ' << m.normals[i].y() << ' ' << m.normals[i].z();
-      s << '\n';
-    }
-    for (const auto& t : m.triangles) s << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+    put_text_body(s, m);
     return s.str();
   }
   std::string out = ply_header("binary_little_endian", m.vertices.size(), normals, false, m.triangles.size(), true,
@@ -125,7 +120,7 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 }
 
 bool is_mesh_path(const std::string& path) {
-  const std::string ext = lower_extension(path);
+  const std::string ext = internal::lower_extension(path);
   return ext == "off" || ext == "obj" || ext == "ply";
 }
 
@@ -133,7 +128,7 @@ void write_mesh(const std::string& path, const Triangle_mesh& mesh, bool ascii) 
   if (!mesh.normals.empty() && mesh.normals.size() != mesh.vertices.size())
     throw Error(path + ": the mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
                 std::to_string(mesh.vertices.size()) + " vertices");
-  const std::string ext = lower_extension(path);
+  const std::string ext = internal::lower_extension(path);
   if (ext == "off") write_file_atomically(path, mesh_as_off(mesh));
   else if (ext == "obj") write_file_atomically(path, mesh_as_obj(mesh));
   else if (ext == "ply") write_file_atomically(path, mesh_as_ply(mesh, ascii));
