@@ -12,6 +12,7 @@ namespace mlsurf::cli {
 int info_command(int argc, char** argv);
 int reconstruct_command(int argc, char** argv);
 int normals_command(int argc, char** argv);
+int sample_command(int argc, char** argv);
 
 class Arguments;
 /// The normal-estimation options shared by `normals` and `reconstruct

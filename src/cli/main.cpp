@@ -18,6 +18,7 @@ commands:
   info FILE                 what a point cloud holds: count, bounds, spacing, normals
   reconstruct FILE -o MESH  MLS implicit function + marching cubes -> watertight mesh
   normals FILE -o PLY       estimate and orient normals (PCA or jet, MST orientation)
+  sample MESH -n N -o PLY   oriented area-uniform samples of a mesh, with optional defects
 
 INPUT may also be builtin:sphere, builtin:torus or builtin:box (optionally
 builtin:NAME:COUNT), a sample of an analytic shape with a known surface.
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
     if (command == "info") return mlsurf::cli::info_command(argc - 2, argv + 2);
     if (command == "reconstruct") return mlsurf::cli::reconstruct_command(argc - 2, argv + 2);
     if (command == "normals") return mlsurf::cli::normals_command(argc - 2, argv + 2);
+    if (command == "sample") return mlsurf::cli::sample_command(argc - 2, argv + 2);
     std::fprintf(stderr, "mlsurf: unknown command '%s'\n\n%s", command.c_str(), usage);
     return 2;
   } catch (const mlsurf::Error& e) {
