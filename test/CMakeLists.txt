@@ -21,6 +21,7 @@ mlsurf_test(test_grid)
 mlsurf_test(test_marching_cubes)
 mlsurf_test(test_mesh_topology)
 mlsurf_test(test_normals)
+mlsurf_test(test_robust_methods)
 mlsurf_test(test_mesh_sampling)
 mlsurf_test(test_reconstruct)
 

@@ -17,10 +17,14 @@ namespace mlsurf {
 struct Mls_options {
   enum class Method {
     constraint,  ///< fit f(c_j) = d_j over the 3N constraints of Constraint_set
-    normal       ///< Shen, O'Brien, Shewchuk 2004: blend S_k(x) = (x − p_k)·n_k over the N points
+    normal,      ///< Shen, O'Brien, Shewchuk 2004: blend S_k(x) = (x − p_k)·n_k over the N points
+    imls,        ///< Kolluri 2005: the weighted mean of S_k(x) (normal MLS at degree 0)
+    rimls,       ///< Öztireli, Guennebaud, Gross 2009: IMLS refitted with residual and normal weights
+    apss         ///< Guennebaud, Gross 2007: distance to an algebraic sphere fitted to points and normals
   };
   Method method = Method::constraint;
-  /// Polynomial degree 0, 1 or 2 (1, 4 or 10 basis terms; degree 2 has xy, xz, yz).
+  /// Polynomial degree 0, 1 or 2 (1, 4 or 10 basis terms; degree 2 has xy, xz, yz)
+  /// of the constraint and normal methods (the others ignore it).
   /// Default 2: with the default support of 10 spacings, lower degrees cannot
   /// bend with the surface and shrink it (sphere.off: radius 0.88 at degree 1,
   /// 0.9997 at degree 2).
@@ -37,6 +41,13 @@ struct Mls_options {
   bool adaptive_radius = false;
   /// Initial offset ε of constraint MLS (default 1% of the bounding-box diagonal).
   Relative_length epsilon{Relative_length::Unit::diagonal, 0.01};
+  /// RIMLS: residual weight σ_r (× h), normal weight σ_n (on ‖n_i − ∇f‖,
+  /// which lies in 0..2), and at most this many refits (each stops early
+  /// once f moves less than 0.001·h). σ_n = 0.5 and a few refits follow the
+  /// paper's recommendations; σ_r is taken relative to h so it follows the data.
+  double rimls_sigma_r = 0.5;
+  double rimls_sigma_n = 0.5;
+  int rimls_iterations = 10;
   /// Bound on the per-point halvings of ε.
   int max_halvings = 30;
   /// Weight λ₀ of the far-field prior where no site is in support, relative

@@ -25,7 +25,12 @@ diagonal, a = absolute. Defaults follow the data, so no tuning is needed
 between a model 1 unit across and one 1000 units across.
 
 function:
-  --method M         constraint (default) or normal (Shen et al. 2004)
+  --method M         constraint (default), normal (Shen et al. 2004), imls
+                     (Kolluri 2005), rimls (Oztireli et al. 2009) or apss
+                     (Guennebaud and Gross 2007)
+  --sigma-r X        RIMLS residual weight, x radius (default 0.5)
+  --sigma-n X        RIMLS normal weight (default 0.5)
+  --iterations N     RIMLS refits at most (default 10)
   --degree D         polynomial degree 0, 1 or 2 (default 2)
   --weight W         wendland (default), gaussian (cut at 3h) or inverse
   --power P          exponent of the inverse weight (default 2)
@@ -68,6 +73,9 @@ Reconstruction_options parse_options(const Arguments& args) {
   Reconstruction_options o;
   if (args.has("--method")) o.mls.method = Mls_options::parse_method(args.get("--method"));
   o.mls.degree = args.get_int("--degree", o.mls.degree);
+  o.mls.rimls_sigma_r = args.get_double("--sigma-r", o.mls.rimls_sigma_r);
+  o.mls.rimls_sigma_n = args.get_double("--sigma-n", o.mls.rimls_sigma_n);
+  o.mls.rimls_iterations = args.get_int("--iterations", o.mls.rimls_iterations);
   if (args.has("--weight")) o.mls.weight.kind = Weight_function::parse(args.get("--weight"));
   o.mls.weight.power = args.get_double("--power", o.mls.weight.power);
   o.mls.adaptive_radius = args.has("--adaptive-radius");
@@ -109,7 +117,8 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
 
 int reconstruct_command(int argc, char** argv) {
   Arguments args("reconstruct", argc, argv,
-                 {"-o", "--output", "--method", "--degree", "--weight", "--power", "--radius", "--epsilon", "--far-field-weight",
+                 {"-o", "--output", "--method", "--degree", "--sigma-r", "--sigma-n", "--iterations", "--weight",
+                  "--power", "--radius", "--epsilon", "--far-field-weight",
                   "--resolution", "--cell-size", "--lipschitz", "--align", "--min-component", "--threads", "--save-constraints",
                   "--save-grid", "--report", "--k", "--orient", "--viewpoint", "--normal-method"},
                  {"--estimate-normals", "--dense", "--adaptive-radius", "--project", "--ascii", "--quiet"});

@@ -3,6 +3,8 @@
 #include <mlsurf/mls_implicit_function.h>
 #include <mlsurf/statistics.h>
 
+#include "neighbour.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -20,6 +22,8 @@ void Mls_options::validate() const {
   weight.validate();
   if (!(radius.value > 0) || !std::isfinite(radius.value)) throw Error("the radius must be positive");
   if (!(epsilon.value > 0) || !std::isfinite(epsilon.value)) throw Error("epsilon must be positive");
+  if (!(rimls_sigma_r > 0) || !(rimls_sigma_n > 0) || rimls_iterations < 0 || rimls_iterations > 100)
+    throw Error("RIMLS needs sigma_r > 0, sigma_n > 0 and 0..100 iterations");
   if (!(far_field_weight >= 0) || !std::isfinite(far_field_weight))
     throw Error("the far-field weight must be zero or positive");
 }
@@ -27,11 +31,21 @@ void Mls_options::validate() const {
 Mls_options::Method Mls_options::parse_method(const std::string& name) {
   if (name == "constraint") return Method::constraint;
   if (name == "normal") return Method::normal;
-  throw Error("unknown MLS method '" + name + "'; use constraint or normal");
+  if (name == "imls") return Method::imls;
+  if (name == "rimls") return Method::rimls;
+  if (name == "apss") return Method::apss;
+  throw Error("unknown MLS method '" + name + "'; use constraint, normal, imls, rimls or apss");
 }
 
 const char* Mls_options::method_name(Method method) {
-  return method == Method::constraint ? "constraint" : "normal";
+  switch (method) {
+    case Method::constraint: return "constraint";
+    case Method::normal: return "normal";
+    case Method::imls: return "imls";
+    case Method::rimls: return "rimls";
+    case Method::apss: return "apss";
+  }
+  return "?";
 }
 
 namespace {
@@ -45,13 +59,7 @@ struct Site {
   double support2;  // squared support radius
 };
 
-// A site in support of the evaluation point, in centred, scaled coordinates.
-struct Neighbour {
-  double u[3];  // (c − x) / s
-  double w, g;  // weight, and ∇ₓw = g (x − c)
-  double d;     // right-hand side at x
-  double dd[3]; // ∂d/∂x (the normal, for normal MLS; zero otherwise)
-};
+using internal::Neighbour;
 
 template <int N>
 Eigen::Matrix<double, N, 1> basis(const double* u) {
@@ -165,7 +173,7 @@ struct Mls_implicit_function_3::State {
   void gather(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb) const {
     nb.clear();
     const double inv_s = 1.0 / support;
-    const bool normal_method = options.method == Mls_options::Method::normal;
+    const bool normal_method = options.method != Mls_options::Method::constraint;
     for (std::size_t j : candidates) {
       const Site& c = sites[j];
       const double dx = c.x - x.x(), dy = c.y - x.y(), dz = c.z - x.z();
@@ -235,13 +243,49 @@ struct Mls_implicit_function_3::State {
         prior.weight_gradient = (-2 * prior_weight * fade / (prior_fade * typical_weight)) * grad_total;
       }
     }
+    using Method = Mls_options::Method;
+    if (options.method == Method::rimls || options.method == Method::apss) {
+      double value = 0, g[3] = {0, 0, 0};
+      if (options.method == Method::apss) {
+        if (!internal::apss(nb.data(), nb.size(), support, value)) return far_field(x, gradient);
+        if (gradient) *gradient = apss_gradient(x, candidates);
+      } else {
+        value = internal::rimls(nb.data(), nb.size(), support, options.rimls_sigma_r * h, options.rimls_sigma_n,
+                                options.rimls_iterations, 1e-3 * h, gradient ? g : nullptr);
+        if (gradient) *gradient = Vector_3(g[0], g[1], g[2]);
+      }
+      // The same fade to the far field as the polynomial fits, as a blend.
+      if (prior.weight > 0) {
+        value = (total * value + prior.weight * prior.value) / (total + prior.weight);
+        if (gradient) *gradient = (total * *gradient + prior.weight * prior.gradient) / (total + prior.weight);
+      }
+      return value;
+    }
     double value = 0;
-    switch (options.degree) {
+    switch (options.method == Method::imls ? 0 : options.degree) {
       case 2: if (fit<10>(nb, prior, support, value, gradient)) return value; [[fallthrough]];
       case 1: if (fit<4>(nb, prior, support, value, gradient)) return value; [[fallthrough]];
       default: if (fit<1>(nb, prior, support, value, gradient)) return value;
     }
     return far_field(x, gradient);  // all weights vanished numerically
+  }
+
+  // APSS has no closed-form gradient here: central differences, step 1e-6·h,
+  // over the same candidate sites.
+  Vector_3 apss_gradient(const Point_3& x, const std::vector<std::size_t>& candidates) const {
+    thread_local std::vector<Neighbour> local;
+    const double e = 1e-6 * h;
+    double g[3];
+    for (int k = 0; k < 3; ++k) {
+      const Vector_3 step(k == 0 ? e : 0, k == 1 ? e : 0, k == 2 ? e : 0);
+      double plus = 0, minus = 0;
+      gather(x + step, candidates, local);
+      const bool ok_plus = internal::apss(local.data(), local.size(), support, plus);
+      gather(x - step, candidates, local);
+      const bool ok_minus = internal::apss(local.data(), local.size(), support, minus);
+      g[k] = ok_plus && ok_minus ? (plus - minus) / (2 * e) : 0;
+    }
+    return Vector_3(g[0], g[1], g[2]);
   }
 
   // The weight radius of each input point's sites (see Mls_options::adaptive_radius).
@@ -326,6 +370,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, std::
     }
   } else {
     if (given) throw Error("a constraint set is only used by the constraint method");
+    // Every other method fits the points themselves, with their normals.
     state->sites.reserve(cloud.size());
     for (std::size_t j = 0; j < cloud.size(); ++j) {
       const Point_3& p = cloud.points[j];
