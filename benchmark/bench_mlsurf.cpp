@@ -57,19 +57,28 @@ void BM_kd_tree_nearest(benchmark::State& state) {
 }
 BENCHMARK(BM_kd_tree_nearest);
 
-// One evaluation of f (through operator()) per iteration; args: method, degree.
+// One evaluation of f (through operator()) per iteration; args: method
+// (0 constraint, 1 normal, 2 imls, 3 rimls, 4 apss), degree.
 void BM_mls_evaluate(benchmark::State& state) {
+  using Method = Mls_options::Method;
+  const Method methods[] = {Method::constraint, Method::normal, Method::imls, Method::rimls, Method::apss};
   Mls_options o;
-  o.method = state.range(0) == 0 ? Mls_options::Method::constraint : Mls_options::Method::normal;
+  o.method = methods[state.range(0)];
   o.degree = int(state.range(1));
   const Mls_implicit_function_3 f(input(), o);
   const auto xs = near_surface(input(), f.radius() / 4, 1024);
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(f(xs[i++ % xs.size()]));
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel(std::string(Mls_options::method_name(o.method)) + " degree " + std::to_string(o.degree));
+  state.SetLabel(std::string(Mls_options::method_name(o.method)) +
+                 (state.range(0) < 2 ? " degree " + std::to_string(o.degree) : std::string()));
 }
-BENCHMARK(BM_mls_evaluate)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_mls_evaluate)
+    ->ArgsProduct({{0, 1}, {0, 1, 2}})
+    ->Args({2, 0})
+    ->Args({3, 0})
+    ->Args({4, 0})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_marching_cubes(benchmark::State& state) {
   const int n = int(state.range(0));
