@@ -31,4 +31,10 @@ struct Narrow_band {
 Narrow_band build_narrow_band(const Grid_3& grid, const std::vector<Point_3>& points, double radius,
                               const std::function<double(const Point_3&)>& far_field);
 
+/// \brief Allocates the band and shell bricks of `band` in `values` and fills
+/// the shell with its sign times `shell_magnitude` (the band's width: the
+/// far side of the band is about that far from the surface). The band bricks
+/// are left for evaluate_bricks().
+void allocate_narrow_band(Grid_values& values, const Narrow_band& band, double shell_magnitude);
+
 }  // namespace mlsurf

@@ -112,15 +112,7 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
     values->allocate_all();
   } else {
     narrow = build_narrow_band(grid, cloud.points, band, [&](const Point_3& x) { return function->far_field(x); });
-    std::vector<std::uint64_t> keys = narrow.band;
-    keys.insert(keys.end(), narrow.shell.begin(), narrow.shell.end());
-    values->allocate(std::move(keys));
-    // The shell takes its region's sign; its magnitude is the band's width.
-    for (std::size_t q = 0; q < narrow.shell.size(); ++q) {
-      const auto b = Grid_values::decode(narrow.shell[q]);
-      float* v = values->brick_values(std::size_t(values->slot(b[0], b[1], b[2])));
-      std::fill(v, v + Grid_values::brick_nodes, float(narrow.shell_sign[q] * band));
-    }
+    allocate_narrow_band(*values, narrow, band);
   }
   report.grid_cells = grid.cells;
   report.grid_nodes = grid.node_count();

@@ -1,0 +1,68 @@
+// The narrow band: which bricks are evaluated, and the signs of the rest.
+#include <mlsurf/narrow_band.h>
+#include <mlsurf/shapes.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace mlsurf;
+
+namespace {
+
+Grid_3 cube_grid(double half, int cells) {
+  Grid_3 grid;
+  grid.origin = Point_3(-half, -half, -half);
+  grid.cell_size = {2 * half / cells, 2 * half / cells, 2 * half / cells};
+  grid.cells = {cells, cells, cells};
+  return grid;
+}
+
+Point_3 brick_centre(const Grid_3& grid, std::uint64_t key) {
+  const auto b = Grid_values::decode(key);
+  const int h = Grid_values::brick / 2;
+  return grid.node(b[0] * Grid_values::brick + h, b[1] * Grid_values::brick + h, b[2] * Grid_values::brick + h);
+}
+
+}  // namespace
+
+TEST(NarrowBand, SolidSphereInsideIsNegative) {
+  const Grid_3 grid = cube_grid(1.5, 96);
+  const Point_cloud cloud = sample_shape(*make_sphere(1.0), {20000, 61});
+  const auto sdf = [](const Point_3& x) { return std::sqrt((x - CGAL::ORIGIN).squared_length()) - 1.0; };
+  const Narrow_band band = build_narrow_band(grid, cloud.points, 0.1, sdf);
+  ASSERT_FALSE(band.shell.empty());
+  std::size_t inside = 0;
+  for (std::size_t q = 0; q < band.shell.size(); ++q) {
+    const double d = sdf(brick_centre(grid, band.shell[q]));
+    EXPECT_EQ(band.shell_sign[q] > 0, d > 0) << "shell brick at distance " << d;
+    inside += d < 0;
+  }
+  EXPECT_GT(inside, 0u);
+  // Band and shell are disjoint, and every band brick is near the data.
+  for (std::uint64_t key : band.shell) EXPECT_FALSE(std::binary_search(band.band.begin(), band.band.end(), key));
+  for (std::uint64_t key : band.band) EXPECT_LT(std::abs(sdf(brick_centre(grid, key))), 0.1 + 1.5 * 8 * 3.0 / 96);
+}
+
+TEST(NarrowBand, HollowCavityIsOutside) {
+  // A shell between radii 0.5 and 1: the cavity inside is outside the solid,
+  // and its far field says so; the enclosed region must follow the vote.
+  const Grid_3 grid = cube_grid(1.5, 192);
+  Point_cloud cloud = sample_shape(*make_sphere(1.0), {20000, 62});
+  const Point_cloud inner = sample_shape(*make_sphere(0.5), {8000, 63});
+  cloud.points.insert(cloud.points.end(), inner.points.begin(), inner.points.end());
+  const auto sdf = [](const Point_3& x) {
+    const double r = std::sqrt((x - CGAL::ORIGIN).squared_length());
+    return std::max(r - 1.0, 0.5 - r);
+  };
+  const Narrow_band band = build_narrow_band(grid, cloud.points, 0.08, sdf);
+  std::size_t cavity = 0;
+  for (std::size_t q = 0; q < band.shell.size(); ++q) {
+    const Point_3 c = brick_centre(grid, band.shell[q]);
+    if (std::sqrt((c - CGAL::ORIGIN).squared_length()) < 0.42) {
+      ++cavity;
+      EXPECT_GT(band.shell_sign[q], 0);
+    }
+  }
+  EXPECT_GT(cavity, 0u);
+}
