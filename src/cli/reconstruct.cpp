@@ -41,7 +41,8 @@ function:
   --far-field-weight W  pull towards the far field where data is thin
                      (default 0.1; 0: textbook MLS, see the docs)
 grid:
-  --resolution N     N cells along the longest side, or NX,NY,NZ per axis
+  --resolution N     N cells along the longest side of the data and its band
+                     (plus a padding cell each side), or NX,NY,NZ per axis
                      (default: about one cell per mean spacing, 64 to 256)
   --cell-size X      absolute cell size instead of a resolution
   --align A          axis (default) or pca (principal axes of the points)
