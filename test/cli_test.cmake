@@ -70,6 +70,14 @@ expect_text("${out}" "points: +2000")
 run(FAIL out sample "${WORK}/box.off" -n 10 -o "${WORK}/bad.ply" --nonuniform 1)
 expect_text("${out}" "nonuniform")
 
+run(0 out reconstruct builtin:sphere:5000 -o "${WORK}/poisson.ply" --method poisson)
+expect_text("${out}" "CGAL Poisson")
+expect_text("${out}" "closed, manifold, oriented, 1 component, genus 0")
+if(EXISTS "${DATA}/assignment/sphere.off")
+  run(FAIL out reconstruct "${DATA}/assignment/sphere.off" -o "${WORK}/poisson_crash.ply" --method poisson)
+  expect_text("${out}" "Poisson reconstruction (crashed|failed)")
+endif()
+
 # Failures: a message, a non-zero exit, and no output file.
 file(WRITE "${WORK}/nan.xyz" "0 0 0 0 0 1\nnan 1 1 0 0 1\n")
 run(FAIL out reconstruct "${WORK}/nan.xyz" -o "${WORK}/nan.ply")
@@ -90,7 +98,7 @@ expect_text("${out}" "unknown mesh format")
 expect_text("${out}" "^mlsurf reconstruct: error")  # failed before any work
 run(FAIL out reconstruct "${WORK}/missing.off" -o "${WORK}/x.ply")
 expect_text("${out}" "cannot open")
-foreach(file nan.ply plain.ply x.ply x.stl bad.ply)
+foreach(file nan.ply plain.ply x.ply x.stl bad.ply poisson_crash.ply)
   if(EXISTS "${WORK}/${file}")
     message(FATAL_ERROR "a failed run left ${file} behind")
   endif()

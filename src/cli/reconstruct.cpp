@@ -1,6 +1,7 @@
 #include <mlsurf/constraints.h>
 #include <mlsurf/grid_io.h>
 #include <mlsurf/io.h>
+#include <mlsurf/poisson.h>
 #include <mlsurf/reconstruct.h>
 
 #include "arguments.h"
@@ -27,7 +28,9 @@ between a model 1 unit across and one 1000 units across.
 function:
   --method M         constraint (default), normal (Shen et al. 2004), imls
                      (Kolluri 2005), rimls (Oztireli et al. 2009) or apss
-                     (Guennebaud and Gross 2007)
+                     (Guennebaud and Gross 2007); poisson runs CGAL's Poisson
+                     reconstruction instead (with the parameters of CGAL's
+                     example; the other options do not apply)
   --sigma-r X        RIMLS residual weight, x radius (default 0.5)
   --sigma-n X        RIMLS normal weight (default 0.5)
   --iterations N     RIMLS refits at most (default 10)
@@ -98,12 +101,16 @@ Reconstruction_options parse_options(const Arguments& args) {
 
 void print_summary(const Reconstruction_report& r, const std::string& output) {
   std::printf("input:       %zu points, mean spacing %g, diagonal %g\n", r.points, r.mean_spacing, r.diagonal);
-  std::printf("function:    %s MLS, %zu sites", r.method.c_str(), r.constraints);
-  if (r.dropped_offsets) std::printf(" (%zu points kept no offsets)", r.dropped_offsets);
-  std::printf(", radius %g, support %g\n", r.radius, r.support);
-  std::printf("grid:        %d x %d x %d cells, %zu band nodes of %zu (%.1f%%), %.1f MiB\n", r.grid_cells[0],
-              r.grid_cells[1], r.grid_cells[2], r.band_nodes, r.grid_nodes,
-              100.0 * double(r.band_nodes) / double(r.grid_nodes), double(r.grid_memory_bytes) / 1048576.0);
+  if (r.grid_nodes == 0) {  // CGAL's Poisson: no MLS function, no grid
+    std::printf("function:    CGAL Poisson reconstruction, meshed by CGAL's surface mesher\n");
+  } else {
+    std::printf("function:    %s MLS, %zu sites", r.method.c_str(), r.constraints);
+    if (r.dropped_offsets) std::printf(" (%zu points kept no offsets)", r.dropped_offsets);
+    std::printf(", radius %g, support %g\n", r.radius, r.support);
+    std::printf("grid:        %d x %d x %d cells, %zu band nodes of %zu (%.1f%%), %.1f MiB\n", r.grid_cells[0],
+                r.grid_cells[1], r.grid_cells[2], r.band_nodes, r.grid_nodes,
+                100.0 * double(r.band_nodes) / double(r.grid_nodes), double(r.grid_memory_bytes) / 1048576.0);
+  }
   std::printf("time:       ");
   for (const Stage_time& s : r.stages) std::printf(" %s %.3fs", s.name.c_str(), s.seconds);
   std::printf(", total %.3fs\n", r.total_seconds());
@@ -130,7 +137,8 @@ int reconstruct_command(int argc, char** argv) {
   const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
   if (output.empty()) throw Error("give the output mesh with -o FILE (see --help)");
   if (!is_mesh_path(output)) throw Error(output + ": unknown mesh format; use .ply, .off or .obj");
-  Reconstruction_options options = parse_options(args);
+  const bool poisson = args.get("--method") == "poisson";
+  Reconstruction_options options = poisson ? Reconstruction_options() : parse_options(args);
   Input input = load_input(args.positional(0, "INPUT"));
   if (args.has("--estimate-normals")) {
     const Normal_estimation_report report = estimate_normals(input.cloud, parse_normal_options(args, "--normal-method"));
@@ -140,10 +148,12 @@ int reconstruct_command(int argc, char** argv) {
 
   Progress_bar bar;
   options.progress = [&](const std::string& stage, double fraction) { return bar.update(stage, fraction); };
-  Reconstruction result = reconstruct_surface(input.cloud, options);
+  Reconstruction result = poisson ? reconstruct_poisson(input.cloud) : reconstruct_surface(input.cloud, options);
   bar.finish();
 
   write_mesh(output, result.mesh, args.has("--ascii"));
+  if (poisson && (args.has("--save-constraints") || args.has("--save-grid")))
+    throw Error("--save-constraints and --save-grid belong to the MLS methods, not to poisson");
   if (args.has("--save-constraints")) {
     if (!result.function->constraints())
       throw Error("--save-constraints needs --method constraint (normal MLS has no offset constraints)");
