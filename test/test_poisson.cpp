@@ -26,11 +26,14 @@ TEST(Poisson, SphereSampleGivesAClosedOutwardSphere) {
 
 TEST(Poisson, ACrashInCgalBecomesAnError) {
   // CGAL 5.5's Poisson fails on the 642-point sphere.off (a precondition in
-  // Triangulation_utils_3.h; in a release build, a segmentation fault).
+  // Triangulation_utils_3.h): in a release build that is undefined behaviour,
+  // mostly a segmentation fault, sometimes a torn mesh. Either way this process
+  // must survive, with an Error or with a report that tells the truth.
   MLSURF_REQUIRE_DATA(path, "assignment/sphere.off");
   try {
     const Reconstruction r = reconstruct_poisson(read_points(path));
-    EXPECT_TRUE(r.report.topology.closed());  // should CGAL ever succeed here
+    EXPECT_EQ(r.report.topology.triangles, r.mesh.triangles.size());
+    EXPECT_EQ(r.report.topology.closed(), analyze_topology(r.mesh).closed());
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("Poisson"), std::string::npos);
   }
