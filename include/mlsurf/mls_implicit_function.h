@@ -33,7 +33,7 @@ struct Mls_options {
   /// The weight's radius h. Default 10 × mean spacing: a support ball then
   /// holds about 300 points of a uniform sample. Smaller radii keep finer
   /// detail but start to resolve folds and cavities of real scans as tunnels
-  /// (hound.off: genus 25 at 4×, 5 at 8×, 0 at 10× and 12×; doc/parameters.md).
+  /// (hound.off at degree 2: genus 5 at 8×, 0 at 10× and 12×; doc/method.md).
   Relative_length radius{Relative_length::Unit::spacing, 10.0};
   /// Grow each site's radius where the sampling is sparse: h_i = h ×
   /// clamp(d₆(p_i) / mean d₆, 1, 3), d₆ the distance to the 6th nearest

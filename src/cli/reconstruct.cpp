@@ -75,7 +75,8 @@ namespace {
 
 Reconstruction_options parse_options(const Arguments& args) {
   Reconstruction_options o;
-  if (args.has("--method")) o.mls.method = Mls_options::parse_method(args.get("--method"));
+  if (args.has("--method") && args.get("--method") != "poisson")
+    o.mls.method = Mls_options::parse_method(args.get("--method"));
   o.mls.degree = args.get_int("--degree", o.mls.degree);
   o.mls.rimls_sigma_r = args.get_double("--sigma-r", o.mls.rimls_sigma_r);
   o.mls.rimls_sigma_n = args.get_double("--sigma-n", o.mls.rimls_sigma_n);
@@ -138,7 +139,7 @@ int reconstruct_command(int argc, char** argv) {
   if (output.empty()) throw Error("give the output mesh with -o FILE (see --help)");
   if (!is_mesh_path(output)) throw Error(output + ": unknown mesh format; use .ply, .off or .obj");
   const bool poisson = args.get("--method") == "poisson";
-  Reconstruction_options options = poisson ? Reconstruction_options() : parse_options(args);
+  Reconstruction_options options = parse_options(args);  // validated for poisson too: no silent typos
   Input input = load_input(args.positional(0, "INPUT"));
   if (args.has("--estimate-normals")) {
     const Normal_estimation_report report = estimate_normals(input.cloud, parse_normal_options(args, "--normal-method"));

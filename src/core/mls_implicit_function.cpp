@@ -169,9 +169,11 @@ struct Mls_implicit_function_3::State {
 
   State(const Point_cloud& cloud, const Mls_options& o) : options(o), input(cloud.points), normals(cloud.normals) {}
 
-  // Fills `nb` with the candidates (sorted by index) within the support of x.
-  void gather(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb) const {
+  // Fills `nb` with the candidates (sorted by index) within the support of x;
+  // returns their total weight.
+  double gather(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb) const {
     nb.clear();
+    double total = 0;
     const double inv_s = 1.0 / support;
     const bool normal_method = options.method != Mls_options::Method::constraint;
     for (std::size_t j : candidates) {
@@ -189,8 +191,10 @@ struct Mls_implicit_function_3::State {
         n.d = c.d;
         n.dd[0] = n.dd[1] = n.dd[2] = 0.0;
       }
+      total += n.w;
       nb.push_back(n);
     }
+    return total;
   }
 
   // The far field: the tangent-plane distances of the k nearest input
@@ -225,13 +229,11 @@ struct Mls_implicit_function_3::State {
   // f(x) from the candidate sites (a superset of those in support, sorted).
   double evaluate(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb,
                   Vector_3* gradient) const {
-    gather(x, candidates, nb);
+    const double total = gather(x, candidates, nb);
     if (nb.empty()) return far_field(x, gradient);
     // The prior's weight fades from λ₀ at W = 0 to nothing at W = τ·W_ref,
     // so well-supported points get the plain fit (and skip the far field).
     Prior prior;
-    double total = 0;
-    for (const Neighbour& n : nb) total += n.w;
     const double fade = 1 - total / (prior_fade * typical_weight);
     if (prior_weight > 0 && fade > 0) {
       prior.weight = prior_weight * fade * fade;
@@ -319,10 +321,7 @@ struct Mls_implicit_function_3::State {
     std::vector<Neighbour> nb;
     for (std::size_t i = 0; i < n; i += stride) {
       sites_index().within_radius(input.point(i), support * (1 + 1e-9), candidates);
-      gather(input.point(i), candidates, nb);
-      double w = 0;
-      for (const Neighbour& q : nb) w += q.w;
-      sums.push_back(w);
+      sums.push_back(gather(input.point(i), candidates, nb));
     }
     std::nth_element(sums.begin(), sums.begin() + long(sums.size() / 2), sums.end());
     return sums[sums.size() / 2];
