@@ -26,6 +26,7 @@ mlsurf_test(test_robust_methods)
 mlsurf_test(test_mesh_sampling)
 mlsurf_test(test_reconstruct)
 mlsurf_test(test_poisson)
+mlsurf_test(test_metrics)
 
 # The command-line tool, as a user runs it.
 add_test(NAME cli COMMAND ${CMAKE_COMMAND} -DMLSURF=$<TARGET_FILE:mlsurf_cli> -DDATA=${MLSURF_SHARED_DATA}

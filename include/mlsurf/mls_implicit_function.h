@@ -24,11 +24,19 @@ struct Mls_options {
   };
   Method method = Method::constraint;
   /// Polynomial degree 0, 1 or 2 (1, 4 or 10 basis terms; degree 2 has xy, xz, yz)
-  /// of the constraint and normal methods (the others ignore it).
-  /// Default 2: with the default support of 10 spacings, lower degrees cannot
-  /// bend with the surface and shrink it (sphere.off: radius 0.88 at degree 1,
-  /// 0.9997 at degree 2).
-  int degree = 2;
+  /// of the constraint and normal methods (the others ignore it); −1, the
+  /// default, picks the method's own (fitted_degree()):
+  /// - constraint: 2. With the default support of 10 spacings, lower degrees
+  ///   cannot bend with the surface and shrink it (sphere.off: radius 0.88 at
+  ///   degree 1, 0.9997 at degree 2).
+  /// - normal: 0, as Shen et al. use. Its sites all lie on the surface, so the
+  ///   normal-direction terms of a degree 1 or 2 fit are extrapolated from the
+  ///   curvature of the sample alone; on dense samples that grows extra sheets
+  ///   (50k-point bunny sample: genus 1761 at degree 2, 4 at degree 1, 0 at 0).
+  ///   At degree 0 normal MLS is Kolluri's IMLS.
+  int degree = -1;
+  /// The degree actually fitted: `degree`, or the method's default.
+  int fitted_degree() const;
   Weight_function weight;
   /// The weight's radius h. Default 10 × mean spacing: a support ball then
   /// holds about 300 points of a uniform sample. Smaller radii keep finer

@@ -1,10 +1,12 @@
 // The mlsurf subcommands; each returns the process exit code.
 #pragma once
 #include <mlsurf/normals.h>
+#include <mlsurf/reconstruct.h>
 #include <mlsurf/shapes.h>
 #include <mlsurf/types.h>
 
 #include <memory>
+#include <set>
 #include <string>
 
 namespace mlsurf::cli {
@@ -13,8 +15,16 @@ int info_command(int argc, char** argv);
 int reconstruct_command(int argc, char** argv);
 int normals_command(int argc, char** argv);
 int sample_command(int argc, char** argv);
+int metrics_command(int argc, char** argv);
+int compare_command(int argc, char** argv);
 
 class Arguments;
+/// The options of `mlsurf reconstruct` that shape the MLS function, the grid
+/// and the mesh (shared with `compare`), and their parser; `--method` is the
+/// caller's to read.
+std::set<std::string> reconstruction_value_options();
+std::set<std::string> reconstruction_flags();
+Reconstruction_options parse_reconstruction_options(const Arguments& args);
 /// The normal-estimation options shared by `normals` and `reconstruct
 /// --estimate-normals`; the estimator's option is `method_option`.
 Normal_estimation_options parse_normal_options(const Arguments& args, const std::string& method_option);

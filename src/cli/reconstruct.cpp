@@ -34,7 +34,8 @@ function:
   --sigma-r X        RIMLS residual weight, x radius (default 0.5)
   --sigma-n X        RIMLS normal weight (default 0.5)
   --iterations N     RIMLS refits at most (default 10)
-  --degree D         polynomial degree 0, 1 or 2 (default 2)
+  --degree D         polynomial degree 0, 1 or 2 (default: 2 for constraint,
+                     0 for normal, as in Shen et al.)
   --weight W         wendland (default), gaussian (cut at 3h) or inverse
   --power P          exponent of the inverse weight (default 2)
   --radius L         weight radius h (default 10s)
@@ -73,33 +74,6 @@ output:
 
 namespace {
 
-Reconstruction_options parse_options(const Arguments& args) {
-  Reconstruction_options o;
-  if (args.has("--method") && args.get("--method") != "poisson")
-    o.mls.method = Mls_options::parse_method(args.get("--method"));
-  o.mls.degree = args.get_int("--degree", o.mls.degree);
-  o.mls.rimls_sigma_r = args.get_double("--sigma-r", o.mls.rimls_sigma_r);
-  o.mls.rimls_sigma_n = args.get_double("--sigma-n", o.mls.rimls_sigma_n);
-  o.mls.rimls_iterations = args.get_int("--iterations", o.mls.rimls_iterations);
-  if (args.has("--weight")) o.mls.weight.kind = Weight_function::parse(args.get("--weight"));
-  o.mls.weight.power = args.get_double("--power", o.mls.weight.power);
-  o.mls.adaptive_radius = args.has("--adaptive-radius");
-  if (args.has("--radius")) o.mls.radius = Relative_length::parse(args.get("--radius"));
-  o.mls.far_field_weight = args.get_double("--far-field-weight", o.mls.far_field_weight);
-  if (args.has("--epsilon")) o.mls.epsilon = Relative_length::parse(args.get("--epsilon"));
-  if (args.has("--resolution")) o.grid.resolution = Grid_options::parse_resolution(args.get("--resolution"));
-  o.grid.cell_size = args.get_double("--cell-size", 0);
-  if (args.has("--cell-size") && !(o.grid.cell_size > 0)) throw Error("--cell-size must be positive");
-  if (args.has("--align")) o.grid.alignment = Grid_options::parse_alignment(args.get("--align"));
-  o.dense = args.has("--dense");
-  o.lipschitz = args.get_double("--lipschitz", o.lipschitz);
-  o.min_component = args.get_double("--min-component", o.min_component);
-  o.project = args.has("--project");
-  o.threads = args.get_int("--threads", 0);
-  o.validate();
-  return o;
-}
-
 void print_summary(const Reconstruction_report& r, const std::string& output) {
   std::printf("input:       %zu points, mean spacing %g, diagonal %g\n", r.points, r.mean_spacing, r.diagonal);
   if (r.grid_nodes == 0) {  // CGAL's Poisson: no MLS function, no grid
@@ -125,12 +99,10 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
 }  // namespace
 
 int reconstruct_command(int argc, char** argv) {
-  Arguments args("reconstruct", argc, argv,
-                 {"-o", "--output", "--method", "--degree", "--sigma-r", "--sigma-n", "--iterations", "--weight",
-                  "--power", "--radius", "--epsilon", "--far-field-weight",
-                  "--resolution", "--cell-size", "--lipschitz", "--align", "--min-component", "--threads", "--save-constraints",
-                  "--save-grid", "--report", "--k", "--orient", "--viewpoint", "--normal-method"},
-                 {"--estimate-normals", "--dense", "--adaptive-radius", "--project", "--ascii", "--quiet"});
+  std::set<std::string> values = reconstruction_value_options(), flags = reconstruction_flags();
+  values.insert({"-o", "--output", "--method", "--save-constraints", "--save-grid", "--report"});
+  flags.insert({"--ascii", "--quiet"});
+  Arguments args("reconstruct", argc, argv, values, flags);
   if (args.help()) {
     std::fputs(reconstruct_help, stdout);
     return 0;
@@ -139,7 +111,7 @@ int reconstruct_command(int argc, char** argv) {
   if (output.empty()) throw Error("give the output mesh with -o FILE (see --help)");
   if (!is_mesh_path(output)) throw Error(output + ": unknown mesh format; use .ply, .off or .obj");
   const bool poisson = args.get("--method") == "poisson";
-  Reconstruction_options options = parse_options(args);  // validated for poisson too: no silent typos
+  Reconstruction_options options = parse_reconstruction_options(args);  // validated for poisson too: no silent typos
   Input input = load_input(args.positional(0, "INPUT"));
   if (args.has("--estimate-normals")) {
     const Normal_estimation_report report = estimate_normals(input.cloud, parse_normal_options(args, "--normal-method"));

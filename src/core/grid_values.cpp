@@ -5,9 +5,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+
+#include "threads.h"
 
 namespace mlsurf {
 
@@ -181,7 +180,7 @@ void evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys
   std::atomic<std::size_t> done{0};
   std::atomic<bool> cancelled{false};
 #ifdef _OPENMP
-  const int team = threads > 0 ? threads : omp_get_max_threads();
+  const int team = team_size(threads);
 #pragma omp parallel num_threads(team)
 #endif
   {

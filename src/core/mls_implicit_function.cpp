@@ -9,14 +9,20 @@
 
 #include <algorithm>
 #include <cmath>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+
+#include "threads.h"
 
 namespace mlsurf {
 
+int Mls_options::fitted_degree() const {
+  if (method == Method::imls) return 0;
+  if (degree >= 0) return degree;
+  return method == Method::constraint ? 2 : 0;
+}
+
 void Mls_options::validate() const {
-  if (degree < 0 || degree > 2) throw Error("degree must be 0, 1 or 2, got " + std::to_string(degree));
+  if (degree < -1 || degree > 2)
+    throw Error("degree must be 0, 1 or 2 (or -1 for the method's default), got " + std::to_string(degree));
   if (max_halvings < 0 || max_halvings > 60)
     throw Error("max_halvings must be in 0..60, got " + std::to_string(max_halvings));
   weight.validate();
@@ -264,7 +270,7 @@ struct Mls_implicit_function_3::State {
       return value;
     }
     double value = 0;
-    switch (options.method == Method::imls ? 0 : options.degree) {
+    switch (options.fitted_degree()) {
       case 2: if (fit<10>(nb, prior, support, value, gradient)) return value; [[fallthrough]];
       case 1: if (fit<4>(nb, prior, support, value, gradient)) return value; [[fallthrough]];
       default: if (fit<1>(nb, prior, support, value, gradient)) return value;
@@ -403,7 +409,7 @@ void Mls_implicit_function_3::evaluate(const std::vector<Point_3>& xs, std::vect
   values.resize(xs.size());
   const std::ptrdiff_t n = std::ptrdiff_t(xs.size());
 #ifdef _OPENMP
-  const int team = threads > 0 ? threads : omp_get_max_threads();
+  const int team = team_size(threads);
 #pragma omp parallel for schedule(dynamic, 64) num_threads(team)
 #endif
   for (std::ptrdiff_t i = 0; i < n; ++i) values[std::size_t(i)] = (*this)(xs[std::size_t(i)]);

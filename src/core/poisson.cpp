@@ -1,5 +1,6 @@
 // CGAL's Poisson reconstruction in a child process, returning a mesh and report.
 #include <mlsurf/error.h>
+#include <mlsurf/peak_memory.h>
 #include <mlsurf/poisson.h>
 #include <mlsurf/statistics.h>
 
@@ -13,9 +14,12 @@
 #include <CGAL/make_surface_mesh.h>
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -107,7 +111,9 @@ Reconstruction reconstruct_poisson(const Point_cloud& cloud, const Poisson_optio
   }
   ::close(pipe_fd[0]);
   int status = 0;
-  ::waitpid(child, &status, 0);
+  struct rusage usage {};
+  while (::wait4(child, &status, 0, &usage) < 0 && errno == EINTR) {
+  }
   if (WIFSIGNALED(status))
     throw Error(std::string("CGAL's Poisson reconstruction crashed on this input (") + ::strsignal(WTERMSIG(status)) +
                 "); it is known to fail on small or flat clouds. Use an MLS method instead");
@@ -133,6 +139,7 @@ Reconstruction reconstruct_poisson(const Point_cloud& cloud, const Poisson_optio
   r.diagonal = stats.diagonal;
   r.stages.push_back({"poisson", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
   r.topology = analyze_topology(result.mesh);
+  r.peak_memory_bytes = std::max(peak_memory_bytes(), std::size_t(usage.ru_maxrss) * 1024);  // ru_maxrss is in kB
   return result;
 }
 

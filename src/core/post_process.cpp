@@ -3,22 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+
+#include "threads.h"
 
 namespace mlsurf {
 
 namespace {
-
-int team_size(int threads) {
-#ifdef _OPENMP
-  return threads > 0 ? threads : omp_get_max_threads();
-#else
-  (void)threads;
-  return 1;
-#endif
-}
 
 // Triangle components through shared vertices, which for a manifold mesh are
 // the edge-connected ones.

@@ -1,6 +1,7 @@
 #include <mlsurf/error.h>
 #include <mlsurf/marching_cubes.h>
 #include <mlsurf/narrow_band.h>
+#include <mlsurf/peak_memory.h>
 #include <mlsurf/post_process.h>
 #include <mlsurf/reconstruct.h>
 
@@ -35,7 +36,8 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
     << ",\n  \"band_bricks\": " << band_bricks << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
-    << ",\n  \"removed_components\": " << removed_components << ",\n  \"stages\": {";
+    << ",\n  \"removed_components\": " << removed_components << ",\n  \"peak_memory_bytes\": " << peak_memory_bytes
+    << ",\n  \"stages\": {";
   for (std::size_t i = 0; i < stages.size(); ++i)
     s << (i ? ", " : "") << "\"" << stages[i].name << "\": " << stages[i].seconds;
   s << "},\n  \"total_seconds\": " << total_seconds() << ",\n  \"mesh\": {\"vertices\": " << topology.vertices
@@ -150,6 +152,7 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
       brick_size, options.threads);
   watch.lap("normals");
   report.topology = analyze_topology(result.mesh);
+  report.peak_memory_bytes = peak_memory_bytes();
   report_progress("done", 1);
   result.function = std::move(function);
   result.values = std::move(values);

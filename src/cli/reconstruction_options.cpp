@@ -1,0 +1,44 @@
+// The reconstruction options shared by `reconstruct` and `compare`.
+#include <mlsurf/error.h>
+
+#include "arguments.h"
+#include "commands.h"
+
+namespace mlsurf::cli {
+
+std::set<std::string> reconstruction_value_options() {
+  return {"--degree", "--sigma-r", "--sigma-n", "--iterations", "--weight", "--power", "--radius", "--epsilon",
+          "--far-field-weight", "--resolution", "--cell-size", "--lipschitz", "--align", "--min-component",
+          "--threads", "--k", "--orient", "--viewpoint", "--normal-method"};
+}
+
+std::set<std::string> reconstruction_flags() { return {"--estimate-normals", "--dense", "--adaptive-radius", "--project"}; }
+
+Reconstruction_options parse_reconstruction_options(const Arguments& args) {
+  Reconstruction_options o;
+  if (args.has("--method") && args.get("--method") != "poisson")
+    o.mls.method = Mls_options::parse_method(args.get("--method"));
+  o.mls.degree = args.get_int("--degree", o.mls.degree);
+  o.mls.rimls_sigma_r = args.get_double("--sigma-r", o.mls.rimls_sigma_r);
+  o.mls.rimls_sigma_n = args.get_double("--sigma-n", o.mls.rimls_sigma_n);
+  o.mls.rimls_iterations = args.get_int("--iterations", o.mls.rimls_iterations);
+  if (args.has("--weight")) o.mls.weight.kind = Weight_function::parse(args.get("--weight"));
+  o.mls.weight.power = args.get_double("--power", o.mls.weight.power);
+  o.mls.adaptive_radius = args.has("--adaptive-radius");
+  if (args.has("--radius")) o.mls.radius = Relative_length::parse(args.get("--radius"));
+  o.mls.far_field_weight = args.get_double("--far-field-weight", o.mls.far_field_weight);
+  if (args.has("--epsilon")) o.mls.epsilon = Relative_length::parse(args.get("--epsilon"));
+  if (args.has("--resolution")) o.grid.resolution = Grid_options::parse_resolution(args.get("--resolution"));
+  o.grid.cell_size = args.get_double("--cell-size", 0);
+  if (args.has("--cell-size") && !(o.grid.cell_size > 0)) throw Error("--cell-size must be positive");
+  if (args.has("--align")) o.grid.alignment = Grid_options::parse_alignment(args.get("--align"));
+  o.dense = args.has("--dense");
+  o.lipschitz = args.get_double("--lipschitz", o.lipschitz);
+  o.min_component = args.get_double("--min-component", o.min_component);
+  o.project = args.has("--project");
+  o.threads = args.get_int("--threads", 0);
+  o.validate();
+  return o;
+}
+
+}  // namespace mlsurf::cli
