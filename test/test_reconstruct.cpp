@@ -6,7 +6,9 @@
 
 #include "test_support.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 using namespace mlsurf;
 
@@ -22,8 +24,6 @@ std::pair<double, double> vertex_error(const Triangle_mesh& mesh, const Analytic
   return {sum / double(mesh.vertices.size()), worst};
 }
 
-}  // namespace
-
 TEST(Reconstruct, AnalyticShapesCloseAndAccurate) {
   for (const auto& shape : {make_sphere(), make_torus()}) {
     const Point_cloud cloud = sample_shape(*shape, {20000, 31});
@@ -37,12 +37,52 @@ TEST(Reconstruct, AnalyticShapesCloseAndAccurate) {
     EXPECT_LT(mean, 0.2 * r.report.mean_spacing) << shape->name();
     EXPECT_LT(worst, 0.6 * r.report.mean_spacing) << shape->name();
     ASSERT_EQ(r.mesh.normals.size(), r.mesh.vertices.size());
-    for (std::size_t i = 0; i < r.mesh.vertices.size(); i += 97) {  // ∇f normals point outward
+    for (std::size_t i = 0; i < r.mesh.vertices.size(); i += 97) {  // normals point outward
       const Point_3& p = r.mesh.vertices[i];
       const double e = 1e-4;
       const double outward = shape->signed_distance(p + e * r.mesh.normals[i]) - shape->signed_distance(p);
       EXPECT_GT(outward, 0);
     }
+  }
+}
+
+// Angle (degrees) between the mesh normals and the exact shape's gradient.
+std::pair<double, double> normal_error(const Triangle_mesh& mesh, const Analytic_shape& shape) {
+  double sum = 0, worst = 0;
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Point_3& p = mesh.vertices[i];
+    const double e = 1e-6;
+    const Vector_3 g(shape.signed_distance(p + Vector_3(e, 0, 0)) - shape.signed_distance(p - Vector_3(e, 0, 0)),
+                     shape.signed_distance(p + Vector_3(0, e, 0)) - shape.signed_distance(p - Vector_3(0, e, 0)),
+                     shape.signed_distance(p + Vector_3(0, 0, e)) - shape.signed_distance(p - Vector_3(0, 0, e)));
+    const double c = std::clamp(g * mesh.normals[i] / std::sqrt(g.squared_length()), -1.0, 1.0);
+    const double angle = std::acos(c) * 180 / M_PI;
+    sum += angle, worst = std::max(worst, angle);
+  }
+  return {sum / double(mesh.vertices.size()), worst};
+}
+
+}  // namespace
+
+TEST(Reconstruct, GridNormalsAreCloseToTheExactGradient) {
+  for (const auto& shape : {make_sphere(), make_torus()}) {
+    const Point_cloud cloud = sample_shape(*shape, {8000, 35});
+    Reconstruction_options o;
+    o.grid.resolution = {64, 0, 0};
+    const Reconstruction grid = reconstruct_surface(cloud, o);
+    o.exact_normals = true;
+    const Reconstruction exact = reconstruct_surface(cloud, o);
+    ASSERT_EQ(grid.mesh.vertices.size(), exact.mesh.vertices.size());
+    const auto [grid_mean, grid_max] = normal_error(grid.mesh, *shape);
+    const auto [exact_mean, exact_max] = normal_error(exact.mesh, *shape);
+    std::printf("%s normals: grid mean %.3f max %.3f, exact mean %.3f max %.3f degrees\n", shape->name().c_str(),
+                grid_mean, grid_max, exact_mean, exact_max);
+    // Both are far below a degree on average; the worst vertices are where
+    // the MLS surface itself wobbles, and the grid's differences smooth that.
+    EXPECT_LT(grid_mean, 0.5) << shape->name();
+    EXPECT_LT(exact_mean, 0.5) << shape->name();
+    EXPECT_LT(grid_mean, 2 * exact_mean + 0.05) << shape->name();
+    EXPECT_LT(grid_max, 10.0) << shape->name();
   }
 }
 

@@ -1,5 +1,6 @@
 // mlsurf: clean-up after marching cubes.
 #pragma once
+#include <mlsurf/grid_values.h>
 #include <mlsurf/types.h>
 
 #include <functional>
@@ -31,5 +32,14 @@ using Cluster_gradient = std::function<void(const Point_3* xs, std::size_t n, Ve
 /// so the neighbour search runs once per cluster; parallel over clusters.
 void compute_vertex_normals(Triangle_mesh& mesh, const Cluster_gradient& gradient, double cluster_size,
                             int threads = 0);
+
+/// \brief Per-vertex unit normals from the sampled grid, as Lorensen and
+/// Cline do: central differences of the node values give a gradient per node,
+/// interpolated trilinearly to the vertex (one-sided differences where a
+/// neighbour is not stored). It costs a few lookups per vertex where
+/// compute_vertex_normals() refits f; on a grid finer than the spacing the
+/// two differ by about a degree (doc/performance.md). Falls back to the
+/// area-weighted triangle normals where the difference vanishes.
+void compute_grid_normals(Triangle_mesh& mesh, const Grid_values& values, int threads = 0);
 
 }  // namespace mlsurf

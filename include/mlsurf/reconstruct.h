@@ -35,6 +35,11 @@ struct Reconstruction_options {
   /// signed distance (|∇f| ≈ 1) where they matter; 2 leaves a margin of two.
   /// 0 evaluates every band node.
   double lipschitz = 2.0;
+  /// Vertex normals from ∇f, refitting f at every vertex, instead of central
+  /// differences on the grid (compute_grid_normals). Off by default: the grid's
+  /// are within about a degree on a grid finer than the spacing, at a small
+  /// fraction of the cost (hound.off, resolution 200: 1.07 s against 0.01 s).
+  bool exact_normals = false;
   int threads = 0;     ///< 0: all cores
   bool dense = false;  ///< evaluate every grid node exactly (reference mode; memory ∝ R³)
   Progress progress;
@@ -78,7 +83,7 @@ struct Reconstruction {
 
 /// \brief Builds the MLS function, samples it on the band of a grid,
 /// extracts the zero set with marching_cubes(), removes small components,
-/// optionally projects, and computes vertex normals from ∇f.
+/// optionally projects, and computes vertex normals (grid differences, or ∇f).
 /// \throws Error for input no closed surface can come from (see
 ///   require_reconstructible()) or invalid options; Cancelled on request.
 Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstruction_options& options = {});

@@ -56,6 +56,8 @@ grid:
 mesh:
   --min-component F  drop components under F x the largest (default 0.1; 0 keeps all)
   --project          Newton-project vertices onto f = 0
+  --exact-normals    vertex normals from the gradient of f (refits f at every
+                     vertex) instead of differences on the grid
   --threads T        worker threads (default 0: all cores)
 normals:
   --estimate-normals estimate and orient normals first (for files with none

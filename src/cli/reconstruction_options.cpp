@@ -12,7 +12,7 @@ std::set<std::string> reconstruction_value_options() {
           "--threads", "--k", "--orient", "--viewpoint", "--normal-method"};
 }
 
-std::set<std::string> reconstruction_flags() { return {"--estimate-normals", "--dense", "--adaptive-radius", "--project"}; }
+std::set<std::string> reconstruction_flags() { return {"--estimate-normals", "--dense", "--adaptive-radius", "--project", "--exact-normals"}; }
 
 Reconstruction_options parse_reconstruction_options(const Arguments& args) {
   Reconstruction_options o;
@@ -36,6 +36,7 @@ Reconstruction_options parse_reconstruction_options(const Arguments& args) {
   o.lipschitz = args.get_double("--lipschitz", o.lipschitz);
   o.min_component = args.get_double("--min-component", o.min_component);
   o.project = args.has("--project");
+  o.exact_normals = args.has("--exact-normals");
   o.threads = args.get_int("--threads", 0);
   o.validate();
   return o;

@@ -10,6 +10,44 @@ namespace mlsurf {
 
 namespace {
 
+// Sum of the (area-weighted) normals of each vertex's triangles.
+std::vector<Vector_3> area_weighted_normals(const Triangle_mesh& mesh) {
+  std::vector<Vector_3> normals(mesh.vertices.size(), CGAL::NULL_VECTOR);
+  for (const auto& t : mesh.triangles) {
+    const Vector_3 n = CGAL::cross_product(mesh.vertices[t[1]] - mesh.vertices[t[0]],
+                                           mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    for (std::uint32_t v : t) normals[v] = normals[v] + n;
+  }
+  return normals;
+}
+
+// g normalised, or the fallback normalised where g vanishes or is not finite.
+Vector_3 unit_or_fallback(const Vector_3& g, const Vector_3& fallback) {
+  double length = std::sqrt(g.squared_length());
+  if (length > 0 && std::isfinite(length)) return g / length;
+  length = std::sqrt(fallback.squared_length());
+  return length > 0 ? fallback / length : Vector_3(0, 0, 1);
+}
+
+// Central-difference gradient of the stored values at node n, in grid units
+// (per cell along each axis); false when the node itself is not stored.
+bool node_gradient(const Grid_values& values, const std::array<int, 3>& n, double g[3]) {
+  float centre;
+  if (!values.value(n[0], n[1], n[2], centre)) return false;
+  for (int a = 0; a < 3; ++a) {
+    std::array<int, 3> lo = n, hi = n;
+    --lo[a], ++hi[a];
+    float minus, plus;
+    const bool has_minus = values.value(lo[0], lo[1], lo[2], minus) && std::isfinite(minus);
+    const bool has_plus = values.value(hi[0], hi[1], hi[2], plus) && std::isfinite(plus);
+    if (has_minus && has_plus) g[a] = 0.5 * (double(plus) - double(minus));
+    else if (has_plus) g[a] = double(plus) - double(centre);
+    else if (has_minus) g[a] = double(centre) - double(minus);
+    else g[a] = 0;
+  }
+  return true;
+}
+
 // Triangle components through shared vertices, which for a manifold mesh are
 // the edge-connected ones.
 std::vector<std::uint32_t> triangle_components(const Triangle_mesh& mesh, std::uint32_t& count) {
@@ -94,12 +132,7 @@ void project_to_surface(Triangle_mesh& mesh, const Value_and_gradient& f, int st
 void compute_vertex_normals(Triangle_mesh& mesh, const Cluster_gradient& gradient, double cluster_size,
                             int threads) {
   const std::size_t nv = mesh.vertices.size();
-  std::vector<Vector_3> area_normals(nv, CGAL::NULL_VECTOR);
-  for (const auto& t : mesh.triangles) {
-    const Vector_3 n = CGAL::cross_product(mesh.vertices[t[1]] - mesh.vertices[t[0]],
-                                           mesh.vertices[t[2]] - mesh.vertices[t[0]]);
-    for (std::uint32_t v : t) area_normals[v] = area_normals[v] + n;
-  }
+  const std::vector<Vector_3> area_normals = area_weighted_normals(mesh);
   // Sort the vertices by the cube they fall in; each run of equal keys is a cluster.
   std::vector<std::pair<std::array<long, 3>, std::uint32_t>> keyed(nv);
   for (std::uint32_t i = 0; i < nv; ++i) {
@@ -128,15 +161,39 @@ void compute_vertex_normals(Triangle_mesh& mesh, const Cluster_gradient& gradien
       gradient(xs.data(), xs.size(), gs.data());
       for (std::size_t q = begin; q < end; ++q) {
         const std::uint32_t v = keyed[q].second;
-        Vector_3 g = gs[q - begin];
-        double length = std::sqrt(g.squared_length());
-        if (!(length > 0) || !std::isfinite(length)) {
-          g = area_normals[v];
-          length = std::sqrt(g.squared_length());
-        }
-        mesh.normals[v] = length > 0 ? g / length : Vector_3(0, 0, 1);
+        mesh.normals[v] = unit_or_fallback(gs[q - begin], area_normals[v]);
       }
     }
+  }
+}
+
+void compute_grid_normals(Triangle_mesh& mesh, const Grid_values& values, int threads) {
+  const Grid_3& grid = values.grid();
+  const std::vector<Vector_3> area_normals = area_weighted_normals(mesh);
+  mesh.normals.assign(mesh.vertices.size(), CGAL::NULL_VECTOR);
+  const std::ptrdiff_t nv = std::ptrdiff_t(mesh.vertices.size());
+#pragma omp parallel for schedule(dynamic, 1024) num_threads(team_size(threads))
+  for (std::ptrdiff_t v = 0; v < nv; ++v) {
+    const std::array<double, 3> x = grid.to_grid(mesh.vertices[std::size_t(v)]);
+    int base[3];
+    double t[3];
+    for (int a = 0; a < 3; ++a) {
+      base[a] = std::clamp(int(std::floor(x[a])), 0, std::max(grid.cells[a] - 1, 0));
+      t[a] = std::clamp(x[a] - base[a], 0.0, 1.0);
+    }
+    double sum[3] = {0, 0, 0}, weight = 0;
+    for (int c = 0; c < 8; ++c) {
+      const std::array<int, 3> n{base[0] + (c & 1), base[1] + (c >> 1 & 1), base[2] + (c >> 2 & 1)};
+      double g[3];
+      if (!node_gradient(values, n, g)) continue;
+      const double w = (c & 1 ? t[0] : 1 - t[0]) * (c & 2 ? t[1] : 1 - t[1]) * (c & 4 ? t[2] : 1 - t[2]);
+      for (int a = 0; a < 3; ++a) sum[a] += w * g[a];
+      weight += w;
+    }
+    Vector_3 gradient = CGAL::NULL_VECTOR;  // back to world units: per cell → per length, along the frame
+    if (weight > 0)
+      for (int a = 0; a < 3; ++a) gradient = gradient + (sum[a] / grid.cell_size[a]) * grid.axes[a];
+    mesh.normals[std::size_t(v)] = unit_or_fallback(gradient, area_normals[std::size_t(v)]);
   }
 }
 

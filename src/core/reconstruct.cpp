@@ -144,12 +144,16 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
     project_to_surface(result.mesh, f, 5, 0.5 * cell, options.threads);
     watch.lap("project");
   }
-  const double brick_size =
-      Grid_values::brick * std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
-  compute_vertex_normals(
-      result.mesh,
-      [&](const Point_3* xs, std::size_t n, Vector_3* g) { function->evaluate_cluster(xs, n, nullptr, g); },
-      brick_size, options.threads);
+  if (options.exact_normals) {
+    const double brick_size =
+        Grid_values::brick * std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
+    compute_vertex_normals(
+        result.mesh,
+        [&](const Point_3* xs, std::size_t n, Vector_3* g) { function->evaluate_cluster(xs, n, nullptr, g); },
+        brick_size, options.threads);
+  } else {
+    compute_grid_normals(result.mesh, *values, options.threads);
+  }
   watch.lap("normals");
   report.topology = analyze_topology(result.mesh);
   report.peak_memory_bytes = peak_memory_bytes();
