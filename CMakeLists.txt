@@ -10,6 +10,12 @@ option(MLSURF_BUILD_TESTS "Build the GoogleTest suite" ${MLSURF_TOP_LEVEL})
 option(MLSURF_BUILD_EXAMPLES "Build the example programs" ${MLSURF_TOP_LEVEL})
 option(MLSURF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${MLSURF_TOP_LEVEL})
 option(MLSURF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The MLS fits are vectorised over neighbours, four doubles wide; AVX2 makes the
+# whole reconstruction about 1.5x faster than the x86-64 baseline
+# (doc/performance.md). AVX-512 is left out: it gains nothing at that width and
+# GCC 12 warns throughout Eigen's AVX-512 code.
+# Turn it off for binaries that must run on other CPUs (packages).
+option(MLSURF_NATIVE "Optimise for the building machine's CPU (-march=native)" ${MLSURF_TOP_LEVEL})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -18,6 +24,13 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
+if(MLSURF_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native MLSURF_HAS_MARCH_NATIVE)
+  if(MLSURF_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native -mno-avx512f)
+  endif()
+endif()
 if(MLSURF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -74,15 +74,19 @@ using Cluster_evaluator = std::function<void(const Point_3* xs, std::size_t n, d
 /// OpenMP (`threads` = 0: all cores). The result does not depend on the
 /// thread count.
 ///
-/// With `lipschitz` > 0 (a bound on |∇f|), a node whose sign the values at
-/// every second node already prove is interpolated instead of evaluated:
-/// the full evaluation then runs only within a few cells of the zero set, so
-/// the cost follows the surface rather than the band's volume. Every grid
-/// edge with a sign change still has exact values at both ends. 0 evaluates
-/// every node. `progress(done, total)` is
+/// With `lipschitz` > 0 (a bound on |∇f|), each brick is refined as an
+/// octree: a cube's corners are evaluated, and the nodes inside are
+/// interpolated when the corners share a sign and each node is proven by one
+/// of them, |f(c)| > lipschitz·(|n − c| + largest cell side); other cubes split.
+/// The full evaluation then runs only within a few cells of the zero set, on
+/// ever sparser lattices farther out, so the cost follows the surface rather
+/// than the band's volume; every grid edge with a sign change still has exact
+/// values at both ends. 0 evaluates every node. `progress(done, total)` is
 /// called from the calling thread now and then; returning false cancels.
+/// \returns the number of full evaluations of f (nodes on the +1 faces of
+///   bricks are evaluated by both bricks that hold them when needed there).
 /// \throws Cancelled when the progress callback asked to stop.
-void evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys,
+std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys,
                      const Cluster_evaluator& evaluate, double lipschitz = 0, int threads = 0,
                      const std::function<bool(std::size_t, std::size_t)>& progress = {});
 

@@ -30,10 +30,10 @@ struct Reconstruction_options {
   /// interpolation on a grid finer than the spacing is already within the
   /// MLS surface's own accuracy).
   bool project = false;
-  /// Bound on |∇f| that lets nodes far from the zero set be interpolated from
-  /// every second node (see evaluate_bricks). MLS functions are close to a
-  /// signed distance (|∇f| ≈ 1) where they matter; 2 leaves a margin of two.
-  /// 0 evaluates every band node.
+  /// Bound on |∇f| that lets nodes far from the zero set be interpolated
+  /// from a sparser lattice of exact values (see evaluate_bricks). MLS
+  /// functions are close to a signed distance (|∇f| ≈ 1) where they matter;
+  /// 2 leaves a margin of two. 0 evaluates every band node.
   double lipschitz = 2.0;
   /// Vertex normals from ∇f, refitting f at every vertex, instead of central
   /// differences on the grid (compute_grid_normals). Off by default: the grid's
@@ -61,7 +61,8 @@ struct Reconstruction_report {
   double mean_spacing = 0, diagonal = 0, radius = 0, support = 0;
   std::array<int, 3> grid_cells{0, 0, 0};
   std::size_t grid_nodes = 0;         ///< all nodes of the grid
-  std::size_t band_nodes = 0;         ///< nodes actually evaluated
+  std::size_t band_nodes = 0;         ///< nodes of the band's bricks
+  std::size_t evaluations = 0;        ///< full evaluations of f on the grid (see evaluate_bricks)
   std::size_t band_bricks = 0;
   std::size_t grid_memory_bytes = 0;
   std::size_t removed_components = 0;

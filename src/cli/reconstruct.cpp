@@ -51,8 +51,9 @@ grid:
   --cell-size X      absolute cell size instead of a resolution
   --align A          axis (default) or pca (principal axes of the points)
   --dense            evaluate every node exactly, not just the band (reference mode)
-  --lipschitz L      interpolate band nodes whose sign every second node proves,
-                     assuming |grad f| <= L (default 2; 0 evaluates every band node)
+  --lipschitz L      interpolate band nodes whose sign a sparser lattice of
+                     exact values proves, assuming |grad f| <= L (default 2;
+                     0 evaluates every band node)
 mesh:
   --min-component F  drop components under F x the largest (default 0.1; 0 keeps all)
   --project          Newton-project vertices onto f = 0
@@ -87,6 +88,8 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
     std::printf("grid:        %d x %d x %d cells, %zu band nodes of %zu (%.1f%%), %.1f MiB\n", r.grid_cells[0],
                 r.grid_cells[1], r.grid_cells[2], r.band_nodes, r.grid_nodes,
                 100.0 * double(r.band_nodes) / double(r.grid_nodes), double(r.grid_memory_bytes) / 1048576.0);
+    std::printf("evaluated:   f at %zu nodes (%.1f%% of the band), the rest interpolated where proven\n",
+                r.evaluations, 100.0 * double(r.evaluations) / double(std::max<std::size_t>(r.band_nodes, 1)));
   }
   std::printf("time:       ");
   for (const Stage_time& s : r.stages) std::printf(" %s %.3fs", s.name.c_str(), s.seconds);

@@ -67,103 +67,137 @@ void Grid_values::raise_boundary(float v) {
 
 namespace {
 
+// A brick's nodes plus its +1 faces (shared with the next bricks), clipped
+// to the grid: local coordinates 0..extent[a] on each axis.
+constexpr int lattice = Grid_values::brick + 1;
+enum : char { unknown = 0, exact = 1, proven = 2 };
+
 // Per-thread buffers for fill_brick.
 struct Scratch {
+  double value[lattice * lattice * lattice];
+  char state[lattice * lattice * lattice];
   std::vector<Point_3> xs;
   std::vector<double> out;
-  std::vector<int> local;
-  std::vector<double> coarse;
-  std::vector<char> known;
+  std::vector<int> pending;  // lattice indices of xs
+  std::vector<std::array<int, 6>> cubes, next;  // lo[3], hi[3]
+  std::size_t evaluated = 0;
 };
 
-// Fills one brick. With lipschitz > 0 it first evaluates every second node
-// (a coarse lattice, the brick's +1 face included), then each remaining node
-// exactly only where its coarse cell cannot prove the node's sign: all eight
-// coarse corners share a sign and |f| > lipschitz × (the coarse cell's
-// diagonal) at each, so f cannot reach zero inside if |∇f| ≤ lipschitz.
-// Proven nodes get the trilinear interpolation of the corners, which has the
-// same sign; no grid edge with a sign change ever touches one, so marching
-// cubes sees exact values wherever it places a vertex.
+int lattice_index(int x, int y, int z) { return (z * lattice + y) * lattice + x; }
+
+// Fills one brick by subdividing it as an octree: a cube's eight corners are
+// evaluated exactly; the cube is settled when they share a sign and every
+// node inside is proven by one of them, |f(c)| > L·(|n − c| + h) with h the
+// largest cell side, which with |∇f| ≤ L means f keeps that sign at n and
+// cannot reach zero within a cell of n. Settled nodes get the trilinear
+// interpolation of the corners (same sign); other cubes split in eight until
+// they are single cells. So full evaluations gather within a few cells of the
+// zero set, with a sparser lattice the farther from it, and no grid edge
+// with a sign change ever touches an interpolated node: marching cubes sees
+// exact values wherever it places a vertex. lipschitz ≤ 0 evaluates every node.
 void fill_brick(const Grid_3& grid, const std::array<int, 3>& b, const Cluster_evaluator& evaluate,
                 double lipschitz, float* v, Scratch& s) {
   constexpr int B = Grid_values::brick;
-  int first[3], last[3];
-  for (int a = 0; a < 3; ++a) first[a] = b[a] * B, last[a] = std::min(first[a] + B - 1, grid.cells[a]);
-  s.xs.clear();
-  s.local.clear();
-  if (lipschitz <= 0) {
-    for (int k = first[2]; k <= last[2]; ++k)
-      for (int j = first[1]; j <= last[1]; ++j)
-        for (int i = first[0]; i <= last[0]; ++i) {
-          s.xs.push_back(grid.node(i, j, k));
-          s.local.push_back(Grid_values::local_index(i - first[0], j - first[1], k - first[2]));
-        }
+  int first[3], extent[3];
+  for (int a = 0; a < 3; ++a) first[a] = b[a] * B, extent[a] = std::min(B, grid.cells[a] - first[a]);
+  const int size = lattice * lattice * lattice;
+  std::fill(s.state, s.state + size, char(unknown));
+  auto flush = [&] {  // evaluates the pending nodes as one cluster
+    s.evaluated += s.xs.size();
     s.out.resize(s.xs.size());
     evaluate(s.xs.data(), s.xs.size(), s.out.data());
-    for (std::size_t m = 0; m < s.xs.size(); ++m) v[s.local[m]] = float(s.out[m]);
-    return;
-  }
-  // Coarse lattice: first + 2m, clamped to the grid (5 per axis at most).
-  int coarse[3][5], n_coarse[3];
-  for (int a = 0; a < 3; ++a) {
-    n_coarse[a] = 0;
-    for (int m = 0; m <= B / 2; ++m) {
-      const int c = std::min(first[a] + 2 * m, grid.cells[a]);
-      if (n_coarse[a] == 0 || coarse[a][n_coarse[a] - 1] != c) coarse[a][n_coarse[a]++] = c;
-    }
-  }
-  for (int z = 0; z < n_coarse[2]; ++z)
-    for (int y = 0; y < n_coarse[1]; ++y)
-      for (int x = 0; x < n_coarse[0]; ++x) s.xs.push_back(grid.node(coarse[0][x], coarse[1][y], coarse[2][z]));
-  s.coarse.resize(s.xs.size());
-  evaluate(s.xs.data(), s.xs.size(), s.coarse.data());
-  auto coarse_value = [&](int x, int y, int z) { return s.coarse[std::size_t((z * n_coarse[1] + y) * n_coarse[0] + x)]; };
-
-  s.xs.clear();
-  for (int k = first[2]; k <= last[2]; ++k)
-    for (int j = first[1]; j <= last[1]; ++j)
-      for (int i = first[0]; i <= last[0]; ++i) {
-        const int node[3] = {i, j, k};
-        int lo[3], hi[3];  // indices into coarse[a] bracketing the node
-        double t[3], extent2 = 0;
-        for (int a = 0; a < 3; ++a) {
-          int q = 0;
-          while (q + 1 < n_coarse[a] && coarse[a][q + 1] <= node[a]) ++q;
-          lo[a] = q;
-          hi[a] = coarse[a][q] == node[a] || q + 1 >= n_coarse[a] ? q : q + 1;
-          const int span = coarse[a][hi[a]] - coarse[a][lo[a]];
-          t[a] = span ? double(node[a] - coarse[a][lo[a]]) / span : 0.0;
-          extent2 += CGAL::square(span * grid.cell_size[a]);
+    for (std::size_t m = 0; m < s.xs.size(); ++m) s.value[s.pending[m]] = s.out[m], s.state[s.pending[m]] = exact;
+    s.xs.clear();
+    s.pending.clear();
+  };
+  auto request = [&](int x, int y, int z) {
+    const int q = lattice_index(x, y, z);
+    if (s.state[q] == exact) return;
+    s.state[q] = exact;  // claimed; the value arrives with flush()
+    s.xs.push_back(grid.node(first[0] + x, first[1] + y, first[2] + z));
+    s.pending.push_back(q);
+  };
+  if (lipschitz <= 0) {
+    for (int z = 0; z <= std::min(extent[2], B - 1); ++z)
+      for (int y = 0; y <= std::min(extent[1], B - 1); ++y)
+        for (int x = 0; x <= std::min(extent[0], B - 1); ++x) request(x, y, z);
+    flush();
+  } else {
+    const double h = std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
+    s.cubes.assign(1, {0, 0, 0, extent[0], extent[1], extent[2]});
+    while (!s.cubes.empty()) {
+      for (const auto& c : s.cubes)
+        for (int k = 0; k < 8; ++k) request(k & 1 ? c[3] : c[0], k & 2 ? c[4] : c[1], k & 4 ? c[5] : c[2]);
+      flush();
+      s.next.clear();
+      for (const auto& c : s.cubes) {
+        double corner[8];
+        bool same_sign = true, single_cell = true;
+        for (int k = 0; k < 8; ++k) {
+          corner[k] = s.value[lattice_index(k & 1 ? c[3] : c[0], k & 2 ? c[4] : c[1], k & 4 ? c[5] : c[2])];
+          same_sign &= (corner[k] < 0) == (corner[0] < 0);
         }
-        const int local = Grid_values::local_index(i - first[0], j - first[1], k - first[2]);
-        if (lo[0] == hi[0] && lo[1] == hi[1] && lo[2] == hi[2]) {  // a coarse node itself
-          v[local] = float(coarse_value(lo[0], lo[1], lo[2]));
+        for (int a = 0; a < 3; ++a) single_cell &= c[3 + a] - c[a] <= 1;
+        if (single_cell) continue;
+        bool settled = same_sign;
+        for (int z = c[2]; z <= c[5] && settled; ++z)
+          for (int y = c[1]; y <= c[4] && settled; ++y)
+            for (int x = c[0]; x <= c[3] && settled; ++x) {
+              if (s.state[lattice_index(x, y, z)] == exact) continue;
+              bool by_some_corner = false;
+              for (int k = 0; k < 8 && !by_some_corner; ++k) {
+                const double d[3] = {double((k & 1 ? c[3] : c[0]) - x) * grid.cell_size[0],
+                                     double((k & 2 ? c[4] : c[1]) - y) * grid.cell_size[1],
+                                     double((k & 4 ? c[5] : c[2]) - z) * grid.cell_size[2]};
+                const double distance = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                by_some_corner = std::abs(corner[k]) > lipschitz * (distance + h);
+              }
+              settled = by_some_corner;
+            }
+        if (settled) {
+          for (int z = c[2]; z <= c[5]; ++z)
+            for (int y = c[1]; y <= c[4]; ++y)
+              for (int x = c[0]; x <= c[3]; ++x) {
+                const int q = lattice_index(x, y, z);
+                if (s.state[q] != unknown) continue;
+                const double t[3] = {c[3] > c[0] ? double(x - c[0]) / (c[3] - c[0]) : 0.0,
+                                     c[4] > c[1] ? double(y - c[1]) / (c[4] - c[1]) : 0.0,
+                                     c[5] > c[2] ? double(z - c[2]) / (c[5] - c[2]) : 0.0};
+                double interpolated = 0;
+                for (int k = 0; k < 8; ++k)
+                  interpolated += corner[k] * (k & 1 ? t[0] : 1 - t[0]) * (k & 2 ? t[1] : 1 - t[1]) *
+                                  (k & 4 ? t[2] : 1 - t[2]);
+                s.value[q] = interpolated, s.state[q] = proven;
+              }
           continue;
         }
-        const double bound = lipschitz * std::sqrt(extent2);
-        double corner[8], interpolated = 0;
-        bool proven = true;
-        for (int c = 0; c < 8 && proven; ++c) {
-          const int cx = c & 1 ? hi[0] : lo[0], cy = c & 2 ? hi[1] : lo[1], cz = c & 4 ? hi[2] : lo[2];
-          corner[c] = coarse_value(cx, cy, cz);
-          proven = std::abs(corner[c]) > bound && (corner[c] < 0) == (corner[0] < 0);
-          interpolated += corner[c] * (c & 1 ? t[0] : 1 - t[0]) * (c & 2 ? t[1] : 1 - t[1]) * (c & 4 ? t[2] : 1 - t[2]);
+        // Split at the midpoints along every axis longer than one cell.
+        int cut[3][3], parts[3];
+        for (int a = 0; a < 3; ++a) {
+          const int lo = c[a], hi = c[3 + a];
+          if (hi - lo >= 2) cut[a][0] = lo, cut[a][1] = (lo + hi) / 2, cut[a][2] = hi, parts[a] = 2;
+          else cut[a][0] = lo, cut[a][1] = hi, parts[a] = 1;
         }
-        if (proven) {
-          v[local] = float(interpolated);
-        } else {
-          s.xs.push_back(grid.node(i, j, k));
-          s.local.push_back(local);
-        }
+        for (int pz = 0; pz < parts[2]; ++pz)
+          for (int py = 0; py < parts[1]; ++py)
+            for (int px = 0; px < parts[0]; ++px)
+              s.next.push_back({cut[0][px], cut[1][py], cut[2][pz], cut[0][px + 1], cut[1][py + 1], cut[2][pz + 1]});
       }
-  s.out.resize(s.xs.size());
-  evaluate(s.xs.data(), s.xs.size(), s.out.data());
-  for (std::size_t m = 0; m < s.xs.size(); ++m) v[s.local[m]] = float(s.out[m]);
+      std::swap(s.cubes, s.next);
+    }
+  }
+  for (int z = 0; z < B; ++z)
+    for (int y = 0; y < B; ++y)
+      for (int x = 0; x < B; ++x) {
+        const int q = lattice_index(x, y, z);
+        if (x <= extent[0] && y <= extent[1] && z <= extent[2] && s.state[q] != unknown)
+          v[Grid_values::local_index(x, y, z)] = float(s.value[q]);
+      }
 }
 
 }  // namespace
 
-void evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys, const Cluster_evaluator& evaluate,
+std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys, const Cluster_evaluator& evaluate,
                      double lipschitz, int threads, const std::function<bool(std::size_t, std::size_t)>& progress) {
   const Grid_3& grid = values.grid();
   std::vector<std::size_t> slots;
@@ -179,6 +213,7 @@ void evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys
   const std::ptrdiff_t n = std::ptrdiff_t(slots.size());
   std::atomic<std::size_t> done{0};
   std::atomic<bool> cancelled{false};
+  std::atomic<std::size_t> evaluated{0};
 #ifdef _OPENMP
   const int team = team_size(threads);
 #pragma omp parallel num_threads(team)
@@ -200,9 +235,11 @@ void evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys
 #endif
       if (progress && reporter && !progress(finished, std::size_t(n))) cancelled = true;
     }
+    evaluated += scratch.evaluated;
   }
   (void)threads;
   if (cancelled) throw Cancelled();
+  return evaluated;
 }
 
 }  // namespace mlsurf

@@ -92,26 +92,56 @@ struct Prior {
   Vector_3 weight_gradient = CGAL::NULL_VECTOR;  // ∇λ
 };
 
+// The normal equations' upper triangle (packed row by row) and right-hand
+// side, Σ w b bᵀ and Σ w d b, four neighbours at a time, one per lane of a
+// vector type: written one neighbour at a time, GCC leaves this loop (about
+// half of a whole reconstruction) as dependent scalar updates. The lanes are
+// summed in a fixed order, so the result depends on the neighbours alone.
+template <int N>
+void accumulate_normal_equations(const std::vector<Neighbour>& nb, double* m, double* rhs) {
+  typedef double Lanes __attribute__((vector_size(32)));  // GCC/Clang vector extension: 4 doubles
+  constexpr int packed = N * (N + 1) / 2;
+  Lanes acc[packed + N];
+  for (Lanes& a : acc) a = Lanes{0, 0, 0, 0};
+  const std::size_t count = nb.size();
+  for (std::size_t j = 0; j < count; j += 4) {
+    Lanes u[3] = {}, w = {}, d = {};  // the last block's missing lanes stay zero: no weight
+    for (std::size_t l = 0; l < 4 && j + l < count; ++l) {
+      const Neighbour& n = nb[j + l];
+      u[0][l] = n.u[0], u[1][l] = n.u[1], u[2][l] = n.u[2];
+      w[l] = n.w;
+      d[l] = n.d;
+    }
+    Lanes b[N];
+    b[0] = Lanes{1, 1, 1, 1};
+    if constexpr (N >= 4) b[1] = u[0], b[2] = u[1], b[3] = u[2];
+    if constexpr (N == 10) {
+      b[4] = u[0] * u[0], b[5] = u[1] * u[1], b[6] = u[2] * u[2];
+      b[7] = u[0] * u[1], b[8] = u[0] * u[2], b[9] = u[1] * u[2];
+    }
+    int q = 0;
+    for (int i = 0; i < N; ++i) {
+      const Lanes wb = w * b[i];
+      for (int k = i; k < N; ++k, ++q) acc[q] += wb * b[k];
+      acc[packed + i] += wb * d;
+    }
+  }
+  for (int q = 0; q < packed + N; ++q) {
+    const double sum = (acc[q][0] + acc[q][1]) + (acc[q][2] + acc[q][3]);
+    if (q < packed) m[q] = sum;
+    else rhs[q - packed] = sum;
+  }
+}
+
 // Solves the weighted fit with N basis terms; false when it is ill-posed.
 template <int N>
 bool fit(const std::vector<Neighbour>& nb, const Prior& prior, double s, double& value, Vector_3* gradient) {
   if (nb.size() < std::size_t(N) && N > 1) return false;
   using Matrix = Eigen::Matrix<double, N, N>;
   using Vector = Eigen::Matrix<double, N, 1>;
-  // The normal equations' upper triangle, packed in plain arrays: the
-  // compiler unrolls and vectorises this hot loop, Eigen's rankUpdate on a
-  // fixed 10×10 it does not (it was 30% of a whole reconstruction).
   constexpr int packed = N * (N + 1) / 2;
-  double m[packed] = {}, rhs[N] = {};
-  for (const Neighbour& n : nb) {
-    const Vector b = basis<N>(n.u);
-    double wb[N];
-    for (int i = 0; i < N; ++i) wb[i] = n.w * b(i);
-    int q = 0;
-    for (int i = 0; i < N; ++i)
-      for (int j = i; j < N; ++j) m[q++] += wb[i] * b(j);
-    for (int i = 0; i < N; ++i) rhs[i] += wb[i] * n.d;
-  }
+  double m[packed], rhs[N];
+  accumulate_normal_equations<N>(nb, m, rhs);
   Matrix M;
   Vector r;
   for (int i = 0, q = 0; i < N; ++i) {
@@ -178,18 +208,33 @@ struct Mls_implicit_function_3::State {
   // Fills `nb` with the candidates (sorted by index) within the support of x;
   // returns their total weight.
   double gather(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb) const {
+    // The default weight inlined: this loop runs over every candidate of every node.
+    if (options.weight.kind == Weight_function::Kind::wendland)
+      return gather_with(x, candidates, nb, [](double r2, double h, double& w, double& g) {
+        const double t = std::sqrt(r2) / h, s = 1.0 - t, s3 = s * s * s;
+        w = s3 * s * (4.0 * t + 1.0);
+        g = -20.0 * s3 / (h * h);
+      });
+    return gather_with(x, candidates, nb,
+                       [this](double r2, double h, double& w, double& g) { options.weight.evaluate(r2, h, w, g); });
+  }
+
+  template <class Weight>
+  double gather_with(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb,
+                     const Weight& weight) const {
     nb.clear();
     double total = 0;
     const double inv_s = 1.0 / support;
+    const double px = x.x(), py = x.y(), pz = x.z();
     const bool normal_method = options.method != Mls_options::Method::constraint;
     for (std::size_t j : candidates) {
       const Site& c = sites[j];
-      const double dx = c.x - x.x(), dy = c.y - x.y(), dz = c.z - x.z();
+      const double dx = c.x - px, dy = c.y - py, dz = c.z - pz;
       const double r2 = dx * dx + dy * dy + dz * dz;
       if (!(r2 < c.support2)) continue;
-      Neighbour n;
+      Neighbour& n = nb.emplace_back();
       n.u[0] = dx * inv_s, n.u[1] = dy * inv_s, n.u[2] = dz * inv_s;
-      options.weight.evaluate(r2, c.h, n.w, n.g);
+      weight(r2, c.h, n.w, n.g);
       if (normal_method) {
         n.d = -(dx * c.nx + dy * c.ny + dz * c.nz);  // S_k(x) = (x − p_k)·n_k
         n.dd[0] = c.nx, n.dd[1] = c.ny, n.dd[2] = c.nz;
@@ -198,7 +243,6 @@ struct Mls_implicit_function_3::State {
         n.dd[0] = n.dd[1] = n.dd[2] = 0.0;
       }
       total += n.w;
-      nb.push_back(n);
     }
     return total;
   }
@@ -419,17 +463,49 @@ void Mls_implicit_function_3::evaluate(const std::vector<Point_3>& xs, std::vect
 void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n, double* values,
                                                Vector_3* gradients) const noexcept {
   if (n == 0) return;
-  thread_local std::vector<std::size_t> candidates;
+  thread_local std::vector<std::size_t> candidates, octant_candidates;
   thread_local std::vector<Neighbour> nb;
-  double cx = 0, cy = 0, cz = 0;
-  for (std::size_t i = 0; i < n; ++i) cx += xs[i].x(), cy += xs[i].y(), cz += xs[i].z();
-  const Point_3 centre(cx / double(n), cy / double(n), cz / double(n));
+  thread_local std::vector<std::uint32_t> order;
+  // One search for the cluster's bounding ball, then, for clusters worth it,
+  // one candidate list per octant of its bounding box: each node then tests
+  // the sites near its octant only (about half as many on a brick).
+  CGAL::Bbox_3 box = xs[0].bbox();
+  for (std::size_t i = 1; i < n; ++i) box += xs[i].bbox();
+  const Point_3 centre((box.xmin() + box.xmax()) / 2, (box.ymin() + box.ymax()) / 2, (box.zmin() + box.zmax()) / 2);
   double spread2 = 0;
   for (std::size_t i = 0; i < n; ++i) spread2 = std::max(spread2, CGAL::squared_distance(centre, xs[i]));
-  state_->sites_index().within_radius(centre, (state_->support + std::sqrt(spread2)) * (1 + 1e-9), candidates);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double v = state_->evaluate(xs[i], candidates, nb, gradients ? gradients + i : nullptr);
+  const double support = state_->support;
+  state_->sites_index().within_radius(centre, (support + std::sqrt(spread2)) * (1 + 1e-9), candidates);
+  auto evaluate_one = [&](std::size_t i, const std::vector<std::size_t>& list) {
+    const double v = state_->evaluate(xs[i], list, nb, gradients ? gradients + i : nullptr);
     if (values) values[i] = v;
+  };
+  if (n < 16) {
+    for (std::size_t i = 0; i < n; ++i) evaluate_one(i, candidates);
+    return;
+  }
+  const double mid[3] = {centre.x(), centre.y(), centre.z()};
+  auto octant_of = [&](const Point_3& x) { return (x.x() > mid[0]) | (x.y() > mid[1]) << 1 | (x.z() > mid[2]) << 2; };
+  order.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return octant_of(xs[a]) < octant_of(xs[b]); });
+  for (std::size_t begin = 0; begin < n;) {
+    const int octant = octant_of(xs[order[begin]]);
+    std::size_t end = begin;
+    CGAL::Bbox_3 part = xs[order[begin]].bbox();
+    while (end < n && octant_of(xs[order[end]]) == octant) part += xs[order[end++]].bbox();
+    const Point_3 part_centre((part.xmin() + part.xmax()) / 2, (part.ymin() + part.ymax()) / 2,
+                              (part.zmin() + part.zmax()) / 2);
+    double part_spread2 = 0;
+    for (std::size_t q = begin; q < end; ++q)
+      part_spread2 = std::max(part_spread2, CGAL::squared_distance(part_centre, xs[order[q]]));
+    const double reach2 = CGAL::square((support + std::sqrt(part_spread2)) * (1 + 1e-9));
+    octant_candidates.clear();
+    for (std::size_t j : candidates)  // stays sorted by index, as gather() wants
+      if (CGAL::squared_distance(part_centre, state_->sites_index().point(j)) <= reach2) octant_candidates.push_back(j);
+    for (std::size_t q = begin; q < end; ++q) evaluate_one(order[q], octant_candidates);
+    begin = end;
   }
 }
 

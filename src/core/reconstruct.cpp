@@ -35,7 +35,7 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"diagonal\": " << diagonal << ",\n  \"radius\": " << radius << ",\n  \"support\": " << support
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
-    << ",\n  \"band_bricks\": " << band_bricks << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
+    << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
     << ",\n  \"removed_components\": " << removed_components << ",\n  \"peak_memory_bytes\": " << peak_memory_bytes
     << ",\n  \"stages\": {";
   for (std::size_t i = 0; i < stages.size(); ++i)
@@ -123,7 +123,7 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
   report.grid_memory_bytes = values->memory_bytes();
   watch.lap("grid");
 
-  evaluate_bricks(
+  report.evaluations = evaluate_bricks(
       *values, narrow.band,
       [&](const Point_3* xs, std::size_t n, double* out) { function->evaluate_cluster(xs, n, out); },
       options.dense ? 0.0 : options.lipschitz, options.threads,
