@@ -157,7 +157,11 @@ bool fit(const std::vector<Neighbour>& nb, const Prior& prior, double s, double&
     r += prior.weight * target;
   }
   Eigen::LDLT<Matrix> ldlt(M);
-  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-10)) return false;
+  // Conditioning estimated from the pivots, min |D| / max |D|: Eigen's
+  // rcond() runs extra solves that cost a tenth of the whole evaluation.
+  if (ldlt.info() != Eigen::Success) return false;
+  const auto pivots = ldlt.vectorD().cwiseAbs();
+  if (!(pivots.minCoeff() > 1e-10 * pivots.maxCoeff())) return false;
   const Vector c = ldlt.solve(r);
   if (!std::isfinite(c(0))) return false;
   value = c(0);
