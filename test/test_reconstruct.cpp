@@ -197,3 +197,24 @@ TEST(Reconstruct, AssignmentSphereIsCloseToItsOwnMesh) {
   for (const Point_3& p : r.mesh.vertices)
     EXPECT_NEAR(std::sqrt((p - CGAL::ORIGIN).squared_length()), 1.0, 0.02);
 }
+
+TEST(Reconstruct, MemoryLimitFailsBeforeAllocatingAndNamesAResolutionThatFits) {
+  const Point_cloud cloud = sample_shape(*make_sphere(), {5000, 36});
+  Reconstruction_options o;
+  o.grid.resolution = {160, 0, 0};
+  const Reconstruction free_run = reconstruct_surface(cloud, o);
+  o.memory_limit = free_run.report.grid_memory_bytes / 3;
+  try {
+    reconstruct_surface(cloud, o);
+    FAIL() << "the limit was not enforced";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("memory limit"), std::string::npos) << message;
+    const std::size_t at = message.find("--resolution ");
+    ASSERT_NE(at, std::string::npos) << message;
+    o.grid.resolution = {std::stoi(message.substr(at + 13)), 0, 0};
+  }
+  const Reconstruction limited = reconstruct_surface(cloud, o);  // the suggestion fits
+  EXPECT_LE(limited.report.grid_memory_bytes, o.memory_limit);
+  EXPECT_TRUE(limited.report.topology.watertight());
+}

@@ -35,7 +35,9 @@ class Grid_values {
 
   std::size_t brick_count() const { return keys_.size(); }
   std::size_t node_count() const { return keys_.size() * brick_nodes; }
-  std::size_t memory_bytes() const { return values_.size() * sizeof(float) + keys_.size() * 32; }
+  std::size_t memory_bytes() const { return memory_bytes(keys_.size()); }
+  /// What `bricks` allocated bricks take: values, key and hash entry.
+  static std::size_t memory_bytes(std::size_t bricks) { return bricks * (brick_nodes * sizeof(float) + 32); }
   std::uint64_t key(std::size_t slot) const { return keys_[slot]; }
   std::array<int, 3> brick_coordinates(std::size_t slot) const { return decode(keys_[slot]); }
   float* brick_values(std::size_t slot) { return values_.data() + slot * brick_nodes; }

@@ -40,6 +40,11 @@ struct Reconstruction_options {
   /// are within about a degree on a grid finer than the spacing, at a small
   /// fraction of the cost (hound.off, resolution 200: 1.07 s against 0.01 s).
   bool exact_normals = false;
+  /// Upper bound on the grid's memory in bytes (0: none): the band's bricks,
+  /// their shell and the region labels, the largest allocation of a run.
+  /// Checked before anything is allocated; a grid that needs more fails with
+  /// an Error that names the resolution that fits.
+  std::size_t memory_limit = 0;
   int threads = 0;     ///< 0: all cores
   bool dense = false;  ///< evaluate every grid node exactly (reference mode; memory ∝ R³)
   Progress progress;

@@ -60,6 +60,8 @@ mesh:
   --exact-normals    vertex normals from the gradient of f (refits f at every
                      vertex) instead of differences on the grid
   --threads T        worker threads (default 0: all cores)
+  --memory-limit S   fail before allocating if the grid needs more than S
+                     (e.g. 512M, 2G), naming a resolution that fits
 normals:
   --estimate-normals estimate and orient normals first (for files with none
                      or untrusted ones); --normal-method (pca, jet), --k,

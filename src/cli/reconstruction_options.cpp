@@ -1,6 +1,9 @@
 // The reconstruction options shared by `reconstruct` and `compare`.
 #include <mlsurf/error.h>
 
+#include <cmath>
+#include <string>
+
 #include "arguments.h"
 #include "commands.h"
 
@@ -9,10 +12,30 @@ namespace mlsurf::cli {
 std::set<std::string> reconstruction_value_options() {
   return {"--degree", "--sigma-r", "--sigma-n", "--iterations", "--weight", "--power", "--radius", "--epsilon",
           "--far-field-weight", "--resolution", "--cell-size", "--lipschitz", "--align", "--min-component",
-          "--threads", "--k", "--orient", "--viewpoint", "--normal-method"};
+          "--threads", "--memory-limit", "--k", "--orient", "--viewpoint", "--normal-method"};
 }
 
 std::set<std::string> reconstruction_flags() { return {"--estimate-normals", "--dense", "--adaptive-radius", "--project", "--exact-normals"}; }
+
+// "512M", "2G", "1.5G", "800000K" or plain bytes.
+std::size_t parse_bytes(const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  const std::string unit = text.substr(used);
+  double scale = 0;
+  if (unit.empty() || unit == "B") scale = 1;
+  else if (unit == "K" || unit == "KiB") scale = 1024.0;
+  else if (unit == "M" || unit == "MiB") scale = 1048576.0;
+  else if (unit == "G" || unit == "GiB") scale = 1073741824.0;
+  if (used == 0 || scale == 0 || !(value > 0) || !std::isfinite(value))
+    throw Error("bad --memory-limit '" + text + "'; give a size such as 512M or 2G");
+  return std::size_t(value * scale);
+}
 
 Reconstruction_options parse_reconstruction_options(const Arguments& args) {
   Reconstruction_options o;
@@ -38,6 +61,7 @@ Reconstruction_options parse_reconstruction_options(const Arguments& args) {
   o.project = args.has("--project");
   o.exact_normals = args.has("--exact-normals");
   o.threads = args.get_int("--threads", 0);
+  if (args.has("--memory-limit")) o.memory_limit = parse_bytes(args.get("--memory-limit"));
   o.validate();
   return o;
 }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace mlsurf {
@@ -67,6 +68,27 @@ std::size_t count_nodes_inside(const Grid_3& grid, const std::vector<std::uint64
   return total;
 }
 
+// build_narrow_band()'s one int per brick of the whole grid.
+std::size_t region_label_bytes(const Grid_values& values) {
+  const auto n = values.brick_counts();
+  return std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]) * sizeof(int);
+}
+
+// Throws when `bytes` exceed the limit, naming a resolution that would fit:
+// memory ∝ resolution³, as the band is as wide as the support in space, so
+// its thickness in cells grows with the resolution.
+void require_memory(std::size_t bytes, const Grid_3& grid, std::size_t limit) {
+  if (limit == 0 || bytes <= limit) return;
+  const int longest = std::max({grid.cells[0], grid.cells[1], grid.cells[2]});
+  const int fits = int(longest * std::cbrt(double(limit) / double(bytes)) * 0.95);
+  char message[256];
+  std::snprintf(message, sizeof message,
+                "the grid needs %.0f MiB at %d cells along its longest side, over the memory limit of %.0f MiB; "
+                "try --resolution %d or less, or raise --memory-limit",
+                double(bytes) / 1048576.0, longest, double(limit) / 1048576.0, std::max(fits, 1));
+  throw Error(message);
+}
+
 class Stopwatch {
  public:
   explicit Stopwatch(Reconstruction_report& report) : report_(report) {}
@@ -111,9 +133,15 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
   auto values = std::make_shared<Grid_values>(grid);
   Narrow_band narrow;
   if (options.dense) {
+    const auto n = values->brick_counts();
+    require_memory(Grid_values::memory_bytes(std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2])), grid,
+                   options.memory_limit);
     values->allocate_all();
   } else {
+    require_memory(region_label_bytes(*values), grid, options.memory_limit);
     narrow = build_narrow_band(grid, cloud.points, band, [&](const Point_3& x) { return function->far_field(x); });
+    require_memory(Grid_values::memory_bytes(narrow.band.size() + narrow.shell.size()) + region_label_bytes(*values),
+                   grid, options.memory_limit);
     allocate_narrow_band(*values, narrow, band);
   }
   report.grid_cells = grid.cells;
