@@ -52,21 +52,32 @@ TEST(Normals, MstOrientsTheTorusOutward) {
 }
 
 TEST(Normals, MstOrientsHoundOutwardExceptItsHead) {
-  // Known gap: hound's head (ears, lips, the mouth's inside) still defeats the
-  // spanning tree; 10.4% of all normals, nearly all in the head, end up
-  // flipped (CGAL's own MST: 13.8%). The bound guards the gain; the goal is 0.
+  // Known gap: hound's thin parts (ears, lips, the mouth's inside), where the
+  // voxel test cannot tell the sides apart, still defeat the spanning tree:
+  // 7.0% of all normals end up flipped (10.4% without the exterior seeds,
+  // CGAL's own MST 13.8%). The bound guards the gain; the goal is 0.
   MLSURF_REQUIRE_DATA(path, "assignment/hound.off");
   Point_cloud cloud = read_points(path);
   const std::vector<Vector_3> truth = cloud.normals;
   estimate_normals(cloud);
   const Normal_comparison c = compare_normals(cloud.normals, truth);
-  EXPECT_LT(c.flipped_fraction, 0.11);
+  EXPECT_LT(c.flipped_fraction, 0.075);
   EXPECT_LT(c.median, 10.0);
   Point_cloud with_cgal = read_points(path);
   Normal_estimation_options o;
   o.orientation = Normal_estimation_options::Orientation::cgal_mst;
   estimate_normals(with_cgal, o);
   EXPECT_LT(c.flipped_fraction, compare_normals(with_cgal.normals, truth).flipped_fraction);
+}
+
+TEST(Normals, ExteriorSeedsOrientTheSparseBunny) {
+  // bunny-500.off: the tree alone, from the farthest point, oriented 89.6% of
+  // the normals inward; seeds from the flood-filled exterior fix most of it.
+  MLSURF_REQUIRE_DATA(path, "assignment/bunny-500.off");
+  Point_cloud cloud = read_points(path);
+  const std::vector<Vector_3> truth = cloud.normals;
+  estimate_normals(cloud);
+  EXPECT_LT(compare_normals(cloud.normals, truth).flipped_fraction, 0.11);
 }
 
 TEST(Normals, ViewpointAndReferenceOrientations) {

@@ -37,9 +37,84 @@ Normal_estimation_options::Orientation Normal_estimation_options::parse_orientat
 
 namespace {
 
+// Which way each normal faces, seen from a voxelisation of the points (cells
+// of two mean spacings, dilated once so sampling gaps close) whose exterior is
+// flood-filled from the grid's boundary: +1 when the first free cell along +n
+// is exterior and the first along −n enclosed, −1 for the reverse, 0 where the
+// test cannot tell (thin parts, where both sides are exterior; open scans,
+// where the flood leaks in).
+std::vector<signed char> exterior_votes(const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
+                                        double spacing) {
+  std::vector<signed char> votes(points.size(), 0);
+  const double cell = 2 * spacing;
+  CGAL::Bbox_3 box = CGAL::bbox_3(points.begin(), points.end());
+  const int pad = 5;
+  const long dilation = 1;  // 2 closes more gaps, but fills thin parts: hound.off 8.1% flipped against 7.0%
+  long size[3];
+  double low[3] = {box.xmin(), box.ymin(), box.zmin()};
+  for (int a = 0; a < 3; ++a) {
+    size[a] = long(std::ceil((box.max(a) - box.min(a)) / cell)) + 2 * pad + 1;
+    low[a] -= pad * cell;
+  }
+  if (!(cell > 0) || double(size[0]) * double(size[1]) * double(size[2]) > 64e6) return votes;  // too fine: skip
+  auto index = [&](const Point_3& p, long& q) {
+    long c[3];
+    for (int a = 0; a < 3; ++a) {
+      c[a] = long(std::floor((p[a] - low[a]) / cell));
+      if (c[a] < 0 || c[a] >= size[a]) return false;
+    }
+    q = (c[2] * size[1] + c[1]) * size[0] + c[0];
+    return true;
+  };
+  enum : char { empty = 0, occupied = 1, exterior = 2 };
+  std::vector<char> cells(std::size_t(size[0] * size[1] * size[2]), empty);
+  for (const Point_3& p : points) {
+    long q;
+    if (!index(p, q)) continue;
+    for (long dz = -dilation; dz <= dilation; ++dz)  // the pad keeps these inside the grid
+      for (long dy = -dilation; dy <= dilation; ++dy)
+        for (long dx = -dilation; dx <= dilation; ++dx) cells[std::size_t(q + (dz * size[1] + dy) * size[0] + dx)] = occupied;
+  }
+  std::vector<long> stack{0};
+  cells[0] = exterior;
+  while (!stack.empty()) {
+    const long q = stack.back();
+    stack.pop_back();
+    const long x = q % size[0], y = (q / size[0]) % size[1], z = q / (size[0] * size[1]);
+    const long step[3] = {1, size[0], size[0] * size[1]};
+    const long at[3] = {x, y, z};
+    for (int a = 0; a < 3; ++a)
+      for (int s = -1; s <= 1; s += 2) {
+        if (at[a] + s < 0 || at[a] + s >= size[a]) continue;
+        const long r = q + s * step[a];
+        if (cells[std::size_t(r)] == empty) cells[std::size_t(r)] = exterior, stack.push_back(r);
+      }
+  }
+  // The first unoccupied cell met walking from p along ±n, half a cell per step.
+  auto first_free = [&](const Point_3& p, const Vector_3& direction) {
+    for (int step = 1; step <= 16; ++step) {
+      long q;
+      if (!index(p + (0.5 * step * cell) * direction, q)) return char(exterior);
+      if (cells[std::size_t(q)] != occupied) return cells[std::size_t(q)];
+    }
+    return char(occupied);
+  };
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const char f = first_free(points[i], normals[i]), b = first_free(points[i], -normals[i]);
+    if (f == exterior && b == empty) votes[i] = 1;
+    else if (f == empty && b == exterior) votes[i] = -1;
+  }
+  return votes;
+}
+
 // Orients `normals` by Prim's algorithm on the symmetric k-neighbour graph
-// with the tangent-plane-aware cost; returns the number of graph components.
-std::size_t orient_along_tree(const std::vector<Point_3>& points, std::vector<Vector_3>& normals, int k) {
+// with the tangent-plane-aware cost, grown from every point whose side
+// exterior_votes() tells at once (a spanning forest whose roots are right by
+// construction, so a wrong turn in the tree stays local); where no vote
+// reaches, from the point farthest from the centroid. Returns the number of
+// components of the graph.
+std::size_t orient_along_tree(const std::vector<Point_3>& points, std::vector<Vector_3>& normals, int k,
+                              double spacing) {
   const Point_index index(points);
   const std::size_t n = points.size();
   std::vector<std::vector<std::uint32_t>> neighbours(n);
@@ -73,16 +148,43 @@ std::size_t orient_along_tree(const std::vector<Point_3>& points, std::vector<Ve
     const double da = CGAL::squared_distance(points[a], centroid), db = CGAL::squared_distance(points[b], centroid);
     return da != db ? da > db : a < b;
   });
-  std::vector<char> done(n, 0);
   std::size_t components = 0;
+  {
+    std::vector<char> seen(n, 0);
+    std::vector<std::uint32_t> stack;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (seen[i]) continue;
+      ++components;
+      seen[i] = 1;
+      stack.assign(1, i);
+      while (!stack.empty()) {
+        const std::uint32_t v = stack.back();
+        stack.pop_back();
+        for (std::uint32_t j : neighbours[v])
+          if (!seen[j]) seen[j] = 1, stack.push_back(j);
+      }
+    }
+  }
+  std::vector<char> done(n, 0);
   using Entry = std::tuple<double, std::uint32_t, std::uint32_t>;  // cost, to, from
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  const std::vector<signed char> votes = exterior_votes(points, normals, spacing);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (!votes[i]) continue;
+    if (votes[i] < 0) normals[i] = -normals[i];
+    done[i] = 1;
+  }
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (votes[i])
+      for (std::uint32_t j : neighbours[i])
+        if (!done[j]) queue.emplace(cost(i, j), j, i);
   for (std::uint32_t seed : order) {
-    if (done[seed]) continue;
-    ++components;
-    if ((points[seed] - centroid) * normals[seed] < 0) normals[seed] = -normals[seed];
-    done[seed] = 1;
-    for (std::uint32_t j : neighbours[seed]) queue.emplace(cost(seed, j), j, seed);
+    if (done[seed] && queue.empty()) continue;
+    if (!done[seed]) {
+      if ((points[seed] - centroid) * normals[seed] < 0) normals[seed] = -normals[seed];
+      done[seed] = 1;
+      for (std::uint32_t j : neighbours[seed]) queue.emplace(cost(seed, j), j, seed);
+    }
     while (!queue.empty()) {
       const auto [c, to, from] = queue.top();
       queue.pop();
@@ -135,7 +237,8 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
     if (options.orientation == Orientation::reference && cloud.normals[i] * n < 0) n = -n;
     normals[i] = n;
   }
-  if (options.orientation == Orientation::mst) report.components = orient_along_tree(cloud.points, normals, options.k);
+  if (options.orientation == Orientation::mst)
+    report.components = orient_along_tree(cloud.points, normals, options.k, mean_spacing(Point_index(cloud.points)));
   cloud.normals = std::move(normals);
   cloud.invalid_normals = 0;
   return report;
