@@ -9,9 +9,11 @@
 # it can), Open3D's screened Poisson at depth d against mlsurf at resolution
 # 2^d. Each row is one whole process: wall time and peak memory from
 # /usr/bin/time, and the F-score at 1% against the reference mesh from
-# `mlsurf metrics` (100k samples per surface). Inputs: hound.off (its own
-# triangles are the reference), horse.off (no reference), and 100k and 1M
-# samples of ../shared/data/meshes/bunny.off drawn with `mlsurf sample`.
+# `mlsurf metrics` (100k samples per surface). Inputs: the assignment files
+# (sphere, cat, luigi and hound carry closed triangle meshes that serve as
+# the reference; the others have none), at a depth that suits their size, and
+# 100k and 1M samples of ../shared/data/meshes/bunny.off drawn with
+# `mlsurf sample`. MLSURF_BENCH_1024=0 skips the longest target run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -64,6 +66,11 @@ while read -r name input reference depth; do
   cell() { [ "$1" = failed ] || [ "$1" = "-" ] && { echo "$1"; return; }; echo "${1%% *} s, ${1##* } MiB, $2"; }
   echo "| $name | $depth / $res | $(cell "$m" "$(f_score "$out/$name-mlsurf.ply" "$reference")") | $(cell "$c" "$(f_score "$out/$name-cgal.ply" "$reference")") | $(cell "$o" "$(f_score "$out/$name-open3d.ply" "$reference")") | $(ratio "$c" "$m") | $(ratio "$o" "$m") |"
 done <<INPUTS
+sphere $data/assignment/sphere.off $data/assignment/sphere.off 6
+cat $data/assignment/cat.off $data/assignment/cat.off 6
+luigi $data/assignment/luigi.off $data/assignment/luigi.off 7
+bunny-500 $data/assignment/bunny-500.off - 6
+bunny-1000 $data/assignment/bunny-1000.off - 7
 hound $data/assignment/hound.off $data/assignment/hound.off 8
 horse $data/assignment/horse.off - 8
 bunny-100k $out/bunny-100k.ply $data/meshes/bunny.off 8
