@@ -54,14 +54,14 @@ TEST(Normals, MstOrientsTheTorusOutward) {
 TEST(Normals, MstOrientsHoundOutwardExceptItsHead) {
   // Known gap: hound's thin parts (ears, lips, the mouth's inside), where the
   // voxel test cannot tell the sides apart, still defeat the spanning tree:
-  // 7.0% of all normals end up flipped (10.4% without the exterior seeds,
+  // 6.0% of all normals end up flipped (10.4% without the exterior seeds,
   // CGAL's own MST 13.8%). The bound guards the gain; the goal is 0.
   MLSURF_REQUIRE_DATA(path, "assignment/hound.off");
   Point_cloud cloud = read_points(path);
   const std::vector<Vector_3> truth = cloud.normals;
   estimate_normals(cloud);
   const Normal_comparison c = compare_normals(cloud.normals, truth);
-  EXPECT_LT(c.flipped_fraction, 0.075);
+  EXPECT_LT(c.flipped_fraction, 0.065);
   EXPECT_LT(c.median, 10.0);
   Point_cloud with_cgal = read_points(path);
   Normal_estimation_options o;

@@ -20,7 +20,7 @@ struct Normal_estimation_options {
     /// that way (its ears, legs and tail); this cost flips none. The tree
     /// grows from seeds whose side a flood fill of a voxelisation settles (the
     /// first free cell along +n is outside, along −n enclosed), so a wrong turn
-    /// stays local (hound.off: 7.0% flipped, against 10.4% from one seed;
+    /// stays local (hound.off: 6.0% flipped, against 10.4% from one seed;
     /// bunny-500.off 9.8% against 89.6%); a component no seed reaches starts
     /// from its point farthest from the centroid, pointed away.
     mst,

@@ -40,9 +40,10 @@ namespace {
 // Which way each normal faces, seen from a voxelisation of the points (cells
 // of two mean spacings, dilated once so sampling gaps close) whose exterior is
 // flood-filled from the grid's boundary: +1 when the first free cell along +n
-// is exterior and the first along −n enclosed, −1 for the reverse, 0 where the
-// test cannot tell (thin parts, where both sides are exterior; open scans,
-// where the flood leaks in).
+// is exterior and the first along −n inside (an enclosed region of at least a
+// tenth of the largest), −1 for the reverse, 0 where the test cannot tell
+// (thin parts, where both sides are exterior; open scans, where the flood
+// leaks in; small pockets; walks that leave the point's own shell).
 std::vector<signed char> exterior_votes(const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
                                         double spacing) {
   std::vector<signed char> votes(points.size(), 0);
@@ -66,7 +67,7 @@ std::vector<signed char> exterior_votes(const std::vector<Point_3>& points, cons
     q = (c[2] * size[1] + c[1]) * size[0] + c[0];
     return true;
   };
-  enum : char { empty = 0, occupied = 1, exterior = 2 };
+  enum : char { empty = 0, occupied = 1, exterior = 2, pocket = 3, inside = 4 };
   std::vector<char> cells(std::size_t(size[0] * size[1] * size[2]), empty);
   for (const Point_3& p : points) {
     long q;
@@ -75,24 +76,44 @@ std::vector<signed char> exterior_votes(const std::vector<Point_3>& points, cons
       for (long dy = -dilation; dy <= dilation; ++dy)
         for (long dx = -dilation; dx <= dilation; ++dx) cells[std::size_t(q + (dz * size[1] + dy) * size[0] + dx)] = occupied;
   }
-  std::vector<long> stack{0};
-  cells[0] = exterior;
-  while (!stack.empty()) {
-    const long q = stack.back();
-    stack.pop_back();
-    const long x = q % size[0], y = (q / size[0]) % size[1], z = q / (size[0] * size[1]);
+  // Turns the `from` cells connected to `start` (6-neighbours) into `to`; returns how many.
+  std::vector<long> stack;
+  auto flood = [&](long start, char from, char to) {
+    std::size_t count = 1;
+    cells[std::size_t(start)] = to;
+    stack.assign(1, start);
     const long step[3] = {1, size[0], size[0] * size[1]};
-    const long at[3] = {x, y, z};
-    for (int a = 0; a < 3; ++a)
-      for (int s = -1; s <= 1; s += 2) {
-        if (at[a] + s < 0 || at[a] + s >= size[a]) continue;
-        const long r = q + s * step[a];
-        if (cells[std::size_t(r)] == empty) cells[std::size_t(r)] = exterior, stack.push_back(r);
-      }
-  }
-  // The first unoccupied cell met walking from p along ±n, half a cell per step.
+    while (!stack.empty()) {
+      const long q = stack.back();
+      stack.pop_back();
+      const long at[3] = {q % size[0], (q / size[0]) % size[1], q / (size[0] * size[1])};
+      for (int a = 0; a < 3; ++a)
+        for (int s = -1; s <= 1; s += 2) {
+          if (at[a] + s < 0 || at[a] + s >= size[a]) continue;
+          const long r = q + s * step[a];
+          if (cells[std::size_t(r)] == from) cells[std::size_t(r)] = to, stack.push_back(r), ++count;
+        }
+    }
+    return count;
+  };
+  flood(0, empty, exterior);
+  // Enclosed regions: the solid's inside, and small pockets (a mouth or an
+  // ear's hollow closed by the dilation) whose air is really outside. Only
+  // regions of at least a tenth of the largest count as inside.
+  std::vector<std::pair<long, std::size_t>> regions;  // a cell of each, and its size
+  for (long q = 0; q < long(cells.size()); ++q)
+    if (cells[std::size_t(q)] == empty) regions.emplace_back(q, flood(q, empty, pocket));
+  std::size_t largest = 0;
+  for (const auto& r : regions) largest = std::max(largest, r.second);
+  for (const auto& r : regions)
+    if (r.second * 10 >= largest) flood(r.first, pocket, inside);
+  // The first unoccupied cell met walking from p along ±n, half a cell per
+  // step, at most 4 cells: farther, the walk crosses another part of the
+  // surface (a closed mouth, the other jaw) and reports that part's inside.
+  // (hound.off: no free cell within 3 cells, 6.0% flipped at 4, 6.9% at 8.)
+  const int max_steps = 8;
   auto first_free = [&](const Point_3& p, const Vector_3& direction) {
-    for (int step = 1; step <= 16; ++step) {
+    for (int step = 1; step <= max_steps; ++step) {
       long q;
       if (!index(p + (0.5 * step * cell) * direction, q)) return char(exterior);
       if (cells[std::size_t(q)] != occupied) return cells[std::size_t(q)];
@@ -101,8 +122,8 @@ std::vector<signed char> exterior_votes(const std::vector<Point_3>& points, cons
   };
   for (std::size_t i = 0; i < points.size(); ++i) {
     const char f = first_free(points[i], normals[i]), b = first_free(points[i], -normals[i]);
-    if (f == exterior && b == empty) votes[i] = 1;
-    else if (f == empty && b == exterior) votes[i] = -1;
+    if (f == exterior && b == inside) votes[i] = 1;
+    else if (f == inside && b == exterior) votes[i] = -1;
   }
   return votes;
 }
