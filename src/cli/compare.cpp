@@ -175,15 +175,18 @@ int compare_command(int argc, char** argv) {
   if (args.positionals().size() > 1) throw Error("give one INPUT (see --help)");
   const std::string reference_name = args.get("--reference");
   std::optional<Triangle_mesh> reference;
-  if (!reference_name.empty()) reference = read_mesh(reference_name);  // before the long work: fail early
+  if (!reference_name.empty()) {  // before the long work: fail early
+    reference = read_mesh(reference_name);
+    if (reference->triangles.empty())
+      throw Error(reference_name + " has no triangles; --reference needs a surface mesh (.off, .obj, .ply)");
+  }
   Input input = load_input(input_name);
   if (args.has("--estimate-normals")) estimate_normals(input.cloud, parse_normal_options(args, "--normal-method"));
+  std::optional<Surface_metrics> floor;
+  if (reference) floor = sampling_floor(*reference, metric_options);
   std::error_code error;
   std::filesystem::create_directories(folder, error);
   if (error) throw Error("cannot create the output folder " + folder.string() + ": " + error.message());
-
-  std::optional<Surface_metrics> floor;
-  if (reference) floor = sampling_floor(*reference, metric_options);
   std::vector<Method_run> runs;
   for (const std::string& method : methods) {
     Method_run run;
