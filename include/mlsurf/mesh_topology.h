@@ -29,6 +29,8 @@ struct Mesh_topology {
   /// Sum of the component genera, or −1 when some component is not closed.
   int genus() const;
   std::string summary() const;  ///< one line for people
+  /// One-line JSON object: counts, closed, edge_manifold, manifold, oriented, components, genus.
+  std::string to_json() const;
 };
 
 Mesh_topology analyze_topology(const Triangle_mesh& mesh);

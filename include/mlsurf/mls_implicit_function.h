@@ -78,8 +78,9 @@ struct Mls_options {
 /// on x and scaled by the support radius, and the normal equations are solved
 /// by LDLT; where fewer sites than basis terms are in support, or the system's
 /// pivot ratio (an estimate of its reciprocal condition) is below 1e-10, the
-/// degree drops until the fit is stable (degree 0 always is). This makes f discontinuous, by tiny amounts,
-/// where the degree changes; it keeps it finite everywhere.
+/// degree drops until the fit is stable (degree 0 always is). This makes f
+/// discontinuous, by tiny amounts, where the degree changes; it keeps it
+/// finite everywhere.
 ///
 /// The far field F(x) blends the tangent-plane distances (x − p_i)·n_i of
 /// the 8 input points nearest to x, with weights that vanish as a point

@@ -81,21 +81,24 @@ std::string markdown(const std::string& input, std::size_t points, const std::st
   s << "# mlsurf compare\n\nInput: `" << input << "`, " << points << " points.";
   if (!reference.empty()) s << " Reference: `" << reference << "`.";
   s << "\n\n| method | time (s) | peak memory (MiB) | V | F | closed | manifold | genus | self-intersections |";
-  if (floor) s << " accuracy | completeness | Chamfer L1 | Chamfer L2 | Hausdorff | normal consistency | F@0.5% | F@1% | F@2% |";
-  s << "\n|---|---:|---:|---:|---:|---|---|---:|---:|";
-  if (floor) s << "---:|---:|---:|---:|---:|---:|---:|---:|---:|";
+  int columns = 9;
+  if (floor) {
+    s << " accuracy | completeness | Chamfer L1 | Chamfer L2 | Hausdorff | normal consistency |";
+    for (const F_score& f : floor->f_scores) s << " F@" << general(100 * f.fraction) << "% |";
+    columns += 6 + int(floor->f_scores.size());
+  }
+  s << "\n|---|";
+  for (int c = 1; c < columns; ++c) s << (c >= 5 && c <= 6 ? "---|" : "---:|");
   s << "\n";
   auto metric_cells = [&](const Surface_metrics& m) {
     s << " " << general(m.accuracy.mean) << " | " << general(m.completeness.mean) << " | " << general(m.chamfer_l1)
       << " | " << general(m.chamfer_l2) << " | " << general(m.hausdorff) << " | " << fixed(m.normal_consistency, 4);
-    for (double f : {0.005, 0.01, 0.02}) s << " | " << fixed(m.f_score_at(f).f, 4);
+    for (const F_score& f : m.f_scores) s << " | " << fixed(f.f, 4);
     s << " |";
   };
   for (const Method_run& r : runs) {
     if (!r.error.empty()) {
-      s << "| " << r.method << " | failed: " << r.error << " |||||||||";
-      if (floor) s << "|||||||||";
-      s << "\n";
+      s << "| " << r.method << " | failed: " << r.error << " |" << std::string(std::size_t(columns - 2), '|') << "\n";
       continue;
     }
     const Mesh_topology& t = r.report.topology;
@@ -107,7 +110,7 @@ std::string markdown(const std::string& input, std::size_t points, const std::st
     s << "\n";
   }
   if (floor) {
-    s << "| *floor* | | | | | | | | |";
+    s << "| *floor* |" << std::string(8, '|');
     metric_cells(*floor);
     s << "\n\nDistances are exact point-to-triangle distances (CGAL AABB tree) from " << floor->samples
       << " area-uniform samples per surface; F-score thresholds are fractions of the reference's longest "

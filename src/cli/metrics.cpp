@@ -78,15 +78,9 @@ int metrics_command(int argc, char** argv) {
     print_metrics(floor, "floor");
   }
   if (args.has("--json")) {
-    std::string json = "{\n  \"reconstruction\": {\"vertices\": " + std::to_string(topology.vertices) +
-                       ", \"triangles\": " + std::to_string(topology.triangles) +
-                       ", \"closed\": " + (topology.closed() ? "true" : "false") +
-                       ", \"edge_manifold\": " + (topology.edge_manifold() ? "true" : "false") +
-                       ", \"manifold\": " + (topology.manifold() ? "true" : "false") +
-                       ", \"components\": " + std::to_string(topology.components) +
-                       ", \"genus\": " + std::to_string(topology.genus()) +
-                       ", \"self_intersections\": " + std::to_string(intersections) + "},\n  \"metrics\": " +
-                       metrics.to_json(2);
+    std::string json = "{\n  \"reconstruction\": " + topology.to_json() +
+                       ",\n  \"self_intersections\": " + std::to_string(intersections) +
+                       ",\n  \"metrics\": " + metrics.to_json(2);
     if (!args.has("--no-floor")) json += ",\n  \"floor\": " + floor.to_json(2);
     write_file_atomically(args.get("--json"), json + "\n}\n");
   }

@@ -79,29 +79,87 @@ struct Scratch {
   std::vector<Point_3> xs;
   std::vector<double> out;
   std::vector<int> pending;  // lattice indices of xs
-  std::vector<std::array<int, 6>> cubes, next;  // lo[3], hi[3]
+  std::vector<std::array<int, 6>> cubes, next;  // lo[3], hi[3] (Cube)
   std::size_t evaluated = 0;
 };
 
 int lattice_index(int x, int y, int z) { return (z * lattice + y) * lattice + x; }
 
+// A cube of the brick's lattice: lo[3] then hi[3]. Corner k takes hi on axis
+// a where bit a of k is set.
+using Cube = std::array<int, 6>;
+int corner_coordinate(const Cube& c, int k, int a) { return k >> a & 1 ? c[3 + a] : c[a]; }
+int corner_index(const Cube& c, int k) {
+  return lattice_index(corner_coordinate(c, k, 0), corner_coordinate(c, k, 1), corner_coordinate(c, k, 2));
+}
+
+// True when the corners share a sign and every node of the cube not yet
+// exact is proven by one of them: |f(c)| > L·(|n − c| + h).
+bool settled(const Grid_3& grid, const Cube& c, const double* corner, double lipschitz, double h, const Scratch& s) {
+  for (int k = 1; k < 8; ++k)
+    if ((corner[k] < 0) != (corner[0] < 0)) return false;
+  for (int z = c[2]; z <= c[5]; ++z)
+    for (int y = c[1]; y <= c[4]; ++y)
+      for (int x = c[0]; x <= c[3]; ++x) {
+        if (s.state[lattice_index(x, y, z)] == exact) continue;
+        const int node[3] = {x, y, z};
+        bool proven_here = false;
+        for (int k = 0; k < 8 && !proven_here; ++k) {
+          double d2 = 0;
+          for (int a = 0; a < 3; ++a) d2 += CGAL::square((corner_coordinate(c, k, a) - node[a]) * grid.cell_size[a]);
+          proven_here = std::abs(corner[k]) > lipschitz * (std::sqrt(d2) + h);
+        }
+        if (!proven_here) return false;
+      }
+  return true;
+}
+
+// The cube's unknown nodes get the trilinear interpolation of its corners.
+void interpolate(const Cube& c, const double* corner, Scratch& s) {
+  for (int z = c[2]; z <= c[5]; ++z)
+    for (int y = c[1]; y <= c[4]; ++y)
+      for (int x = c[0]; x <= c[3]; ++x) {
+        const int q = lattice_index(x, y, z);
+        if (s.state[q] != unknown) continue;
+        const int node[3] = {x, y, z};
+        double t[3];
+        for (int a = 0; a < 3; ++a) t[a] = c[3 + a] > c[a] ? double(node[a] - c[a]) / (c[3 + a] - c[a]) : 0.0;
+        double interpolated = 0;
+        for (int k = 0; k < 8; ++k)
+          interpolated += corner[k] * (k & 1 ? t[0] : 1 - t[0]) * (k & 2 ? t[1] : 1 - t[1]) * (k & 4 ? t[2] : 1 - t[2]);
+        s.value[q] = interpolated, s.state[q] = proven;
+      }
+}
+
+// Appends the cube's children: split at the midpoint of every axis longer than one cell.
+void split(const Cube& c, std::vector<Cube>& out) {
+  int cut[3][3], parts[3];
+  for (int a = 0; a < 3; ++a) {
+    const int lo = c[a], hi = c[3 + a];
+    parts[a] = hi - lo >= 2 ? 2 : 1;
+    cut[a][0] = lo, cut[a][1] = parts[a] == 2 ? (lo + hi) / 2 : hi, cut[a][2] = hi;
+  }
+  for (int pz = 0; pz < parts[2]; ++pz)
+    for (int py = 0; py < parts[1]; ++py)
+      for (int px = 0; px < parts[0]; ++px)
+        out.push_back({cut[0][px], cut[1][py], cut[2][pz], cut[0][px + 1], cut[1][py + 1], cut[2][pz + 1]});
+}
+
 // Fills one brick by subdividing it as an octree: a cube's eight corners are
-// evaluated exactly; the cube is settled when they share a sign and every
-// node inside is proven by one of them, |f(c)| > L·(|n − c| + h) with h the
-// largest cell side, which with |∇f| ≤ L means f keeps that sign at n and
-// cannot reach zero within a cell of n. Settled nodes get the trilinear
-// interpolation of the corners (same sign); other cubes split in eight until
-// they are single cells. So full evaluations gather within a few cells of the
-// zero set, with a sparser lattice the farther from it, and no grid edge
-// with a sign change ever touches an interpolated node: marching cubes sees
-// exact values wherever it places a vertex. lipschitz ≤ 0 evaluates every node.
+// evaluated exactly; the cube is settled (see settled()) when, with
+// |∇f| ≤ L, f keeps the corners' sign everywhere inside and cannot reach zero
+// within a cell of any node. Settled nodes are interpolated (same sign);
+// other cubes split in eight until they are single cells. So full
+// evaluations gather within a few cells of the zero set, with a sparser
+// lattice the farther from it, and no grid edge with a sign change ever
+// touches an interpolated node: marching cubes sees exact values wherever it
+// places a vertex. lipschitz ≤ 0 evaluates every node.
 void fill_brick(const Grid_3& grid, const std::array<int, 3>& b, const Cluster_evaluator& evaluate,
                 double lipschitz, float* v, Scratch& s) {
   constexpr int B = Grid_values::brick;
   int first[3], extent[3];
   for (int a = 0; a < 3; ++a) first[a] = b[a] * B, extent[a] = std::min(B, grid.cells[a] - first[a]);
-  const int size = lattice * lattice * lattice;
-  std::fill(s.state, s.state + size, char(unknown));
+  std::fill(std::begin(s.state), std::end(s.state), char(unknown));
   auto flush = [&] {  // evaluates the pending nodes as one cluster
     s.evaluated += s.xs.size();
     s.out.resize(s.xs.size());
@@ -126,72 +184,26 @@ void fill_brick(const Grid_3& grid, const std::array<int, 3>& b, const Cluster_e
     const double h = std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
     s.cubes.assign(1, {0, 0, 0, extent[0], extent[1], extent[2]});
     while (!s.cubes.empty()) {
-      for (const auto& c : s.cubes)
-        for (int k = 0; k < 8; ++k) request(k & 1 ? c[3] : c[0], k & 2 ? c[4] : c[1], k & 4 ? c[5] : c[2]);
+      for (const Cube& c : s.cubes)
+        for (int k = 0; k < 8; ++k)
+          request(corner_coordinate(c, k, 0), corner_coordinate(c, k, 1), corner_coordinate(c, k, 2));
       flush();
       s.next.clear();
-      for (const auto& c : s.cubes) {
+      for (const Cube& c : s.cubes) {
+        if (c[3] - c[0] <= 1 && c[4] - c[1] <= 1 && c[5] - c[2] <= 1) continue;  // a single cell: all exact
         double corner[8];
-        bool same_sign = true, single_cell = true;
-        for (int k = 0; k < 8; ++k) {
-          corner[k] = s.value[lattice_index(k & 1 ? c[3] : c[0], k & 2 ? c[4] : c[1], k & 4 ? c[5] : c[2])];
-          same_sign &= (corner[k] < 0) == (corner[0] < 0);
-        }
-        for (int a = 0; a < 3; ++a) single_cell &= c[3 + a] - c[a] <= 1;
-        if (single_cell) continue;
-        bool settled = same_sign;
-        for (int z = c[2]; z <= c[5] && settled; ++z)
-          for (int y = c[1]; y <= c[4] && settled; ++y)
-            for (int x = c[0]; x <= c[3] && settled; ++x) {
-              if (s.state[lattice_index(x, y, z)] == exact) continue;
-              bool by_some_corner = false;
-              for (int k = 0; k < 8 && !by_some_corner; ++k) {
-                const double d[3] = {double((k & 1 ? c[3] : c[0]) - x) * grid.cell_size[0],
-                                     double((k & 2 ? c[4] : c[1]) - y) * grid.cell_size[1],
-                                     double((k & 4 ? c[5] : c[2]) - z) * grid.cell_size[2]};
-                const double distance = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-                by_some_corner = std::abs(corner[k]) > lipschitz * (distance + h);
-              }
-              settled = by_some_corner;
-            }
-        if (settled) {
-          for (int z = c[2]; z <= c[5]; ++z)
-            for (int y = c[1]; y <= c[4]; ++y)
-              for (int x = c[0]; x <= c[3]; ++x) {
-                const int q = lattice_index(x, y, z);
-                if (s.state[q] != unknown) continue;
-                const double t[3] = {c[3] > c[0] ? double(x - c[0]) / (c[3] - c[0]) : 0.0,
-                                     c[4] > c[1] ? double(y - c[1]) / (c[4] - c[1]) : 0.0,
-                                     c[5] > c[2] ? double(z - c[2]) / (c[5] - c[2]) : 0.0};
-                double interpolated = 0;
-                for (int k = 0; k < 8; ++k)
-                  interpolated += corner[k] * (k & 1 ? t[0] : 1 - t[0]) * (k & 2 ? t[1] : 1 - t[1]) *
-                                  (k & 4 ? t[2] : 1 - t[2]);
-                s.value[q] = interpolated, s.state[q] = proven;
-              }
-          continue;
-        }
-        // Split at the midpoints along every axis longer than one cell.
-        int cut[3][3], parts[3];
-        for (int a = 0; a < 3; ++a) {
-          const int lo = c[a], hi = c[3 + a];
-          if (hi - lo >= 2) cut[a][0] = lo, cut[a][1] = (lo + hi) / 2, cut[a][2] = hi, parts[a] = 2;
-          else cut[a][0] = lo, cut[a][1] = hi, parts[a] = 1;
-        }
-        for (int pz = 0; pz < parts[2]; ++pz)
-          for (int py = 0; py < parts[1]; ++py)
-            for (int px = 0; px < parts[0]; ++px)
-              s.next.push_back({cut[0][px], cut[1][py], cut[2][pz], cut[0][px + 1], cut[1][py + 1], cut[2][pz + 1]});
+        for (int k = 0; k < 8; ++k) corner[k] = s.value[corner_index(c, k)];
+        if (settled(grid, c, corner, lipschitz, h, s)) interpolate(c, corner, s);
+        else split(c, s.next);
       }
       std::swap(s.cubes, s.next);
     }
   }
-  for (int z = 0; z < B; ++z)
-    for (int y = 0; y < B; ++y)
-      for (int x = 0; x < B; ++x) {
+  for (int z = 0; z <= std::min(extent[2], B - 1); ++z)
+    for (int y = 0; y <= std::min(extent[1], B - 1); ++y)
+      for (int x = 0; x <= std::min(extent[0], B - 1); ++x) {
         const int q = lattice_index(x, y, z);
-        if (x <= extent[0] && y <= extent[1] && z <= extent[2] && s.state[q] != unknown)
-          v[Grid_values::local_index(x, y, z)] = float(s.value[q]);
+        if (s.state[q] != unknown) v[Grid_values::local_index(x, y, z)] = float(s.value[q]);
       }
 }
 
@@ -214,15 +226,10 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
   std::atomic<std::size_t> done{0};
   std::atomic<bool> cancelled{false};
   std::atomic<std::size_t> evaluated{0};
-#ifdef _OPENMP
-  const int team = team_size(threads);
-#pragma omp parallel num_threads(team)
-#endif
+#pragma omp parallel num_threads(team_size(threads))
   {
     Scratch scratch;
-#ifdef _OPENMP
 #pragma omp for schedule(dynamic, 4)
-#endif
     for (std::ptrdiff_t q = 0; q < n; ++q) {
       if (cancelled.load(std::memory_order_relaxed)) continue;
       const std::size_t s = slots[std::size_t(q)];
@@ -237,7 +244,6 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
     }
     evaluated += scratch.evaluated;
   }
-  (void)threads;
   if (cancelled) throw Cancelled();
   return evaluated;
 }

@@ -45,6 +45,16 @@ std::string Mesh_topology::summary() const {
   return s.str();
 }
 
+std::string Mesh_topology::to_json() const {
+  auto flag = [](bool b) { return b ? "true" : "false"; };
+  std::ostringstream s;
+  s << "{\"vertices\": " << vertices << ", \"triangles\": " << triangles << ", \"closed\": " << flag(closed())
+    << ", \"edge_manifold\": " << flag(edge_manifold()) << ", \"manifold\": " << flag(manifold())
+    << ", \"oriented\": " << flag(oriented()) << ", \"components\": " << components << ", \"genus\": " << genus()
+    << "}";
+  return s.str();
+}
+
 Mesh_topology analyze_topology(const Triangle_mesh& mesh) {
   Mesh_topology t;
   t.triangles = mesh.triangles.size();

@@ -456,12 +456,8 @@ void Mls_implicit_function_3::evaluate(const std::vector<Point_3>& xs, std::vect
                                        int threads) const {
   values.resize(xs.size());
   const std::ptrdiff_t n = std::ptrdiff_t(xs.size());
-#ifdef _OPENMP
-  const int team = team_size(threads);
-#pragma omp parallel for schedule(dynamic, 64) num_threads(team)
-#endif
+#pragma omp parallel for schedule(dynamic, 64) num_threads(team_size(threads))
   for (std::ptrdiff_t i = 0; i < n; ++i) values[std::size_t(i)] = (*this)(xs[std::size_t(i)]);
-  (void)threads;
 }
 
 void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n, double* values,
@@ -473,13 +469,22 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
   // One search for the cluster's bounding ball, then, for clusters worth it,
   // one candidate list per octant of its bounding box: each node then tests
   // the sites near its octant only (about half as many on a brick).
-  CGAL::Bbox_3 box = xs[0].bbox();
-  for (std::size_t i = 1; i < n; ++i) box += xs[i].bbox();
-  const Point_3 centre((box.xmin() + box.xmax()) / 2, (box.ymin() + box.ymax()) / 2, (box.zmin() + box.zmax()) / 2);
-  double spread2 = 0;
-  for (std::size_t i = 0; i < n; ++i) spread2 = std::max(spread2, CGAL::squared_distance(centre, xs[i]));
+  order.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
+  // Centre of the bounding box of xs[order[begin..end)], and the radius that
+  // reaches every site in support of one of them.
   const double support = state_->support;
-  state_->sites_index().within_radius(centre, (support + std::sqrt(spread2)) * (1 + 1e-9), candidates);
+  auto reach = [&](std::size_t begin, std::size_t end, Point_3& centre) {
+    CGAL::Bbox_3 box = xs[order[begin]].bbox();
+    for (std::size_t q = begin + 1; q < end; ++q) box += xs[order[q]].bbox();
+    centre = Point_3((box.xmin() + box.xmax()) / 2, (box.ymin() + box.ymax()) / 2, (box.zmin() + box.zmax()) / 2);
+    double spread2 = 0;
+    for (std::size_t q = begin; q < end; ++q) spread2 = std::max(spread2, CGAL::squared_distance(centre, xs[order[q]]));
+    return (support + std::sqrt(spread2)) * (1 + 1e-9);  // a hair wider: gather() decides exactly
+  };
+  Point_3 centre;
+  const double radius = reach(0, n, centre);
+  state_->sites_index().within_radius(centre, radius, candidates);
   auto evaluate_one = [&](std::size_t i, const std::vector<std::size_t>& list) {
     const double v = state_->evaluate(xs[i], list, nb, gradients ? gradients + i : nullptr);
     if (values) values[i] = v;
@@ -490,21 +495,14 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
   }
   const double mid[3] = {centre.x(), centre.y(), centre.z()};
   auto octant_of = [&](const Point_3& x) { return (x.x() > mid[0]) | (x.y() > mid[1]) << 1 | (x.z() > mid[2]) << 2; };
-  order.resize(n);
-  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::uint32_t a, std::uint32_t b) { return octant_of(xs[a]) < octant_of(xs[b]); });
   for (std::size_t begin = 0; begin < n;) {
     const int octant = octant_of(xs[order[begin]]);
     std::size_t end = begin;
-    CGAL::Bbox_3 part = xs[order[begin]].bbox();
-    while (end < n && octant_of(xs[order[end]]) == octant) part += xs[order[end++]].bbox();
-    const Point_3 part_centre((part.xmin() + part.xmax()) / 2, (part.ymin() + part.ymax()) / 2,
-                              (part.zmin() + part.zmax()) / 2);
-    double part_spread2 = 0;
-    for (std::size_t q = begin; q < end; ++q)
-      part_spread2 = std::max(part_spread2, CGAL::squared_distance(part_centre, xs[order[q]]));
-    const double reach2 = CGAL::square((support + std::sqrt(part_spread2)) * (1 + 1e-9));
+    while (end < n && octant_of(xs[order[end]]) == octant) ++end;
+    Point_3 part_centre;
+    const double reach2 = CGAL::square(reach(begin, end, part_centre));
     octant_candidates.clear();
     for (std::size_t j : candidates)  // stays sorted by index, as gather() wants
       if (CGAL::squared_distance(part_centre, state_->sites_index().point(j)) <= reach2) octant_candidates.push_back(j);

@@ -36,16 +36,13 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"diagonal\": " << diagonal << ",\n  \"radius\": " << radius << ",\n  \"support\": " << support
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
-    << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
+    << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks
+    << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
     << ",\n  \"removed_components\": " << removed_components << ",\n  \"peak_memory_bytes\": " << peak_memory_bytes
     << ",\n  \"stages\": {";
   for (std::size_t i = 0; i < stages.size(); ++i)
     s << (i ? ", " : "") << "\"" << stages[i].name << "\": " << stages[i].seconds;
-  s << "},\n  \"total_seconds\": " << total_seconds() << ",\n  \"mesh\": {\"vertices\": " << topology.vertices
-    << ", \"triangles\": " << topology.triangles << ", \"closed\": " << (topology.closed() ? "true" : "false")
-    << ", \"manifold\": " << (topology.manifold() ? "true" : "false")
-    << ", \"oriented\": " << (topology.oriented() ? "true" : "false") << ", \"components\": " << topology.components
-    << ", \"genus\": " << topology.genus() << "}\n}\n";
+  s << "},\n  \"total_seconds\": " << total_seconds() << ",\n  \"mesh\": " << topology.to_json() << "\n}\n";
   return s.str();
 }
 
@@ -68,11 +65,14 @@ std::size_t count_nodes_inside(const Grid_3& grid, const std::vector<std::uint64
   return total;
 }
 
-// build_narrow_band()'s one int per brick of the whole grid.
-std::size_t region_label_bytes(const Grid_values& values) {
+// Bricks of the whole grid, allocated or not.
+std::size_t grid_bricks(const Grid_values& values) {
   const auto n = values.brick_counts();
-  return std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]) * sizeof(int);
+  return std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]);
 }
+
+// build_narrow_band()'s one int per brick of the whole grid.
+std::size_t region_label_bytes(const Grid_values& values) { return grid_bricks(values) * sizeof(int); }
 
 // Throws when `bytes` exceed the limit, naming a resolution that would fit:
 // memory ∝ resolution³, as the band is as wide as the support in space, so
@@ -133,9 +133,7 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
   auto values = std::make_shared<Grid_values>(grid);
   Narrow_band narrow;
   if (options.dense) {
-    const auto n = values->brick_counts();
-    require_memory(Grid_values::memory_bytes(std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2])), grid,
-                   options.memory_limit);
+    require_memory(Grid_values::memory_bytes(grid_bricks(*values)), grid, options.memory_limit);
     values->allocate_all();
   } else {
     require_memory(region_label_bytes(*values), grid, options.memory_limit);
