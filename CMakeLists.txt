@@ -9,6 +9,9 @@ endif()
 option(MLSURF_BUILD_TESTS "Build the GoogleTest suite" ${MLSURF_TOP_LEVEL})
 option(MLSURF_BUILD_EXAMPLES "Build the example programs" ${MLSURF_TOP_LEVEL})
 option(MLSURF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${MLSURF_TOP_LEVEL})
+# `mlsurf view` and the pictures in `mlsurf compare` reports; built when GLFW,
+# Dear ImGui, libepoxy and stb are found (scripts/setup installs them).
+option(MLSURF_BUILD_VIEWER "Build the interactive viewer (mlsurf view)" ${MLSURF_TOP_LEVEL})
 option(MLSURF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # The MLS fits are vectorised over neighbours, four doubles wide; AVX2 makes the
 # whole reconstruction about 1.5x faster than the x86-64 baseline
@@ -42,6 +45,18 @@ find_package(Boost 1.66 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 include(GNUInstallDirs)
+
+if(MLSURF_BUILD_VIEWER)
+  find_package(PkgConfig)
+  if(PKG_CONFIG_FOUND)
+    pkg_check_modules(MLSURF_VIEWER_DEPS IMPORTED_TARGET glfw3 epoxy imgui stb)
+  endif()
+  find_package(Threads)
+  if(NOT MLSURF_VIEWER_DEPS_FOUND OR NOT Threads_FOUND)
+    message(WARNING "mlsurf: the viewer is not built: install libglfw3-dev libimgui-dev libepoxy-dev libstb-dev")
+    set(MLSURF_BUILD_VIEWER OFF)
+  endif()
+endif()
 
 add_subdirectory(src)
 

@@ -15,8 +15,16 @@ install(TARGETS mlsurf EXPORT mlsurfTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 add_executable(mlsurf_cli cli/main.cpp cli/arguments.cpp cli/input.cpp cli/info.cpp cli/reconstruct.cpp
-  cli/normals.cpp cli/sample.cpp cli/reconstruction_options.cpp cli/metrics.cpp cli/compare.cpp)
+  cli/normals.cpp cli/sample.cpp cli/reconstruction_options.cpp cli/metrics.cpp cli/compare.cpp cli/view.cpp)
 set_target_properties(mlsurf_cli PROPERTIES OUTPUT_NAME mlsurf)
 target_link_libraries(mlsurf_cli PRIVATE mlsurf)
 target_compile_options(mlsurf_cli PRIVATE -Wall -Wextra)
+if(MLSURF_BUILD_VIEWER)
+  add_library(mlsurf_viewer STATIC viewer/pipeline.cpp viewer/background_worker.cpp viewer/scene.cpp
+    viewer/camera.cpp viewer/renderer.cpp viewer/gl_context.cpp viewer/picture.cpp viewer/viewer_app.cpp)
+  target_link_libraries(mlsurf_viewer PUBLIC mlsurf PkgConfig::MLSURF_VIEWER_DEPS Threads::Threads)
+  target_compile_options(mlsurf_viewer PRIVATE -Wall -Wextra)
+  target_compile_definitions(mlsurf_cli PRIVATE MLSURF_HAVE_VIEWER)
+  target_link_libraries(mlsurf_cli PRIVATE mlsurf_viewer)
+endif()
 install(TARGETS mlsurf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

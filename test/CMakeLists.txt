@@ -28,6 +28,30 @@ mlsurf_test(test_reconstruct)
 mlsurf_test(test_poisson)
 mlsurf_test(test_metrics)
 
+if(MLSURF_BUILD_VIEWER)
+  mlsurf_test(test_viewer_pipeline)
+  target_link_libraries(test_viewer_pipeline PRIVATE mlsurf_viewer)
+  # OpenGL needs a display: under xvfb-run (scripts/setup installs xvfb) when
+  # there is none; the test skips itself when neither is there.
+  add_executable(test_viewer_render test_viewer_render.cpp test_support.cpp)
+  target_link_libraries(test_viewer_render PRIVATE mlsurf_viewer GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_viewer_render PRIVATE MLSURF_SHARED_DATA="${MLSURF_SHARED_DATA}")
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_test(NAME viewer_render COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:test_viewer_render>)
+  else()
+    add_test(NAME viewer_render COMMAND test_viewer_render)
+  endif()
+  set(view_test ${CMAKE_COMMAND} -DMLSURF=$<TARGET_FILE:mlsurf_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/view_work
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_view_test.cmake)
+  if(XVFB_RUN)
+    add_test(NAME cli_view COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" ${view_test})
+  else()
+    add_test(NAME cli_view COMMAND ${view_test})
+  endif()
+  set_tests_properties(viewer_render cli_view PROPERTIES TIMEOUT 600)
+endif()
+
 # The command-line tool, as a user runs it.
 add_test(NAME cli COMMAND ${CMAKE_COMMAND} -DMLSURF=$<TARGET_FILE:mlsurf_cli> -DDATA=${MLSURF_SHARED_DATA}
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)

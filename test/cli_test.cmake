@@ -22,7 +22,7 @@ endfunction()
 
 run(0 out --help)
 expect_text("${out}" "reconstruct")
-foreach(command info reconstruct normals sample metrics compare)
+foreach(command info reconstruct normals sample metrics compare view)
   run(0 out ${command} --help)
   expect_text("${out}" "usage: mlsurf ${command}")
 endforeach()

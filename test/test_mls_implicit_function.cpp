@@ -176,6 +176,21 @@ TEST(MlsImplicitFunction, ThreadsAndClustersAreBitIdentical) {
   for (std::size_t i = 0; i < cluster.size(); ++i) EXPECT_EQ(clustered[i], f(cluster[i]));
 }
 
+TEST(MlsImplicitFunction, BruteForceNeighbourSearchGivesTheSameFunction) {
+  // Neighbours are summed in index order however they are found, so the
+  // viewer's brute-force mode changes the speed, never a bit of f.
+  const Point_cloud cloud = sample_shape(*make_torus(), {3000, 13});
+  for (Mls_options::Method method : {Mls_options::Method::constraint, Mls_options::Method::rimls}) {
+    Mls_options options;
+    options.method = method;
+    const Mls_implicit_function_3 tree(cloud, options);
+    options.neighbour_search = Point_index::Search::brute_force;
+    const Mls_implicit_function_3 scan(cloud, options);
+    ASSERT_EQ(tree.site_count(), scan.site_count());
+    for (const Point_3& x : random_points(300, 1.5, 14)) EXPECT_EQ(tree(x), scan(x)) << Mls_options::method_name(method);
+  }
+}
+
 TEST(MlsImplicitFunction, ContinuousAcrossTheEdgeOfTheSupport) {
   // Walk out of the sphere along a ray, through the band's edge into the far field.
   const Point_cloud cloud = sample_shape(*make_sphere(), {5000, 13});

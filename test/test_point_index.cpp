@@ -85,3 +85,26 @@ TEST(PointIndex, MeanSpacingOfAGrid) {
   grid.push_back(grid.front());  // a duplicate does not pull the spacing to zero
   EXPECT_NEAR(mean_spacing(Point_index(grid)), 0.5, 1e-12);
 }
+
+// The brute-force mode answers exactly like the tree: it is what the viewer
+// runs to show the tree's speed-up, so it must be the same function.
+TEST(PointIndex, BruteForceModeAnswersLikeTheTree) {
+  const std::vector<Point_3> points = random_points(1500, 7), queries = random_points(60, 8);
+  const Point_index tree(points), scan(points, Point_index::Search::brute_force);
+  EXPECT_EQ(tree.search(), Point_index::Search::kd_tree);
+  EXPECT_EQ(scan.search(), Point_index::Search::brute_force);
+  std::vector<std::size_t> a, b;
+  for (const Point_3& q : queries) {
+    EXPECT_DOUBLE_EQ(CGAL::squared_distance(points[tree.nearest(q)], q),
+                     CGAL::squared_distance(points[scan.nearest(q)], q));
+    tree.k_nearest(q, 9, a);
+    scan.k_nearest(q, 9, b);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k)
+      EXPECT_DOUBLE_EQ(CGAL::squared_distance(points[a[k]], q), CGAL::squared_distance(points[b[k]], q));
+    tree.within_radius(q, 0.3, a);
+    scan.within_radius(q, 0.3, b);
+    EXPECT_EQ(a, b);
+  }
+  EXPECT_DOUBLE_EQ(mean_spacing(tree), mean_spacing(scan));
+}

@@ -62,6 +62,9 @@ struct Mls_options {
   /// to the median total weight at the input points (see the class comment).
   /// 0 gives the textbook fit everywhere.
   double far_field_weight = 0.1;
+  /// How neighbours are found: CGAL's kd-tree, or a scan of every point
+  /// (same function, for showing and testing what the tree saves).
+  Point_index::Search neighbour_search = Point_index::Search::kd_tree;
 
   /// \throws Error on a degree outside 0..2 or another impossible value.
   void validate() const;

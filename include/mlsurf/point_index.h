@@ -13,10 +13,19 @@ namespace mlsurf {
 ///
 /// The tree is built in the constructor, so every query is const and safe to
 /// call from many threads at once. Copies share the tree.
+///
+/// Search::brute_force answers the same queries by scanning every point: the
+/// reference the tree is tested against, and what the viewer runs to show
+/// what the tree saves. Results are the same either way (ties in nearest()
+/// and k_nearest() aside).
 class Point_index {
  public:
+  enum class Search { kd_tree, brute_force };
+
   /// \param points the indexed points (copied). Must not be empty.
-  explicit Point_index(std::vector<Point_3> points);
+  explicit Point_index(std::vector<Point_3> points, Search search = Search::kd_tree);
+
+  Search search() const { return tree_ ? Search::kd_tree : Search::brute_force; }
 
   std::size_t size() const { return points_->size(); }
   const std::vector<Point_3>& points() const { return *points_; }
@@ -36,7 +45,7 @@ class Point_index {
  private:
   struct Tree;
   std::shared_ptr<const std::vector<Point_3>> points_;
-  std::shared_ptr<const Tree> tree_;
+  std::shared_ptr<const Tree> tree_;  // null for Search::brute_force
 };
 
 /// \brief Mean distance from each point to its nearest other point: the

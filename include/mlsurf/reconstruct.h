@@ -94,4 +94,23 @@ struct Reconstruction {
 ///   require_reconstructible()) or invalid options; Cancelled on request.
 Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstruction_options& options = {});
 
+/// \name The stages of reconstruct_surface()
+/// For callers that keep early stages while later options change: the viewer
+/// refits nothing when only the resolution changes, and resamples nothing
+/// when only the small-component threshold does. Each stage fills its part of
+/// `report` and appends its stage times. The same \throws as above.
+/// @{
+/// Builds f from the points (uses options.mls).
+std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& cloud,
+                                                         const Reconstruction_options& options,
+                                                         Reconstruction_report& report);
+/// Samples f on the band of a grid laid over the points (options.grid,
+/// lipschitz, dense, memory_limit, threads).
+std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_implicit_function_3& function,
+                                          const Reconstruction_options& options, Reconstruction_report& report);
+/// Marching cubes, small components, projection, vertex normals, topology.
+Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_3& function,
+                         const Reconstruction_options& options, Reconstruction_report& report);
+/// @}
+
 }  // namespace mlsurf

@@ -9,6 +9,10 @@
 #include "arguments.h"
 #include "commands.h"
 
+#ifdef MLSURF_HAVE_VIEWER
+#include "../viewer/picture.h"
+#endif
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,6 +29,9 @@ Runs each method on the same oriented points and writes, into DIR:
                  manifold, genus, self-intersections, and with a reference
                  the metrics of 'mlsurf metrics' and the sampling floor
   report.json    the same, with each method's full reconstruction report
+  METHOD.png     a picture of each mesh, all from one camera, shown in
+                 report.md (when mlsurf is built with its viewer and a
+                 display, or xvfb-run, is there; --no-pictures skips them)
 A method that fails (CGAL's Poisson crashes on small or flat clouds) gets
 its error in its row; the others still run. The exit code is 0 when every
 method ran, 1 when some failed (the report is written either way).
@@ -34,6 +41,7 @@ method ran, 1 when some failed (the report is written either way).
   --reference MESH   the true surface, for the metrics
   -o, --output DIR   where to write (default: compare); created if missing
   --samples N        metric samples per surface (default 100000)
+  --no-pictures      no METHOD.png
 The MLS methods take the options of 'mlsurf reconstruct' (--resolution,
 --radius, --degree, --estimate-normals, ...); Poisson uses CGAL's example
 parameters.
@@ -44,6 +52,7 @@ namespace {
 struct Method_run {
   std::string method;
   std::string mesh_file;     ///< relative to the output folder
+  std::string picture_file;  ///< relative to the output folder; empty without one
   std::string error;         ///< empty when it ran
   Reconstruction_report report;
   std::size_t self_intersections = 0;
@@ -75,8 +84,24 @@ std::string general(double x) {
   return buffer;
 }
 
+// Draws the mesh into `path`; returns why it could not, or "".
+std::string draw_picture(const std::string& path, const Triangle_mesh& mesh, const Point_cloud& input) {
+#ifdef MLSURF_HAVE_VIEWER
+  try {
+    viewer::write_mesh_picture(path, mesh, viewer::bounding_box(input.points));
+    return "";
+  } catch (const Error& e) {
+    return e.what();
+  }
+#else
+  (void)path, (void)mesh, (void)input;
+  return "mlsurf was built without its viewer";
+#endif
+}
+
 std::string markdown(const std::string& input, std::size_t points, const std::string& reference,
-                     const std::vector<Method_run>& runs, const std::optional<Surface_metrics>& floor) {
+                     const std::vector<Method_run>& runs, const std::optional<Surface_metrics>& floor,
+                     const std::string& no_pictures) {
   std::ostringstream s;
   s << "# mlsurf compare\n\nInput: `" << input << "`, " << points << " points.";
   if (!reference.empty()) s << " Reference: `" << reference << "`.";
@@ -120,6 +145,22 @@ std::string markdown(const std::string& input, std::size_t points, const std::st
   }
   s << "\nTime is the reconstruction alone (input read once before); peak memory is the process's resident "
        "high-water mark during the method.\n";
+  bool any_picture = false;
+  for (const Method_run& r : runs) any_picture |= !r.picture_file.empty();
+  if (any_picture) {
+    s << "\n## Pictures\n\nAll from one camera framing the input points.\n\n|";
+    for (const Method_run& r : runs)
+      if (!r.picture_file.empty()) s << " " << r.method << " |";
+    s << "\n|";
+    for (const Method_run& r : runs)
+      if (!r.picture_file.empty()) s << "---|";
+    s << "\n|";
+    for (const Method_run& r : runs)
+      if (!r.picture_file.empty()) s << " ![" << r.method << "](" << r.picture_file << ") |";
+    s << "\n";
+  } else if (!no_pictures.empty()) {
+    s << "\nNo pictures: " << no_pictures << ".\n";
+  }
   return s.str();
 }
 
@@ -147,7 +188,7 @@ std::string json(const std::string& input, std::size_t points, const std::string
     }
     std::string report = r.report.to_json();
     while (!report.empty() && report.back() == '\n') report.pop_back();
-    s << ", \"mesh\": " << quoted(r.mesh_file) << ", \"self_intersections\": " << r.self_intersections
+    s << ", \"mesh\": " << quoted(r.mesh_file) << ", \"picture\": " << quoted(r.picture_file) << ", \"self_intersections\": " << r.self_intersections
       << ",\n     \"report\": " << report;
     if (r.metrics) s << ",\n     \"metrics\": " << r.metrics->to_json(5);
     s << "}";
@@ -161,6 +202,7 @@ std::string json(const std::string& input, std::size_t points, const std::string
 int compare_command(int argc, char** argv) {
   std::set<std::string> values = reconstruction_value_options(), flags = reconstruction_flags();
   values.insert({"--methods", "--reference", "-o", "--output", "--samples"});
+  flags.insert("--no-pictures");
   Arguments args("compare", argc, argv, values, flags);
   if (args.help()) {
     std::fputs(compare_help, stdout);
@@ -191,6 +233,8 @@ int compare_command(int argc, char** argv) {
   std::filesystem::create_directories(folder, error);
   if (error) throw Error("cannot create the output folder " + folder.string() + ": " + error.message());
   std::vector<Method_run> runs;
+  // Why there are no pictures ("" while they work): asked not to, or the first failure.
+  std::string no_pictures = args.has("--no-pictures") ? "--no-pictures" : "";
   for (const std::string& method : methods) {
     Method_run run;
     run.method = method;
@@ -211,6 +255,10 @@ int compare_command(int argc, char** argv) {
       write_mesh((folder / run.mesh_file).string(), result.mesh);
       run.self_intersections = count_self_intersections(result.mesh);
       if (reference) run.metrics = compare_meshes(result.mesh, *reference, metric_options);
+      if (no_pictures.empty()) {
+        no_pictures = draw_picture((folder / (method + ".png")).string(), result.mesh, input.cloud);
+        if (no_pictures.empty()) run.picture_file = method + ".png";
+      }
       std::printf("%.2f s, %zu vertices, %s", run.report.total_seconds(), run.report.topology.vertices,
                   run.report.topology.summary().c_str());
       if (run.metrics) std::printf(", F@1%% %.4f", run.metrics->f_score_at(0.01).f);
@@ -222,7 +270,7 @@ int compare_command(int argc, char** argv) {
     runs.push_back(std::move(run));
   }
   write_file_atomically((folder / "report.md").string(),
-                        markdown(input_name, input.cloud.size(), reference_name, runs, floor));
+                        markdown(input_name, input.cloud.size(), reference_name, runs, floor, no_pictures));
   write_file_atomically((folder / "report.json").string(),
                         json(input_name, input.cloud.size(), reference_name, runs, floor));
   std::printf("report -> %s, %s\n", (folder / "report.md").c_str(), (folder / "report.json").c_str());

@@ -21,6 +21,7 @@ commands:
   sample MESH -n N -o PLY   oriented area-uniform samples of a mesh, with optional defects
   metrics MESH REFERENCE    accuracy, completeness, Chamfer, Hausdorff, F-score against a reference
   compare INPUT             several methods (MLS, Poisson) on one input: meshes + Markdown/JSON report
+  view [INPUT]              interactive viewer: points, constraints, grid, mesh; --screenshot for a PNG
 
 INPUT may also be builtin:sphere, builtin:torus or builtin:box (optionally
 builtin:NAME:COUNT), a sample of an analytic shape with a known surface.
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
     if (command == "sample") return mlsurf::cli::sample_command(argc - 2, argv + 2);
     if (command == "metrics") return mlsurf::cli::metrics_command(argc - 2, argv + 2);
     if (command == "compare") return mlsurf::cli::compare_command(argc - 2, argv + 2);
+    if (command == "view") return mlsurf::cli::view_command(argc - 2, argv + 2);
     std::fprintf(stderr, "mlsurf: unknown command '%s'\n\n%s", command.c_str(), usage);
     return 2;
   } catch (const mlsurf::Error& e) {

@@ -207,7 +207,7 @@ struct Mls_implicit_function_3::State {
 
   const Point_index& sites_index() const { return site_index ? *site_index : input; }
 
-  State(const Point_cloud& cloud, const Mls_options& o) : options(o), input(cloud.points), normals(cloud.normals) {}
+  State(const Point_cloud& cloud, const Mls_options& o) : options(o), input(cloud.points, o.neighbour_search), normals(cloud.normals) {}
 
   // Fills `nb` with the candidates (sorted by index) within the support of x;
   // returns their total weight.
@@ -414,7 +414,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, std::
           std::make_unique<Constraint_set>(build_constraints(cloud, state->input, eps, options.max_halvings));
     }
     const Constraint_set& set = *state->constraints;
-    state->site_index = std::make_unique<Point_index>(set.positions);
+    state->site_index = std::make_unique<Point_index>(set.positions, state->options.neighbour_search);
     state->sites.reserve(set.size());
     for (std::size_t j = 0; j < set.size(); ++j) {
       const Point_3& p = set.positions[j];

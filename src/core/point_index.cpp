@@ -45,13 +45,22 @@ struct Point_index::Tree {
   }
 };
 
-Point_index::Point_index(std::vector<Point_3> points)
+Point_index::Point_index(std::vector<Point_3> points, Search search)
     : points_(std::make_shared<const std::vector<Point_3>>(std::move(points))) {
   assert(!points_->empty());
-  tree_ = std::make_shared<const Tree>(*points_);
+  if (search == Search::kd_tree) tree_ = std::make_shared<const Tree>(*points_);
 }
 
 std::size_t Point_index::nearest(const Point_3& q) const {
+  if (!tree_) {
+    std::size_t best = 0;
+    double best_d2 = CGAL::squared_distance(point(0), q);
+    for (std::size_t i = 1; i < size(); ++i) {
+      const double d2 = CGAL::squared_distance(point(i), q);
+      if (d2 < best_d2) best = i, best_d2 = d2;
+    }
+    return best;
+  }
   Knn search(tree_->tree, q, 1, 0, true, Distance(tree_->map));
   return search.begin()->first;
 }
@@ -59,16 +68,29 @@ std::size_t Point_index::nearest(const Point_3& q) const {
 void Point_index::k_nearest(const Point_3& q, std::size_t k, std::vector<std::size_t>& out) const {
   out.clear();
   if (k == 0) return;
+  if (!tree_) {
+    std::vector<std::pair<double, std::size_t>> all(size());
+    for (std::size_t i = 0; i < size(); ++i) all[i] = {CGAL::squared_distance(point(i), q), i};
+    const std::size_t m = std::min(k, all.size());
+    std::partial_sort(all.begin(), all.begin() + std::ptrdiff_t(m), all.end());
+    for (std::size_t i = 0; i < m; ++i) out.push_back(all[i].second);
+    return;
+  }
   Knn search(tree_->tree, q, unsigned(k), 0, true, Distance(tree_->map));
   for (const auto& item : search) out.push_back(item.first);
 }
 
 void Point_index::within_radius(const Point_3& q, double r, std::vector<std::size_t>& out) const {
   out.clear();
+  const double r2 = r * r;
+  if (!tree_) {  // index order already
+    for (std::size_t i = 0; i < size(); ++i)
+      if (CGAL::squared_distance(point(i), q) < r2) out.push_back(i);
+    return;
+  }
   Sphere sphere(q, r, 0, tree_->tree.traits());
   tree_->tree.search(std::back_inserter(out), sphere);
   // Fuzzy_sphere may report points exactly on the sphere; keep the strict ball.
-  const double r2 = r * r;
   out.erase(std::remove_if(out.begin(), out.end(),
                            [&](std::size_t i) { return CGAL::squared_distance(point(i), q) >= r2; }),
             out.end());

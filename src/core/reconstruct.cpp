@@ -105,16 +105,18 @@ class Stopwatch {
 
 }  // namespace
 
-Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstruction_options& options) {
-  options.validate();
-  auto report_progress = [&](const std::string& stage, double fraction) {
-    if (options.progress && !options.progress(stage, fraction)) throw Cancelled();
-  };
-  Reconstruction result;
-  Reconstruction_report& report = result.report;
-  Stopwatch watch(report);
+namespace {
+void report_progress(const Reconstruction_options& options, const std::string& stage, double fraction) {
+  if (options.progress && !options.progress(stage, fraction)) throw Cancelled();
+}
+}  // namespace
 
-  report_progress("fit", 0);
+std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& cloud,
+                                                         const Reconstruction_options& options,
+                                                         Reconstruction_report& report) {
+  options.validate();
+  Stopwatch watch(report);
+  report_progress(options, "fit", 0);
   auto function = std::make_shared<const Mls_implicit_function_3>(cloud, options.mls);
   watch.lap("fit");
   report.method = Mls_options::method_name(options.mls.method);
@@ -125,11 +127,17 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
   report.diagonal = function->diagonal();
   report.radius = function->radius();
   report.support = function->support_radius();
+  return function;
+}
 
+std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_implicit_function_3& function,
+                                          const Reconstruction_options& options, Reconstruction_report& report) {
+  options.validate();
+  Stopwatch watch(report);
   // The band: every node within the support of an input point gets the full
   // fit; the margin keeps that band, and so the zero set, inside the grid.
-  const double band = function->support_radius();
-  const Grid_3 grid = make_grid(cloud.points, options.grid, band, function->mean_spacing());
+  const double band = function.support_radius();
+  const Grid_3 grid = make_grid(cloud.points, options.grid, band, function.mean_spacing());
   auto values = std::make_shared<Grid_values>(grid);
   Narrow_band narrow;
   if (options.dense) {
@@ -137,7 +145,7 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
     values->allocate_all();
   } else {
     require_memory(region_label_bytes(*values), grid, options.memory_limit);
-    narrow = build_narrow_band(grid, cloud.points, band, [&](const Point_3& x) { return function->far_field(x); });
+    narrow = build_narrow_band(grid, cloud.points, band, [&](const Point_3& x) { return function.far_field(x); });
     require_memory(Grid_values::memory_bytes(narrow.band.size() + narrow.shell.size()) + region_label_bytes(*values),
                    grid, options.memory_limit);
     allocate_narrow_band(*values, narrow, band);
@@ -151,41 +159,53 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
 
   report.evaluations = evaluate_bricks(
       *values, narrow.band,
-      [&](const Point_3* xs, std::size_t n, double* out) { function->evaluate_cluster(xs, n, out); },
+      [&](const Point_3* xs, std::size_t n, double* out) { function.evaluate_cluster(xs, n, out); },
       options.dense ? 0.0 : options.lipschitz, options.threads,
       [&](std::size_t done, std::size_t total) {
         return !options.progress || options.progress("evaluate", double(done) / double(total));
       });
   values->raise_boundary(float(band));
   watch.lap("evaluate");
+  return values;
+}
 
-  report_progress("mesh", 0);
-  result.mesh = marching_cubes(*values);
-  report.removed_components = remove_small_components(result.mesh, options.min_component);
+Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_3& function,
+                         const Reconstruction_options& options, Reconstruction_report& report) {
+  options.validate();
+  Stopwatch watch(report);
+  report_progress(options, "mesh", 0);
+  Triangle_mesh mesh = marching_cubes(values);
+  report.removed_components = remove_small_components(mesh, options.min_component);
   watch.lap("marching_cubes");
 
+  const Grid_3& grid = values.grid();
   if (options.project) {
-    const Value_and_gradient f = [&](const Point_3& x, Vector_3* g) { return function->value_and_gradient(x, g); };
+    const Value_and_gradient f = [&](const Point_3& x, Vector_3* g) { return function.value_and_gradient(x, g); };
     const double cell = std::min({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
-    project_to_surface(result.mesh, f, 5, 0.5 * cell, options.threads);
+    project_to_surface(mesh, f, 5, 0.5 * cell, options.threads);
     watch.lap("project");
   }
   if (options.exact_normals) {
     const double brick_size =
         Grid_values::brick * std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
     compute_vertex_normals(
-        result.mesh,
-        [&](const Point_3* xs, std::size_t n, Vector_3* g) { function->evaluate_cluster(xs, n, nullptr, g); },
+        mesh, [&](const Point_3* xs, std::size_t n, Vector_3* g) { function.evaluate_cluster(xs, n, nullptr, g); },
         brick_size, options.threads);
   } else {
-    compute_grid_normals(result.mesh, *values, options.threads);
+    compute_grid_normals(mesh, values, options.threads);
   }
   watch.lap("normals");
-  report.topology = analyze_topology(result.mesh);
-  report.peak_memory_bytes = peak_memory_bytes();
-  report_progress("done", 1);
-  result.function = std::move(function);
-  result.values = std::move(values);
+  report.topology = analyze_topology(mesh);
+  return mesh;
+}
+
+Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstruction_options& options) {
+  Reconstruction result;
+  result.function = fit_stage(cloud, options, result.report);
+  result.values = sample_stage(cloud, *result.function, options, result.report);
+  result.mesh = mesh_stage(*result.values, *result.function, options, result.report);
+  result.report.peak_memory_bytes = peak_memory_bytes();
+  report_progress(options, "done", 1);
   return result;
 }
 

@@ -1,0 +1,117 @@
+// `mlsurf view`: the interactive viewer, or one offscreen frame as PNG.
+#include <mlsurf/error.h>
+
+#include "arguments.h"
+#include "commands.h"
+
+#ifdef MLSURF_HAVE_VIEWER
+#include "../viewer/viewer_app.h"
+#endif
+
+#include <cstdio>
+
+namespace mlsurf::cli {
+
+static const char* view_help = R"(usage: mlsurf view [INPUT] [options]
+
+Shows a point cloud and its reconstruction, with a panel to change the
+method, degree, weight, radius, epsilon, resolution, alignment, normals and
+neighbour search; only the stages after a changed parameter rerun, on a
+background thread. INPUT defaults to builtin:torus; drop a file onto the
+window to open another.
+
+  keys 1-4       views: 1 points (+normals), 2 constraints (surface blue,
+                 outside red, inside green), 3 grid nodes coloured by f
+                 (red outside, green inside, white at the surface) on a
+                 slicing plane, 4 the mesh
+  left drag      rotate      right drag   pan      wheel   zoom
+
+options:
+  --method M         constraint (default), normal, imls, rimls, apss, poisson
+  --second M         a second pane with method M, same input, shared camera
+  --view N           the first view, 1-4 (default 4)
+  --slice AXIS,POS   grid view: cut across grid axis 0, 1 or 2 at POS in 0..1
+                     (default 2,0.5); --no-slice shows every node
+  --normals          draw the normals in the points view
+  --wireframe        draw the mesh's edges
+  --size WxH         window or picture size (default 1280x800)
+  --screenshot PNG   render one frame offscreen and exit (works under
+                     xvfb-run); the pipeline runs to the end first
+plus the options of 'mlsurf reconstruct' (--resolution, --radius, --degree,
+--estimate-normals, --k, --normal-method, ...).
+)";
+
+namespace {
+
+std::array<int, 2> parse_size(const std::string& text) {
+  int width = 0, height = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &extra) != 3 || x != 'x' || width < 16 ||
+      height < 16 || width > 8192 || height > 8192)
+    throw Error("bad --size '" + text + "'; give WIDTHxHEIGHT, each 16..8192, e.g. 800x600");
+  return {width, height};
+}
+
+}  // namespace
+
+int view_command(int argc, char** argv) {
+  std::set<std::string> values = reconstruction_value_options(), flags = reconstruction_flags();
+  values.insert({"--method", "--second", "--view", "--slice", "--size", "--screenshot"});
+  flags.insert({"--normals", "--wireframe", "--no-slice"});
+  Arguments args("view", argc, argv, values, flags);
+  if (args.help()) {
+    std::fputs(view_help, stdout);
+    return 0;
+  }
+#ifndef MLSURF_HAVE_VIEWER
+  throw Error("this mlsurf was built without the viewer; install libglfw3-dev libimgui-dev libepoxy-dev libstb-dev "
+              "(scripts/setup does) and reconfigure with -DMLSURF_BUILD_VIEWER=ON");
+#else
+  viewer::Viewer_options options;
+  if (args.positionals().size() > 1) throw Error("give at most one INPUT (see --help)");
+  if (!args.positionals().empty()) options.input = args.positionals()[0];
+  options.load = [](const std::string& spec) { return load_input(spec).cloud; };
+  options.parameters.reconstruction = parse_reconstruction_options(args);
+  if (args.has("--method")) options.parameters.set_method(args.get("--method"));
+  options.parameters.estimate_normals = args.has("--estimate-normals");
+  if (options.parameters.estimate_normals || args.has("--k"))
+    options.parameters.normals = parse_normal_options(args, "--normal-method");
+  if (args.has("--second")) {
+    options.second_method = args.get("--second");
+    viewer::Pipeline_parameters check;
+    check.set_method(options.second_method);  // throws with the valid names
+  }
+  const int view = args.get_int("--view", 4);
+  if (view < 1 || view > 4) throw Error("--view must be 1 (points), 2 (constraints), 3 (grid) or 4 (mesh)");
+  options.view.view = viewer::View(view);
+  options.view.show_normals = args.has("--normals");
+  options.view.slice.enabled = !args.has("--no-slice");
+  if (args.has("--slice")) {
+    int axis = -1;
+    double position = -1;
+    char comma = 0, extra = 0;
+    if (std::sscanf(args.get("--slice").c_str(), "%d%c%lf%c", &axis, &comma, &position, &extra) != 3 ||
+        comma != ',' || axis < 0 || axis > 2 || !(position >= 0 && position <= 1))
+      throw Error("bad --slice '" + args.get("--slice") + "'; give AXIS,POSITION with AXIS 0..2, POSITION 0..1");
+    options.view.slice.axis = axis;
+    options.view.slice.position = position;
+  }
+  options.wireframe = args.has("--wireframe");
+  if (args.has("--size")) {
+    const auto size = parse_size(args.get("--size"));
+    options.width = size[0];
+    options.height = size[1];
+  }
+  options.screenshot = args.get("--screenshot");
+  if (!options.screenshot.empty()) {
+    viewer::write_screenshot(options);
+    std::printf("%s view of %s -> %s (%dx%d)\n", viewer::view_name(options.view.view), options.input.c_str(),
+                options.screenshot.c_str(), options.width, options.height);
+    return 0;
+  }
+  viewer::run_viewer(options);
+  return 0;
+#endif
+}
+
+}  // namespace mlsurf::cli

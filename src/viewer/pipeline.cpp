@@ -1,0 +1,169 @@
+#include "pipeline.h"
+
+#include <mlsurf/error.h>
+#include <mlsurf/peak_memory.h>
+
+#include <chrono>
+
+namespace mlsurf::viewer {
+
+std::string Pipeline_parameters::method_label() const {
+  return poisson ? "poisson" : Mls_options::method_name(reconstruction.mls.method);
+}
+
+void Pipeline_parameters::set_method(const std::string& label) {
+  poisson = label == "poisson";
+  if (!poisson) reconstruction.mls.method = Mls_options::parse_method(label);
+}
+
+const char* stage_name(Stage stage) {
+  switch (stage) {
+    case Stage::normals: return "normals";
+    case Stage::fit: return "fit";
+    case Stage::sample: return "sample";
+    case Stage::mesh: return "mesh";
+  }
+  return "?";
+}
+
+namespace {
+
+bool same_length(const Relative_length& a, const Relative_length& b) {
+  return a.unit == b.unit && a.value == b.value;
+}
+
+bool same_normals(const Pipeline_parameters& a, const Pipeline_parameters& b) {
+  if (a.estimate_normals != b.estimate_normals) return false;
+  if (!a.estimate_normals) return true;
+  const Normal_estimation_options &x = a.normals, &y = b.normals;
+  return x.method == y.method && x.orientation == y.orientation && x.k == y.k && x.viewpoint == y.viewpoint;
+}
+
+bool same_fit(const Pipeline_parameters& a, const Pipeline_parameters& b) {
+  if (a.poisson != b.poisson) return false;
+  if (a.poisson) return true;  // Poisson has no separate fit; its one run is the mesh stage
+  const Mls_options &x = a.reconstruction.mls, &y = b.reconstruction.mls;
+  return x.method == y.method && x.degree == y.degree && x.weight.kind == y.weight.kind &&
+         x.weight.power == y.weight.power && same_length(x.radius, y.radius) &&
+         x.adaptive_radius == y.adaptive_radius && same_length(x.epsilon, y.epsilon) &&
+         x.rimls_sigma_r == y.rimls_sigma_r && x.rimls_sigma_n == y.rimls_sigma_n &&
+         x.rimls_iterations == y.rimls_iterations && x.max_halvings == y.max_halvings &&
+         x.far_field_weight == y.far_field_weight && x.neighbour_search == y.neighbour_search;
+}
+
+bool same_sample(const Pipeline_parameters& a, const Pipeline_parameters& b) {
+  if (a.poisson) return true;
+  const Reconstruction_options &x = a.reconstruction, &y = b.reconstruction;
+  const Grid_options &g = x.grid, &h = y.grid;
+  return g.alignment == h.alignment && g.resolution == h.resolution && g.cell_size == h.cell_size &&
+         x.lipschitz == y.lipschitz && x.dense == y.dense && x.memory_limit == y.memory_limit;
+}
+
+bool same_mesh(const Pipeline_parameters& a, const Pipeline_parameters& b) {
+  if (a.poisson) return true;
+  const Reconstruction_options &x = a.reconstruction, &y = b.reconstruction;
+  return x.min_component == y.min_component && x.project == y.project && x.exact_normals == y.exact_normals;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+int first_changed_stage(const Pipeline_parameters& a, const Pipeline_parameters& b) {
+  if (!same_normals(a, b)) return int(Stage::normals);
+  if (!same_fit(a, b)) return int(Stage::fit);
+  if (!same_sample(a, b)) return int(Stage::sample);
+  if (!same_mesh(a, b)) return int(Stage::mesh);
+  return stage_count;
+}
+
+Pipeline::Pipeline(Point_cloud input) : input_(std::move(input)) {}
+
+Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progress& progress) {
+  const int first = have_last_ ? std::min(valid_stages_, first_changed_stage(last_, parameters)) : 0;
+  last_ = parameters;
+  have_last_ = true;
+  valid_stages_ = first;
+  for (int s = first; s < stage_count; ++s) timings_[s].clear();
+  current_.error.clear();
+  current_.method = parameters.method_label();
+  // Outputs of the stages that rerun go first, so a failure leaves none stale.
+  if (first <= int(Stage::normals)) current_.cloud = nullptr;
+  if (first <= int(Stage::fit)) current_.function = nullptr;
+  if (first <= int(Stage::sample)) current_.values = nullptr;
+  if (first <= int(Stage::mesh)) current_.mesh = nullptr;
+
+  Reconstruction_options options = parameters.reconstruction;
+  options.progress = progress;
+  try {
+    for (int s = first; s < stage_count; ++s) {
+      const Stage stage = Stage(s);
+      const auto start = std::chrono::steady_clock::now();
+      Reconstruction_report& report = reports_[s];
+      report = Reconstruction_report();
+      if (stage == Stage::normals) {
+        if (parameters.estimate_normals || !input_.has_valid_normals()) {
+          auto cloud = std::make_shared<Point_cloud>(input_);
+          estimate_normals(*cloud, parameters.normals);
+          current_.cloud = std::move(cloud);
+          timings_[s].push_back({"normals", seconds_since(start), false});
+        } else {
+          current_.cloud = std::make_shared<const Point_cloud>(input_);
+        }
+      } else if (parameters.poisson) {
+        if (stage == Stage::mesh) {
+          Reconstruction poisson = reconstruct_poisson(*current_.cloud);
+          report = poisson.report;
+          current_.mesh = std::make_shared<const Triangle_mesh>(std::move(poisson.mesh));
+          timings_[s].push_back({"poisson", seconds_since(start), false});
+        }
+      } else if (stage == Stage::fit) {
+        current_.function = fit_stage(*current_.cloud, options, report);
+      } else if (stage == Stage::sample) {
+        current_.values = sample_stage(*current_.cloud, *current_.function, options, report);
+      } else {
+        current_.mesh =
+            std::make_shared<const Triangle_mesh>(mesh_stage(*current_.values, *current_.function, options, report));
+      }
+      if (!parameters.poisson || stage == Stage::mesh)
+        for (const Stage_time& t : report.stages) timings_[s].push_back({t.name, t.seconds, false});
+      if (parameters.poisson && stage == Stage::mesh) timings_[s].resize(1);  // its own stages sum to the one run
+      ++runs_[s];
+      valid_stages_ = s + 1;
+    }
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception& e) {
+    current_.error = e.what();
+  }
+
+  // The report and timings of every stage, marking the reused ones.
+  Pipeline_result result = current_;
+  result.report = Reconstruction_report();
+  for (int s = 0; s < valid_stages_; ++s) {
+    const Reconstruction_report& r = reports_[s];
+    Reconstruction_report& out = result.report;
+    if (Stage(s) == Stage::fit || (parameters.poisson && Stage(s) == Stage::mesh)) {
+      const auto keep_stages = out.stages;
+      out = r;
+      out.stages = keep_stages;
+    } else if (Stage(s) == Stage::sample) {
+      out.grid_cells = r.grid_cells, out.grid_nodes = r.grid_nodes, out.band_nodes = r.band_nodes;
+      out.evaluations = r.evaluations, out.band_bricks = r.band_bricks, out.grid_memory_bytes = r.grid_memory_bytes;
+    } else if (Stage(s) == Stage::mesh) {
+      out.removed_components = r.removed_components, out.topology = r.topology;
+    }
+    for (Stage_timing t : timings_[s]) {
+      t.cached = s < first;
+      result.timings.push_back(t);
+      out.stages.push_back({t.name, t.seconds});
+    }
+  }
+  result.report.peak_memory_bytes = peak_memory_bytes();
+  if (!result.mesh && result.error.empty()) result.error = "no mesh";
+  return result;
+}
+
+}  // namespace mlsurf::viewer

@@ -1,0 +1,84 @@
+// mlsurf viewer: the reconstruction pipeline as cached stages, so a changed
+// parameter recomputes only the stages after it. No OpenGL here: the stages
+// are tested without a display.
+#pragma once
+#include <mlsurf/normals.h>
+#include <mlsurf/poisson.h>
+#include <mlsurf/reconstruct.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mlsurf::viewer {
+
+/// Everything the viewer's panel can change.
+struct Pipeline_parameters {
+  /// The MLS method, or Poisson (CGAL's, through reconstruct_poisson()).
+  bool poisson = false;
+  Reconstruction_options reconstruction;
+  /// Normals from the file, or estimated (PCA/jet with orientation); files
+  /// without normals are always estimated.
+  bool estimate_normals = false;
+  Normal_estimation_options normals;
+
+  /// The label the panel and reports show: "constraint", ..., "poisson".
+  std::string method_label() const;
+  /// Sets the method from a label; \throws Error on an unknown one.
+  void set_method(const std::string& label);
+};
+
+/// The stages in order; a change to a parameter invalidates its stage and
+/// every later one.
+enum class Stage { normals, fit, sample, mesh };
+constexpr int stage_count = 4;
+const char* stage_name(Stage stage);
+
+/// The first stage whose inputs differ between `a` and `b`, or stage_count
+/// (as an int) when nothing that matters changed.
+int first_changed_stage(const Pipeline_parameters& a, const Pipeline_parameters& b);
+
+struct Stage_timing {
+  std::string name;
+  double seconds = 0;
+  bool cached = false;  ///< reused from an earlier run
+};
+
+/// What one run produced; immutable once published, shared with the renderer.
+struct Pipeline_result {
+  std::shared_ptr<const Point_cloud> cloud;  ///< the points with the normals in use
+  std::shared_ptr<const Mls_implicit_function_3> function;  ///< null for Poisson
+  std::shared_ptr<const Grid_values> values;                ///< null for Poisson
+  std::shared_ptr<const Triangle_mesh> mesh;
+  Reconstruction_report report;
+  std::vector<Stage_timing> timings;
+  std::string method;
+  std::string error;  ///< set when the run failed; earlier stages' results remain
+};
+
+/// \brief Runs the stages that `parameters` invalidated since the last run,
+/// reusing the others. Not thread-safe: one Pipeline per worker thread.
+class Pipeline {
+ public:
+  explicit Pipeline(Point_cloud input);
+
+  /// \brief Brings every stage up to date with `parameters`. Errors are
+  /// caught into Pipeline_result::error (a bad radius must not end the
+  /// viewer). Cancelled (from `progress`) propagates.
+  Pipeline_result run(const Pipeline_parameters& parameters, const Progress& progress = {});
+
+  /// How often each stage has run: tests check that only invalidated ones do.
+  int runs(Stage stage) const { return runs_[int(stage)]; }
+
+ private:
+  Point_cloud input_;
+  bool have_last_ = false;
+  Pipeline_parameters last_;
+  int valid_stages_ = 0;  // stages [0, valid_stages_) hold results for last_
+  int runs_[stage_count] = {0, 0, 0, 0};
+  Pipeline_result current_;
+  std::vector<Stage_timing> timings_[stage_count];
+  Reconstruction_report reports_[stage_count];
+};
+
+}  // namespace mlsurf::viewer

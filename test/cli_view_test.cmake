@@ -1,0 +1,64 @@
+# `mlsurf view --screenshot` and the pictures of `mlsurf compare`, as a user
+# runs them without a screen (ctest wraps this script in xvfb-run).
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+
+function(run expect out_var)
+  execute_process(COMMAND ${MLSURF} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(expect STREQUAL "0" AND NOT rc EQUAL 0)
+    message(FATAL_ERROR "mlsurf ${ARGN} failed (${rc}): ${err}")
+  elseif(expect STREQUAL "FAIL" AND rc EQUAL 0)
+    message(FATAL_ERROR "mlsurf ${ARGN} should have failed")
+  endif()
+  set(${out_var} "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+function(expect_png path)
+  if(NOT EXISTS "${path}")
+    message(FATAL_ERROR "no picture ${path}")
+  endif()
+  file(READ "${path}" signature LIMIT 8 HEX)
+  if(NOT signature STREQUAL "89504e470d0a1a0a")
+    message(FATAL_ERROR "${path} is not a PNG file")
+  endif()
+endfunction()
+
+run(0 out view --help)
+if(NOT out MATCHES "usage: mlsurf view")
+  message(FATAL_ERROR "view --help: ${out}")
+endif()
+
+foreach(view 1 2 3 4)
+  run(0 out view builtin:torus:3000 --view ${view} --normals --resolution 48 --size 240x160
+      --screenshot "${WORK}/view${view}.png")
+  expect_png("${WORK}/view${view}.png")
+endforeach()
+run(0 out view builtin:torus:4000 --second poisson --wireframe --resolution 48 --size 480x200
+    --screenshot "${WORK}/pair.png")
+expect_png("${WORK}/pair.png")
+
+# Impossible requests fail and write nothing.
+run(FAIL out view builtin:torus:3000 --size 10x10 --screenshot "${WORK}/bad.png")
+if(NOT out MATCHES "16..8192")
+  message(FATAL_ERROR "bad --size: unclear message: ${out}")
+endif()
+run(FAIL out view builtin:torus:3000 --view 7 --screenshot "${WORK}/bad.png")
+run(FAIL out view builtin:torus:3000 --second magic --screenshot "${WORK}/bad.png")
+run(FAIL out view builtin:torus:3000 --slice 4,0.5 --screenshot "${WORK}/bad.png")
+run(FAIL out view "${WORK}/missing.ply" --screenshot "${WORK}/bad.png")
+if(EXISTS "${WORK}/bad.png")
+  message(FATAL_ERROR "a refused screenshot left a file")
+endif()
+
+# compare puts a picture of each method's mesh into its report.
+run(0 out compare builtin:torus:3000 --methods constraint,normal --resolution 48 -o "${WORK}/compare")
+expect_png("${WORK}/compare/constraint.png")
+expect_png("${WORK}/compare/normal.png")
+file(READ "${WORK}/compare/report.md" markdown)
+if(NOT markdown MATCHES "!\\[normal\\]\\(normal.png\\)")
+  message(FATAL_ERROR "report.md does not show the pictures:\n${markdown}")
+endif()
+run(0 out compare builtin:torus:3000 --methods normal --resolution 48 --no-pictures -o "${WORK}/plain")
+if(EXISTS "${WORK}/plain/normal.png")
+  message(FATAL_ERROR "--no-pictures still drew one")
+endif()
