@@ -52,8 +52,9 @@ Eigen::Matrix4f Orbit_camera::view() const {
 }
 
 Eigen::Matrix4f Orbit_camera::projection(double aspect) const {
-  const float near_plane = float(std::max(distance_ - scale_, 1e-3 * distance_));
-  const float far_plane = float(distance_ + 2 * scale_);
+  // Generous planes: the grid view reaches a support radius beyond the data.
+  const float near_plane = float(std::max(distance_ - 2 * scale_, 1e-2 * distance_));
+  const float far_plane = float(distance_ + 3 * scale_);
   const float f = float(1.0 / std::tan(0.5 * fov_y));
   Eigen::Matrix4f p = Eigen::Matrix4f::Zero();
   // The field of view is fov_y across the narrower side, so a framed object

@@ -6,7 +6,9 @@
 #include <mlsurf/error.h>
 #include <mlsurf/io.h>
 
+#include <backends/imgui_impl_opengl3.h>
 #include <epoxy/gl.h>
+#include <imgui.h>
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 
@@ -104,9 +106,37 @@ class Offscreen_target {
   GLuint framebuffers_[2] = {0, 0}, renderbuffers_[3] = {0, 0, 0};
 };
 
+// Text over the picture through Dear ImGui's OpenGL back end alone: no
+// window back end is needed to draw one frame of text.
+void draw_labels(const std::vector<std::string>& labels, const std::vector<Pane_content>& panes, int width,
+                 int height) {
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.DisplaySize = ImVec2(float(width), float(height));
+  ImGui_ImplOpenGL3_Init("#version 330");
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  const float pane_width = float(width) / float(panes.size());
+  for (std::size_t i = 0; i < panes.size(); ++i) {
+    const ImVec2 corner(float(i) * pane_width + 8, 6);
+    if (i < labels.size())
+      ImGui::GetForegroundDrawList()->AddText(corner, IM_COL32(235, 235, 235, 255), labels[i].c_str());
+    if (!panes[i].note.empty())
+      ImGui::GetForegroundDrawList()->AddText(ImVec2(corner.x, corner.y + 16), IM_COL32(255, 200, 120, 255),
+                                              panes[i].note.c_str());
+  }
+  ImGui::Render();
+  glViewport(0, 0, width, height);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui::DestroyContext();
+}
+
 }  // namespace
 
-Image render_panes(const std::vector<Pane_content>& panes, const Box& box, int width, int height, bool wireframe) {
+Image render_panes(const std::vector<Pane_content>& panes, const std::vector<std::string>& labels, const Box& box,
+                   int width, int height, bool wireframe) {
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
     throw Error("picture size must be within 16x16 .. 8192x8192, got " + std::to_string(width) + "x" +
                 std::to_string(height));
@@ -126,6 +156,7 @@ Image render_panes(const std::vector<Pane_content>& panes, const Box& box, int w
     settings.point_size = std::max(2.0f, float(height) / 300.0f);
     renderer.draw(camera, pane_width, height, settings);
   }
+  draw_labels(labels, panes, width, height);
   glFinish();
   return target.read();
 }
@@ -134,7 +165,7 @@ void write_mesh_picture(const std::string& path, const Triangle_mesh& mesh, cons
                         int height) {
   Pane_content content;
   content.mesh = mesh_buffers(mesh);
-  write_png(path, render_panes({content}, frame, width, height));
+  write_png(path, render_panes({content}, {}, frame, width, height));
 }
 
 }  // namespace mlsurf::viewer

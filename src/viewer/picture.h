@@ -24,10 +24,11 @@ Image read_png(const std::string& path);
 double object_coverage(const Image& image);
 
 /// \brief Renders each pane's content side by side (one camera framed on
-/// `box`) into a width × height image. Opens a hidden GL context.
+/// `box`) into a width × height image, each with its label (and note) in
+/// its top-left corner. Opens a hidden GL context.
 /// \throws Error when there is no display (see Gl_context).
-Image render_panes(const std::vector<Pane_content>& panes, const Box& box, int width, int height,
-                   bool wireframe = false);
+Image render_panes(const std::vector<Pane_content>& panes, const std::vector<std::string>& labels, const Box& box,
+                   int width, int height, bool wireframe = false);
 
 /// A shaded picture of a mesh, the way `mlsurf compare` puts one into its
 /// report; `frame` is the box the camera frames (the same for every method).

@@ -104,9 +104,9 @@ Mesh_buffers mesh_buffers(const Triangle_mesh& mesh) {
 }
 
 namespace {
-// Two spacings: long enough to read the direction, short enough not to clutter.
+// One spacing: long enough to read the direction, short enough not to clutter.
 double normal_length(const Pipeline_result& result) {
-  if (result.report.mean_spacing > 0) return 2.0 * result.report.mean_spacing;
+  if (result.report.mean_spacing > 0) return result.report.mean_spacing;
   return 0.01 * bounding_box(result.cloud->points).diagonal();
 }
 }  // namespace
@@ -133,7 +133,9 @@ Pane_content build_pane_content(const Pipeline_result& result, const View_settin
       break;
     case View::grid:
       if (result.values)
-        content.points = grid_nodes(*result.values, settings.slice, std::max(result.report.support, 1e-300));
+        // A quarter of the support saturates: f is about a signed distance,
+        // and most of what matters lies within a few spacings of the surface.
+        content.points = grid_nodes(*result.values, settings.slice, std::max(0.25 * result.report.support, 1e-300));
       else
         content.note = result.method == "poisson" ? "Poisson's grid is CGAL's own; nothing to show" : "no grid yet";
       break;

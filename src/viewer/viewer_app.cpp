@@ -40,6 +40,34 @@ Pipeline_parameters with_method(Pipeline_parameters parameters, const std::strin
 // The side's box: the input points, so both panes frame alike.
 Box input_box(const Point_cloud& cloud) { return bounding_box(cloud.points); }
 
+// What a pane shows, in a line: "constraint MLS: 12345 triangles, genus 0".
+std::string pane_label(const Pipeline_result& result, const View_settings& view) {
+  std::string label = result.method == "poisson" ? "CGAL Poisson" : result.method + " MLS";
+  switch (view.view) {
+    case View::points:
+      if (result.cloud) label = std::to_string(result.cloud->size()) + " points";
+      break;
+    case View::constraints:
+      if (result.function)
+        label += ": " + std::to_string(result.function->site_count()) + " constraints";
+      break;
+    case View::grid: {
+      char slice[96] = "";
+      if (view.slice.enabled) std::snprintf(slice, sizeof slice, " at %c = %.2f", "ijk"[view.slice.axis], view.slice.position);
+      label += std::string(": f") + slice;
+      break;
+    }
+    case View::mesh:
+      if (result.mesh) {
+        label += ": " + std::to_string(result.mesh->triangles.size()) + " triangles";
+        const int genus = result.report.topology.genus();
+        if (genus >= 0) label += ", genus " + std::to_string(genus);
+      }
+      break;
+  }
+  return label;
+}
+
 // One pane: a pipeline on its own thread, its newest result and its GPU buffers.
 struct Pane {
   std::unique_ptr<Background_worker> worker;
@@ -202,10 +230,10 @@ class Viewer_app {
       pane.renderer->draw(camera_, pane_width, height, settings);
       // The pane's label and note, in window coordinates.
       const ImVec2 corner(float(left + i * pane_width) / scale + 10.0f, 10.0f);
-      std::string label = pane.result ? pane.result->method : "";
+      std::string label = pane.result ? pane_label(*pane.result, view_) : "";
       if (pane.worker && pane.worker->busy()) label += "  [" + pane.worker->progress_text() + "]";
       ImGui::GetForegroundDrawList()->AddText(corner, IM_COL32(255, 255, 255, 255), label.c_str());
-      if (!pane.note.empty())
+      if (!pane.note.empty() && !(pane.worker && pane.worker->busy()))
         ImGui::GetForegroundDrawList()->AddText(ImVec2(corner.x, corner.y + 18), IM_COL32(255, 200, 120, 255),
                                                 pane.note.c_str());
     }
@@ -379,14 +407,16 @@ void write_screenshot(const Viewer_options& options) {
   std::vector<Pipeline_parameters> panes{options.parameters};
   if (!options.second_method.empty()) panes.push_back(with_method(options.parameters, options.second_method));
   std::vector<Pane_content> contents;
+  std::vector<std::string> labels;
   for (const Pipeline_parameters& parameters : panes) {
     Pipeline pipeline(cloud);
     const Pipeline_result result = pipeline.run(parameters);
     if (!result.error.empty()) throw Error(parameters.method_label() + ": " + result.error);
     contents.push_back(build_pane_content(result, options.view));
+    labels.push_back(pane_label(result, options.view));
   }
   write_png(options.screenshot,
-            render_panes(contents, input_box(cloud), options.width, options.height, options.wireframe));
+            render_panes(contents, labels, input_box(cloud), options.width, options.height, options.wireframe));
 }
 
 }  // namespace mlsurf::viewer
