@@ -1,17 +1,6 @@
 # `mlsurf view --screenshot` and the pictures of `mlsurf compare`, as a user
 # runs them without a screen (ctest wraps this script in xvfb-run).
-file(REMOVE_RECURSE "${WORK}")
-file(MAKE_DIRECTORY "${WORK}")
-
-function(run expect out_var)
-  execute_process(COMMAND ${MLSURF} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(expect STREQUAL "0" AND NOT rc EQUAL 0)
-    message(FATAL_ERROR "mlsurf ${ARGN} failed (${rc}): ${err}")
-  elseif(expect STREQUAL "FAIL" AND rc EQUAL 0)
-    message(FATAL_ERROR "mlsurf ${ARGN} should have failed")
-  endif()
-  set(${out_var} "${out}${err}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/cli_support.cmake)
 
 function(expect_png path)
   if(NOT EXISTS "${path}")
@@ -24,9 +13,7 @@ function(expect_png path)
 endfunction()
 
 run(0 out view --help)
-if(NOT out MATCHES "usage: mlsurf view")
-  message(FATAL_ERROR "view --help: ${out}")
-endif()
+expect_text("${out}" "usage: mlsurf view")
 
 foreach(view 1 2 3 4)
   run(0 out view builtin:torus:3000 --view ${view} --normals --resolution 48 --size 240x160
@@ -39,9 +26,7 @@ expect_png("${WORK}/pair.png")
 
 # Impossible requests fail and write nothing.
 run(FAIL out view builtin:torus:3000 --size 10x10 --screenshot "${WORK}/bad.png")
-if(NOT out MATCHES "16..8192")
-  message(FATAL_ERROR "bad --size: unclear message: ${out}")
-endif()
+expect_text("${out}" "16..8192")
 run(FAIL out view builtin:torus:3000 --view 7 --screenshot "${WORK}/bad.png")
 run(FAIL out view builtin:torus:3000 --second magic --screenshot "${WORK}/bad.png")
 run(FAIL out view builtin:torus:3000 --slice 4,0.5 --screenshot "${WORK}/bad.png")

@@ -1,0 +1,20 @@
+# Shared by the command-line test scripts: a fresh WORK folder, run() and expect_text().
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+
+# run(<expected: 0 or FAIL> <output variable> args...)
+function(run expect out_var)
+  execute_process(COMMAND ${MLSURF} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(expect STREQUAL "0" AND NOT rc EQUAL 0)
+    message(FATAL_ERROR "mlsurf ${ARGN} failed (${rc}): ${err}")
+  elseif(expect STREQUAL "FAIL" AND rc EQUAL 0)
+    message(FATAL_ERROR "mlsurf ${ARGN} should have failed")
+  endif()
+  set(${out_var} "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+function(expect_text text pattern)
+  if(NOT text MATCHES "${pattern}")
+    message(FATAL_ERROR "expected '${pattern}' in:\n${text}")
+  endif()
+endfunction()
