@@ -34,8 +34,9 @@ std::vector<Point_3> near_surface(const Point_cloud& cloud, double offset, std::
   return xs;
 }
 
+// Arg 0: CGAL's kd-tree; 1: the brute-force scan the viewer offers, for the ratio.
 void BM_kd_tree_radius(benchmark::State& state) {
-  const Point_index index(input().points);
+  const Point_index index(input().points, Point_index::Search(state.range(0)));
   const double r = 10 * mean_spacing(index);
   const auto xs = near_surface(input(), r / 4, 1024);
   std::vector<std::size_t> out;
@@ -45,17 +46,19 @@ void BM_kd_tree_radius(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(state.iterations());
+  state.SetLabel(state.range(0) ? "brute force" : "kd-tree");
 }
-BENCHMARK(BM_kd_tree_radius);
+BENCHMARK(BM_kd_tree_radius)->Arg(0)->Arg(1);
 
 void BM_kd_tree_nearest(benchmark::State& state) {
-  const Point_index index(input().points);
+  const Point_index index(input().points, Point_index::Search(state.range(0)));
   const auto xs = near_surface(input(), 0.01, 1024);
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(index.nearest(xs[i++ % xs.size()]));
   state.SetItemsProcessed(state.iterations());
+  state.SetLabel(state.range(0) ? "brute force" : "kd-tree");
 }
-BENCHMARK(BM_kd_tree_nearest);
+BENCHMARK(BM_kd_tree_nearest)->Arg(0)->Arg(1);
 
 // One evaluation of f (through operator()) per iteration; args: method
 // (0 constraint, 1 normal, 2 imls, 3 rimls, 4 apss), degree.

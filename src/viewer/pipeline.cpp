@@ -117,7 +117,6 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
           Reconstruction poisson = reconstruct_poisson(*current_.cloud);
           report = poisson.report;
           current_.mesh = std::make_shared<const Triangle_mesh>(std::move(poisson.mesh));
-          timings_[s].push_back({"poisson", seconds_since(start), false});
         }
       } else if (stage == Stage::fit) {
         current_.function = fit_stage(*current_.cloud, options, report);
@@ -127,9 +126,7 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
         current_.mesh =
             std::make_shared<const Triangle_mesh>(mesh_stage(*current_.values, *current_.function, options, report));
       }
-      if (!parameters.poisson || stage == Stage::mesh)
-        for (const Stage_time& t : report.stages) timings_[s].push_back({t.name, t.seconds, false});
-      if (parameters.poisson && stage == Stage::mesh) timings_[s].resize(1);  // its own stages sum to the one run
+      for (const Stage_time& t : report.stages) timings_[s].push_back({t.name, t.seconds, false});
       ++runs_[s];
       valid_stages_ = s + 1;
     }
