@@ -9,6 +9,7 @@
 #endif
 
 #include <cstdio>
+#include <filesystem>
 
 namespace mlsurf::cli {
 
@@ -104,6 +105,9 @@ int view_command(int argc, char** argv) {
   }
   options.screenshot = args.get("--screenshot");
   if (!options.screenshot.empty()) {
+    const std::filesystem::path folder = std::filesystem::path(options.screenshot).parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder))  // before the long work
+      throw Error("cannot write " + options.screenshot + ": no folder " + folder.string());
     viewer::write_screenshot(options);
     std::printf("%s view of %s -> %s (%dx%d)\n", viewer::view_name(options.view.view), options.input.c_str(),
                 options.screenshot.c_str(), options.width, options.height);

@@ -10,13 +10,23 @@ namespace mlsurf::viewer {
 namespace {
 std::string last_glfw_error;
 void remember_error(int, const char* description) { last_glfw_error = description ? description : "?"; }
-}  // namespace
 
-Gl_context::Gl_context(int width, int height, const std::string& title, bool visible) {
+void open_display() {
   glfwSetErrorCallback(remember_error);
   if (!glfwInit())
     throw Error("cannot open a display (" + last_glfw_error +
                 "); set DISPLAY, or run without a screen under xvfb-run (Debian package xvfb)");
+}
+
+}  // namespace
+
+void require_display() {
+  open_display();
+  glfwTerminate();
+}
+
+Gl_context::Gl_context(int width, int height, const std::string& title, bool visible) {
+  open_display();
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);

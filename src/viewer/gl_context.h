@@ -7,6 +7,10 @@ struct GLFWwindow;
 
 namespace mlsurf::viewer {
 
+/// Throws the Error Gl_context would when there is no display: for callers
+/// that check before long work whose result they could not show.
+void require_display();
+
 class Gl_context {
  public:
   /// \throws Error when there is no display or no OpenGL 3.3, saying how to

@@ -403,6 +403,7 @@ void run_viewer(const Viewer_options& options) {
 }
 
 void write_screenshot(const Viewer_options& options) {
+  require_display();  // before the reconstruction, not after
   const Point_cloud cloud = options.load(options.input);
   std::vector<Pipeline_parameters> panes{options.parameters};
   if (!options.second_method.empty()) panes.push_back(with_method(options.parameters, options.second_method));
