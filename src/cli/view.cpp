@@ -25,7 +25,7 @@ window to open another.
                  outside red, inside green), 3 grid nodes coloured by f
                  (red outside, green inside, white at the surface) on a
                  slicing plane, 4 the mesh
-  left drag      rotate      right drag   pan      wheel   zoom
+  left drag      rotate      right drag   pan      wheel   zoom      r   reset
 
 options:
   --method M         constraint (default), normal, imls, rimls, apss, poisson

@@ -116,8 +116,10 @@ class Viewer_app {
     // A callback, not polling: a quick tap is pressed and released within one
     // frame. Installed before ImGui's, which chains to it.
     glfwSetKeyCallback(context_.window(), [](GLFWwindow* window, int key, int, int action, int) {
-      if (action == GLFW_PRESS && key >= GLFW_KEY_1 && key <= GLFW_KEY_4 && !ImGui::GetIO().WantCaptureKeyboard)
-        static_cast<Viewer_app*>(glfwGetWindowUserPointer(window))->pending_view_ = key - GLFW_KEY_0;
+      if (action != GLFW_PRESS || ImGui::GetIO().WantCaptureKeyboard) return;
+      auto* app = static_cast<Viewer_app*>(glfwGetWindowUserPointer(window));
+      if (key >= GLFW_KEY_1 && key <= GLFW_KEY_4) app->pending_view_ = key - GLFW_KEY_0;
+      if (key == GLFW_KEY_R) app->camera_.frame(app->box_);
     });
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
@@ -280,6 +282,7 @@ class Viewer_app {
     if (ImGui::SliderFloat("slice at", &position, 0, 1)) view_.slice.position = position, changed = true;
     if (changed)
       for (Pane& pane : panes_) pane.dirty = true;
+    if (ImGui::Button("reset camera (r)")) camera_.frame(box_);
     ImGui::Checkbox("side by side", &side_by_side_);
     if (side_by_side_) ImGui::Combo("right pane", &second_method_, method_labels, method_count);
   }
@@ -336,6 +339,12 @@ class Viewer_app {
     Normal_estimation_options& n = parameters_.normals;
     int estimator = int(n.method);
     if (ImGui::Combo("estimator", &estimator, "pca\0jet\0")) n.method = Normal_estimation_options::Method(estimator);
+    // The orientations that need nothing but the points (viewpoint and
+    // reference ones are the command line's: --orient).
+    using Orientation = Normal_estimation_options::Orientation;
+    int orientation = n.orientation == Orientation::cgal_mst ? 1 : n.orientation == Orientation::none ? 2 : 0;
+    if (ImGui::Combo("orientation", &orientation, "mst (seeded)\0CGAL mst\0none\0"))
+      n.orientation = orientation == 1 ? Orientation::cgal_mst : orientation == 2 ? Orientation::none : Orientation::mst;
     ImGui::SliderInt("k", &n.k, 6, 48);
   }
 
