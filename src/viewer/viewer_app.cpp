@@ -310,6 +310,9 @@ class Viewer_app {
     int search = int(mls.neighbour_search);
     if (ImGui::Combo("neighbours", &search, "kd-tree\0brute force\0"))
       mls.neighbour_search = Point_index::Search(search);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("brute force scans every point for every query: the same function, slower by\n"
+                        "the tree's gain (the stage times show it); minutes on large clouds");
     float min_component = float(parameters_.reconstruction.min_component);
     if (ImGui::SliderFloat("min component", &min_component, 0, 0.5f, "%.2f of largest"))
       parameters_.reconstruction.min_component = min_component;
