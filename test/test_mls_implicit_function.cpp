@@ -6,6 +6,7 @@
 #include "test_support.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <random>
 
@@ -219,4 +220,23 @@ TEST(MlsImplicitFunction, RefusesBadInput) {
   Point_cloud flat;
   for (int i = 0; i < 100; ++i) flat.points.emplace_back(i % 10, i / 10, 0), flat.normals.emplace_back(0, 0, 1);
   EXPECT_THROW(Mls_implicit_function_3{flat}, Error);
+}
+
+TEST(MlsImplicitFunction, InitialEpsilonStaysWithinHalfTheRadius) {
+  // At 2 spacings, h/2 is below 1% of the diagonal: the offsets start at
+  // h/2, inside the support of the fits around their point.
+  const Point_cloud cloud = sample_shape(*make_torus(), {20000, 15});
+  Mls_options options;
+  options.radius = Relative_length{Relative_length::Unit::spacing, 2.0};
+  const Mls_implicit_function_3 bounded(cloud, options);
+  const double diagonal_epsilon = 0.01 * bounded.diagonal();
+  ASSERT_LT(0.5 * bounded.radius(), diagonal_epsilon);
+  const auto& eps = bounded.constraints()->epsilons;
+  EXPECT_DOUBLE_EQ(*std::max_element(eps.begin(), eps.end()), 0.5 * bounded.radius());
+  options.max_epsilon_radius = 0;  // the classic 1% of the diagonal
+  const Mls_implicit_function_3 classic(cloud, options);
+  const auto& classic_eps = classic.constraints()->epsilons;
+  EXPECT_DOUBLE_EQ(*std::max_element(classic_eps.begin(), classic_eps.end()), diagonal_epsilon);
+  options.max_epsilon_radius = -1;
+  EXPECT_THROW(Mls_implicit_function_3(cloud, options), Error);
 }

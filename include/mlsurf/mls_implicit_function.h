@@ -47,8 +47,18 @@ struct Mls_options {
   /// clamp(d₆(p_i) / mean d₆, 1, 3), d₆ the distance to the 6th nearest
   /// neighbour, for samples of uneven density. Dense regions keep h.
   bool adaptive_radius = false;
-  /// Initial offset ε of constraint MLS (default 1% of the bounding-box diagonal).
+  /// Initial offset ε of constraint MLS (default 1% of the bounding-box
+  /// diagonal, the classic exercise's), before the per-point halving.
   Relative_length epsilon{Relative_length::Unit::diagonal, 0.01};
+  /// ...but at most this × the radius h (0: no bound). A fit at a surface
+  /// point sees its ±ε offsets only inside its support; on dense samples 1%
+  /// of the diagonal is several radii, the fits near the surface see almost
+  /// nothing but f = 0 sites and their normal-direction terms float, which
+  /// grows bubbles and handles (a 1M-point bunny sample at resolution 512:
+  /// genus 37 and 348 stray components; at 0.5 h genus 1 and 3, Chamfer L1
+  /// 3.4e-5 → 3.6e-6; doc/method.md). Sparse inputs, where 1% of the
+  /// diagonal is already below h/2, are unaffected.
+  double max_epsilon_radius = 0.5;
   /// RIMLS: residual weight σ_r (× h), normal weight σ_n (on ‖n_i − ∇f‖,
   /// which lies in 0..2), and at most this many refits (each stops early
   /// once f moves less than 0.001·h). σ_n = 0.5 and a few refits follow the

@@ -41,7 +41,8 @@ function:
   --radius L         weight radius h (default 10s)
   --adaptive-radius  grow each point's radius up to 3x where the sampling
                      is sparse (default: one radius everywhere)
-  --epsilon L        initial constraint offset (default 0.01d)
+  --epsilon L        initial constraint offset (default 0.01d, but at most
+                     half the radius; a value given here is used as is)
   --far-field-weight W  pull towards the far field where data is thin
                      (default 0.1; 0: textbook MLS, see the docs)
 grid:

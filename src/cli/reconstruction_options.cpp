@@ -50,7 +50,10 @@ Reconstruction_options parse_reconstruction_options(const Arguments& args) {
   o.mls.adaptive_radius = args.has("--adaptive-radius");
   if (args.has("--radius")) o.mls.radius = Relative_length::parse(args.get("--radius"));
   o.mls.far_field_weight = args.get_double("--far-field-weight", o.mls.far_field_weight);
-  if (args.has("--epsilon")) o.mls.epsilon = Relative_length::parse(args.get("--epsilon"));
+  if (args.has("--epsilon")) {  // a value asked for is used as given
+    o.mls.epsilon = Relative_length::parse(args.get("--epsilon"));
+    o.mls.max_epsilon_radius = 0;
+  }
   if (args.has("--resolution")) o.grid.resolution = Grid_options::parse_resolution(args.get("--resolution"));
   o.grid.cell_size = args.get_double("--cell-size", 0);
   if (args.has("--cell-size") && !(o.grid.cell_size > 0)) throw Error("--cell-size must be positive");

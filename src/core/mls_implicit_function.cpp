@@ -28,6 +28,8 @@ void Mls_options::validate() const {
   weight.validate();
   if (!(radius.value > 0) || !std::isfinite(radius.value)) throw Error("the radius must be positive");
   if (!(epsilon.value > 0) || !std::isfinite(epsilon.value)) throw Error("epsilon must be positive");
+  if (!(max_epsilon_radius >= 0) || !std::isfinite(max_epsilon_radius))
+    throw Error("max_epsilon_radius must be zero (no bound) or positive");
   if (!(rimls_sigma_r > 0) || !(rimls_sigma_n > 0) || rimls_iterations < 0 || rimls_iterations > 100)
     throw Error("RIMLS needs sigma_r > 0, sigma_n > 0 and 0..100 iterations");
   if (!(far_field_weight >= 0) || !std::isfinite(far_field_weight))
@@ -409,7 +411,8 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, std::
         if (i >= cloud.size()) throw Error("a constraint's source point is not in the cloud");
       state->constraints = std::move(given);
     } else {
-      const double eps = options.epsilon.resolve(state->stats.mean_spacing, state->stats.diagonal);
+      double eps = options.epsilon.resolve(state->stats.mean_spacing, state->stats.diagonal);
+      if (options.max_epsilon_radius > 0) eps = std::min(eps, options.max_epsilon_radius * state->h);
       state->constraints =
           std::make_unique<Constraint_set>(build_constraints(cloud, state->input, eps, options.max_halvings));
     }

@@ -46,6 +46,7 @@ bool same_fit(const Pipeline_parameters& a, const Pipeline_parameters& b) {
   return x.method == y.method && x.degree == y.degree && x.weight.kind == y.weight.kind &&
          x.weight.power == y.weight.power && same_length(x.radius, y.radius) &&
          x.adaptive_radius == y.adaptive_radius && same_length(x.epsilon, y.epsilon) &&
+         x.max_epsilon_radius == y.max_epsilon_radius &&
          x.rimls_sigma_r == y.rimls_sigma_r && x.rimls_sigma_n == y.rimls_sigma_n &&
          x.rimls_iterations == y.rimls_iterations && x.max_halvings == y.max_halvings &&
          x.far_field_weight == y.far_field_weight && x.neighbour_search == y.neighbour_search;

@@ -306,6 +306,7 @@ class Viewer_app {
     if (ImGui::SliderFloat("epsilon", &epsilon, 0.0005f, 0.05f, "%.4f diagonals", ImGuiSliderFlags_Logarithmic)) {
       mls.epsilon.unit = Relative_length::Unit::diagonal;
       mls.epsilon.value = epsilon;
+      mls.max_epsilon_radius = 0;  // the slider's value, as with --epsilon
     }
     int search = int(mls.neighbour_search);
     if (ImGui::Combo("neighbours", &search, "kd-tree\0brute force\0"))
