@@ -228,19 +228,33 @@ struct Mls_implicit_function_3::State {
   template <class Weight>
   double gather_with(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb,
                      const Weight& weight) const {
-    nb.clear();
-    double total = 0;
-    const double inv_s = 1.0 / support;
+    // First the sites in support, compacted without a branch: whether a
+    // candidate is in is a coin toss near the support's edge, and a
+    // mispredicted branch per candidate cost more than the distance itself.
+    thread_local std::vector<std::uint32_t> inside;
+    thread_local std::vector<double> inside_r2;
+    inside.resize(candidates.size());
+    inside_r2.resize(candidates.size());
     const double px = x.x(), py = x.y(), pz = x.z();
-    const bool normal_method = options.method != Mls_options::Method::constraint;
+    std::size_t count = 0;
     for (std::size_t j : candidates) {
       const Site& c = sites[j];
       const double dx = c.x - px, dy = c.y - py, dz = c.z - pz;
       const double r2 = dx * dx + dy * dy + dz * dz;
-      if (!(r2 < c.support2)) continue;
-      Neighbour& n = nb.emplace_back();
+      inside[count] = std::uint32_t(j);
+      inside_r2[count] = r2;
+      count += r2 < c.support2;
+    }
+    nb.resize(count);
+    double total = 0;
+    const double inv_s = 1.0 / support;
+    const bool normal_method = options.method != Mls_options::Method::constraint;
+    for (std::size_t q = 0; q < count; ++q) {
+      const Site& c = sites[inside[q]];
+      const double dx = c.x - px, dy = c.y - py, dz = c.z - pz;
+      Neighbour& n = nb[q];
       n.u[0] = dx * inv_s, n.u[1] = dy * inv_s, n.u[2] = dz * inv_s;
-      weight(r2, c.h, n.w, n.g);
+      weight(inside_r2[q], c.h, n.w, n.g);
       if (normal_method) {
         n.d = -(dx * c.nx + dy * c.ny + dz * c.nz);  // S_k(x) = (x − p_k)·n_k
         n.dd[0] = c.nx, n.dd[1] = c.ny, n.dd[2] = c.nz;
