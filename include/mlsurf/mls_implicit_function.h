@@ -55,7 +55,7 @@ struct Mls_options {
   /// of the diagonal is several radii, the fits near the surface see almost
   /// nothing but f = 0 sites and their normal-direction terms float, which
   /// grows bubbles and handles (a 1M-point bunny sample at resolution 512:
-  /// genus 37 and 348 stray components; at 0.5 h genus 1 and 3, Chamfer L1
+  /// genus 37 and 348 stray components; at 0.5 h genus 1 and 1, Chamfer L1
   /// 3.4e-5 → 3.6e-6; doc/method.md). Sparse inputs, where 1% of the
   /// diagonal is already below h/2, are unaffected.
   double max_epsilon_radius = 0.5;
