@@ -1,7 +1,6 @@
 // mlsurf viewer: pictures without a screen. One frame of a view rendered
 // into an offscreen framebuffer and written as PNG.
 #pragma once
-#include "pipeline.h"
 #include "scene.h"
 
 #include <string>

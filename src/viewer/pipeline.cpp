@@ -101,11 +101,11 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
   try {
     for (int s = first; s < stage_count; ++s) {
       const Stage stage = Stage(s);
-      const auto start = std::chrono::steady_clock::now();
       Reconstruction_report& report = reports_[s];
       report = Reconstruction_report();
       if (stage == Stage::normals) {
         if (parameters.estimate_normals || !input_.has_valid_normals()) {
+          const auto start = std::chrono::steady_clock::now();
           auto cloud = std::make_shared<Point_cloud>(input_);
           estimate_normals(*cloud, parameters.normals);
           current_.cloud = std::move(cloud);
