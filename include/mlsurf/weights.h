@@ -1,8 +1,18 @@
 // mlsurf: MLS weight functions and data-relative radii.
 #pragma once
+#include <cmath>
 #include <string>
 
 namespace mlsurf {
+
+/// The Wendland weight (1 − r/h)⁴(4r/h + 1) at squared distance r2 < h², and
+/// g with ∇ₓw = g·(x − c) (dw/dr · 1/r, finite at r = 0). Inline: the MLS
+/// gather calls it for every site of every grid node.
+inline void wendland_weight(double r2, double h, double& w, double& g) {
+  const double t = std::sqrt(r2) / h, s = 1.0 - t, s3 = s * s * s;
+  w = s3 * s * (4.0 * t + 1.0);
+  g = -20.0 * s3 / (h * h);
+}
 
 /// \brief The radial weight of a constraint at distance r from the
 /// evaluation point, with radius parameter h.

@@ -5,6 +5,7 @@
 #include "commands.h"
 
 #ifdef MLSURF_HAVE_VIEWER
+#include "../viewer/picture.h"
 #include "../viewer/viewer_app.h"
 #endif
 
@@ -42,18 +43,20 @@ plus the options of 'mlsurf reconstruct' (--resolution, --radius, --degree,
 --estimate-normals, --k, --normal-method, ...).
 )";
 
+#ifdef MLSURF_HAVE_VIEWER
 namespace {
 
 std::array<int, 2> parse_size(const std::string& text) {
   int width = 0, height = 0;
   char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &extra) != 3 || x != 'x' || width < 16 ||
-      height < 16 || width > 8192 || height > 8192)
-    throw Error("bad --size '" + text + "'; give WIDTHxHEIGHT, each 16..8192, e.g. 800x600");
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &extra) != 3 || x != 'x')
+    throw Error("bad --size '" + text + "'; give WIDTHxHEIGHT, e.g. 800x600");
+  viewer::require_picture_size(width, height);
   return {width, height};
 }
 
 }  // namespace
+#endif
 
 int view_command(int argc, char** argv) {
   std::set<std::string> values = reconstruction_value_options(), flags = reconstruction_flags();

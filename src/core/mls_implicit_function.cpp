@@ -215,12 +215,10 @@ struct Mls_implicit_function_3::State {
   // returns their total weight.
   double gather(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb) const {
     // The default weight inlined: this loop runs over every candidate of every node.
+    // (A lambda, not the function itself: GCC inlines a lambda's call, not one through a function reference.)
     if (options.weight.kind == Weight_function::Kind::wendland)
-      return gather_with(x, candidates, nb, [](double r2, double h, double& w, double& g) {
-        const double t = std::sqrt(r2) / h, s = 1.0 - t, s3 = s * s * s;
-        w = s3 * s * (4.0 * t + 1.0);
-        g = -20.0 * s3 / (h * h);
-      });
+      return gather_with(x, candidates, nb,
+                         [](double r2, double h, double& w, double& g) { wendland_weight(r2, h, w, g); });
     return gather_with(x, candidates, nb,
                        [this](double r2, double h, double& w, double& g) { options.weight.evaluate(r2, h, w, g); });
   }
@@ -483,6 +481,7 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
   thread_local std::vector<std::size_t> candidates, octant_candidates;
   thread_local std::vector<Neighbour> nb;
   thread_local std::vector<std::uint32_t> order;
+  thread_local std::vector<unsigned char> octants;
   // One search for the cluster's bounding ball, then, for clusters worth it,
   // one candidate list per octant of its bounding box: each node then tests
   // the sites near its octant only (about half as many on a brick).
@@ -510,14 +509,13 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
     for (std::size_t i = 0; i < n; ++i) evaluate_one(i, candidates);
     return;
   }
-  const double mid[3] = {centre.x(), centre.y(), centre.z()};
-  auto octant_of = [&](const Point_3& x) { return (x.x() > mid[0]) | (x.y() > mid[1]) << 1 | (x.z() > mid[2]) << 2; };
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return octant_of(xs[a]) < octant_of(xs[b]); });
+  octants.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    octants[i] = (xs[i].x() > centre.x()) | (xs[i].y() > centre.y()) << 1 | (xs[i].z() > centre.z()) << 2;
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return octants[a] < octants[b]; });
   for (std::size_t begin = 0; begin < n;) {
-    const int octant = octant_of(xs[order[begin]]);
     std::size_t end = begin;
-    while (end < n && octant_of(xs[order[end]]) == octant) ++end;
+    while (end < n && octants[order[end]] == octants[order[begin]]) ++end;
     Point_3 part_centre;
     const double reach2 = CGAL::square(reach(begin, end, part_centre));
     octant_candidates.clear();

@@ -103,12 +103,10 @@ class Stopwatch {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-}  // namespace
-
-namespace {
 void report_progress(const Reconstruction_options& options, const std::string& stage, double fraction) {
   if (options.progress && !options.progress(stage, fraction)) throw Cancelled();
 }
+
 }  // namespace
 
 std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& cloud,

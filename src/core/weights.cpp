@@ -8,12 +8,7 @@ namespace mlsurf {
 
 void Weight_function::evaluate(double r2, double h, double& w, double& g) const {
   switch (kind) {
-    case Kind::wendland: {
-      const double t = std::sqrt(r2) / h, s = 1.0 - t, s3 = s * s * s;
-      w = s3 * s * (4.0 * t + 1.0);
-      g = -20.0 * s3 / (h * h);  // dw/dr · (1/r), finite at r = 0
-      return;
-    }
+    case Kind::wendland: wendland_weight(r2, h, w, g); return;
     case Kind::gaussian: {
       static const double floor = std::exp(-gaussian_cutoff * gaussian_cutoff);
       static const double scale = 1.0 / (1.0 - floor);

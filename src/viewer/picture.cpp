@@ -52,6 +52,12 @@ double object_coverage(const Image& image) {
   return n ? double(object) / double(n) : 0;
 }
 
+void require_picture_size(int width, int height) {
+  if (width < 16 || height < 16 || width > 8192 || height > 8192)
+    throw Error("a picture's sides must each be 16..8192 pixels, got " + std::to_string(width) + "x" +
+                std::to_string(height));
+}
+
 namespace {
 
 // A multisampled framebuffer, resolved into a plain one for reading back.
@@ -137,9 +143,7 @@ void draw_labels(const std::vector<std::string>& labels, const std::vector<Pane_
 
 Image render_panes(const std::vector<Pane_content>& panes, const std::vector<std::string>& labels, const Box& box,
                    int width, int height, bool wireframe) {
-  if (width < 16 || height < 16 || width > 8192 || height > 8192)
-    throw Error("picture size must be within 16x16 .. 8192x8192, got " + std::to_string(width) + "x" +
-                std::to_string(height));
+  require_picture_size(width, height);
   if (panes.empty()) throw Error("nothing to render");
   Gl_context context(64, 64, "mlsurf", false);
   Offscreen_target target(width, height);

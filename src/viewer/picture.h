@@ -22,6 +22,9 @@ Image read_png(const std::string& path);
 /// The share of pixels that differ from the background colour.
 double object_coverage(const Image& image);
 
+/// \throws Error unless both sides are within 16..8192 pixels.
+void require_picture_size(int width, int height);
+
 /// \brief Renders each pane's content side by side (one camera framed on
 /// `box`) into a width × height image, each with its label (and note) in
 /// its top-left corner. Opens a hidden GL context.

@@ -87,7 +87,6 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
   last_ = parameters;
   have_last_ = true;
   valid_stages_ = first;
-  for (int s = first; s < stage_count; ++s) timings_[s].clear();
   current_.error.clear();
   current_.method = parameters.method_label();
   // Outputs of the stages that rerun go first, so a failure leaves none stale.
@@ -101,33 +100,34 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
   try {
     for (int s = first; s < stage_count; ++s) {
       const Stage stage = Stage(s);
-      Reconstruction_report& report = reports_[s];
-      report = Reconstruction_report();
+      // Each library stage fills its own fields of the one report, so the
+      // fields of kept stages stay as they were; only its times are per stage.
+      report_.stages.clear();
       if (stage == Stage::normals) {
         if (parameters.estimate_normals || !input_.has_valid_normals()) {
           const auto start = std::chrono::steady_clock::now();
           auto cloud = std::make_shared<Point_cloud>(input_);
           estimate_normals(*cloud, parameters.normals);
           current_.cloud = std::move(cloud);
-          timings_[s].push_back({"normals", seconds_since(start), false});
+          report_.stages.push_back({"normals", seconds_since(start)});
         } else {
           current_.cloud = std::make_shared<const Point_cloud>(input_);
         }
       } else if (parameters.poisson) {
         if (stage == Stage::mesh) {
           Reconstruction poisson = reconstruct_poisson(*current_.cloud);
-          report = poisson.report;
+          report_ = poisson.report;
           current_.mesh = std::make_shared<const Triangle_mesh>(std::move(poisson.mesh));
         }
       } else if (stage == Stage::fit) {
-        current_.function = fit_stage(*current_.cloud, options, report);
+        current_.function = fit_stage(*current_.cloud, options, report_);
       } else if (stage == Stage::sample) {
-        current_.values = sample_stage(*current_.cloud, *current_.function, options, report);
+        current_.values = sample_stage(*current_.cloud, *current_.function, options, report_);
       } else {
         current_.mesh =
-            std::make_shared<const Triangle_mesh>(mesh_stage(*current_.values, *current_.function, options, report));
+            std::make_shared<const Triangle_mesh>(mesh_stage(*current_.values, *current_.function, options, report_));
       }
-      for (const Stage_time& t : report.stages) timings_[s].push_back({t.name, t.seconds, false});
+      stage_times_[s] = report_.stages;
       ++runs_[s];
       valid_stages_ = s + 1;
     }
@@ -137,28 +137,15 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
     current_.error = e.what();
   }
 
-  // The report and timings of every stage, marking the reused ones.
+  // The times of every valid stage, marking the reused ones.
   Pipeline_result result = current_;
-  result.report = Reconstruction_report();
-  for (int s = 0; s < valid_stages_; ++s) {
-    const Reconstruction_report& r = reports_[s];
-    Reconstruction_report& out = result.report;
-    if (Stage(s) == Stage::fit || (parameters.poisson && Stage(s) == Stage::mesh)) {
-      const auto keep_stages = out.stages;
-      out = r;
-      out.stages = keep_stages;
-    } else if (Stage(s) == Stage::sample) {
-      out.grid_cells = r.grid_cells, out.grid_nodes = r.grid_nodes, out.band_nodes = r.band_nodes;
-      out.evaluations = r.evaluations, out.band_bricks = r.band_bricks, out.grid_memory_bytes = r.grid_memory_bytes;
-    } else if (Stage(s) == Stage::mesh) {
-      out.removed_components = r.removed_components, out.topology = r.topology;
+  result.report = report_;
+  result.report.stages.clear();
+  for (int s = 0; s < valid_stages_; ++s)
+    for (const Stage_time& t : stage_times_[s]) {
+      result.timings.push_back({t.name, t.seconds, s < first});
+      result.report.stages.push_back(t);
     }
-    for (Stage_timing t : timings_[s]) {
-      t.cached = s < first;
-      result.timings.push_back(t);
-      out.stages.push_back({t.name, t.seconds});
-    }
-  }
   result.report.peak_memory_bytes = peak_memory_bytes();
   if (!result.mesh && result.error.empty()) result.error = "no mesh";
   return result;

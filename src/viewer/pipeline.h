@@ -77,8 +77,8 @@ class Pipeline {
   int valid_stages_ = 0;  // stages [0, valid_stages_) hold results for last_
   int runs_[stage_count] = {0, 0, 0, 0};
   Pipeline_result current_;
-  std::vector<Stage_timing> timings_[stage_count];
-  Reconstruction_report reports_[stage_count];
+  Reconstruction_report report_;                // every stage's fields, as last computed
+  std::vector<Stage_time> stage_times_[stage_count];
 };
 
 }  // namespace mlsurf::viewer
