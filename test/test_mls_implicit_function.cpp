@@ -8,6 +8,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <random>
 
 using namespace mlsurf;
@@ -239,4 +240,31 @@ TEST(MlsImplicitFunction, InitialEpsilonStaysWithinHalfTheRadius) {
   EXPECT_DOUBLE_EQ(*std::max_element(classic_eps.begin(), classic_eps.end()), diagonal_epsilon);
   options.max_epsilon_radius = -1;
   EXPECT_THROW(Mls_implicit_function_3(cloud, options), Error);
+}
+
+TEST(MlsImplicitFunction, ConstraintsIndexTheCallersCloud) {
+  // The function sorts its input along a Hilbert curve for speed; what it
+  // hands back must still name the caller's points: each constraint sits at
+  // its source point, or ±ε of that point along the point's normal.
+  const Point_cloud cloud = sample_shape(*make_torus(), {3000, 16});
+  const Mls_implicit_function_3 f(cloud);
+  const Constraint_set& set = *f.constraints();
+  ASSERT_EQ(set.epsilons.size(), cloud.size());
+  std::vector<int> per_point(cloud.size(), 0);
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    const std::uint32_t i = set.sources[j];
+    ASSERT_LT(i, cloud.size());
+    ++per_point[i];
+    const double side = set.kinds[j] == Constraint_set::Kind::surface ? 0 : set.kinds[j] == Constraint_set::Kind::outside ? 1 : -1;
+    const Point_3 expected = cloud.points[i] + side * set.epsilons[i] * cloud.normals[i];
+    EXPECT_LT(std::sqrt(CGAL::squared_distance(set.positions[j], expected)), 1e-12 * f.diagonal()) << j;
+    EXPECT_DOUBLE_EQ(set.values[j], side * set.epsilons[i]) << j;
+  }
+  for (int count : per_point) EXPECT_EQ(count, 3);  // no offset is dropped on a clean torus
+}
+
+TEST(MlsImplicitFunction, RejectsNonFiniteCoordinates) {
+  Point_cloud cloud = sample_shape(*make_sphere(), {200, 17});
+  cloud.points[7] = Point_3(0, std::numeric_limits<double>::quiet_NaN(), 0);
+  EXPECT_THROW(Mls_implicit_function_3{cloud}, Error);
 }

@@ -174,7 +174,6 @@ class Mls_implicit_function_3 {
   std::size_t site_count() const;  ///< 3N − dropped for constraint MLS, N for normal MLS
   /// The constraint set (constraint method), or null (normal method).
   const Constraint_set* constraints() const;
-  const Point_index& input_index() const;
 
  private:
   Mls_implicit_function_3(const Point_cloud& cloud, std::unique_ptr<Constraint_set> given,
