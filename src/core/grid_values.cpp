@@ -2,6 +2,7 @@
 #include <mlsurf/grid_values.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -85,6 +86,19 @@ struct Scratch {
 
 int lattice_index(int x, int y, int z) { return (z * lattice + y) * lattice + x; }
 
+// A brick's +1 faces are nodes of up to seven neighbour bricks, which would
+// evaluate most of them again (hound.off at 200: a third of all evaluations
+// fell on those faces). A finished brick publishes which of its own nodes it
+// evaluated exactly; a brick reaching such a node reads the value instead.
+// Bricks run in decreasing key order, so the +1 neighbours are usually done.
+// The values do not depend on which brick evaluates a node (every evaluation
+// is rounded to float, as it is stored), so neither does any decision.
+struct Finished_bricks {
+  explicit Finished_bricks(std::size_t bricks) : finished(bricks), exact(bricks) {}
+  std::vector<std::atomic<bool>> finished;
+  std::vector<std::array<std::uint64_t, Grid_values::brick_nodes / 64>> exact;  // bit per own node
+};
+
 // A cube of the brick's lattice: lo[3] then hi[3]. Corner k takes hi on axis
 // a where bit a of k is set.
 using Cube = std::array<int, 6>;
@@ -154,17 +168,33 @@ void split(const Cube& c, std::vector<Cube>& out) {
 // lattice the farther from it, and no grid edge with a sign change ever
 // touches an interpolated node: marching cubes sees exact values wherever it
 // places a vertex. lipschitz ≤ 0 evaluates every node.
-void fill_brick(const Grid_3& grid, const std::array<int, 3>& b, const Cluster_evaluator& evaluate,
-                double lipschitz, float* v, Scratch& s) {
+void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& evaluate, double lipschitz,
+                Finished_bricks& finished, Scratch& s) {
   constexpr int B = Grid_values::brick;
+  const Grid_3& grid = values.grid();
+  const std::array<int, 3> b = values.brick_coordinates(slot);
+  float* v = values.brick_values(slot);
   int first[3], extent[3];
   for (int a = 0; a < 3; ++a) first[a] = b[a] * B, extent[a] = std::min(B, grid.cells[a] - first[a]);
+  long neighbour[8];  // slot of brick b + (bit 0, bit 1, bit 2) of the index, or -1
+  for (int d = 1; d < 8; ++d) neighbour[d] = values.slot(b[0] + (d & 1), b[1] + (d >> 1 & 1), b[2] + (d >> 2 & 1));
+  // The value of a +1 face node from the finished neighbour that owns it.
+  auto published = [&](int x, int y, int z, double& value) {
+    const int d = (x == B) | (y == B) << 1 | (z == B) << 2;
+    const long owner = neighbour[d];
+    if (owner < 0 || !finished.finished[std::size_t(owner)].load(std::memory_order_acquire)) return false;
+    const int local = Grid_values::local_index(x % B, y % B, z % B);
+    if (!(finished.exact[std::size_t(owner)][std::size_t(local / 64)] >> (local % 64) & 1)) return false;
+    value = values.brick_values(std::size_t(owner))[local];
+    return true;
+  };
   std::fill(std::begin(s.state), std::end(s.state), char(unknown));
   auto flush = [&] {  // evaluates the pending nodes as one cluster
     s.evaluated += s.xs.size();
     s.out.resize(s.xs.size());
     evaluate(s.xs.data(), s.xs.size(), s.out.data());
-    for (std::size_t m = 0; m < s.xs.size(); ++m) s.value[s.pending[m]] = s.out[m], s.state[s.pending[m]] = exact;
+    for (std::size_t m = 0; m < s.xs.size(); ++m)
+      s.value[s.pending[m]] = double(float(s.out[m])), s.state[s.pending[m]] = exact;
     s.xs.clear();
     s.pending.clear();
   };
@@ -172,6 +202,7 @@ void fill_brick(const Grid_3& grid, const std::array<int, 3>& b, const Cluster_e
     const int q = lattice_index(x, y, z);
     if (s.state[q] == exact) return;
     s.state[q] = exact;  // claimed; the value arrives with flush()
+    if ((x == B || y == B || z == B) && published(x, y, z, s.value[q])) return;
     s.xs.push_back(grid.node(first[0] + x, first[1] + y, first[2] + z));
     s.pending.push_back(q);
   };
@@ -199,19 +230,22 @@ void fill_brick(const Grid_3& grid, const std::array<int, 3>& b, const Cluster_e
       std::swap(s.cubes, s.next);
     }
   }
+  auto& exact_nodes = finished.exact[slot];
+  exact_nodes.fill(0);
   for (int z = 0; z <= std::min(extent[2], B - 1); ++z)
     for (int y = 0; y <= std::min(extent[1], B - 1); ++y)
       for (int x = 0; x <= std::min(extent[0], B - 1); ++x) {
-        const int q = lattice_index(x, y, z);
-        if (s.state[q] != unknown) v[Grid_values::local_index(x, y, z)] = float(s.value[q]);
+        const int q = lattice_index(x, y, z), local = Grid_values::local_index(x, y, z);
+        if (s.state[q] != unknown) v[local] = float(s.value[q]);
+        if (s.state[q] == exact) exact_nodes[std::size_t(local / 64)] |= std::uint64_t(1) << (local % 64);
       }
+  finished.finished[slot].store(true, std::memory_order_release);
 }
 
 }  // namespace
 
 std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys, const Cluster_evaluator& evaluate,
                      double lipschitz, int threads, const std::function<bool(std::size_t, std::size_t)>& progress) {
-  const Grid_3& grid = values.grid();
   std::vector<std::size_t> slots;
   if (keys.empty()) {
     for (std::size_t s = 0; s < values.brick_count(); ++s) slots.push_back(s);
@@ -222,7 +256,9 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
       if (s >= 0) slots.push_back(std::size_t(s));
     }
   }
+  std::reverse(slots.begin(), slots.end());  // +1 neighbours first: see Finished_bricks
   const std::ptrdiff_t n = std::ptrdiff_t(slots.size());
+  Finished_bricks finished(values.brick_count());
   std::atomic<std::size_t> done{0};
   std::atomic<bool> cancelled{false};
   std::atomic<std::size_t> evaluated{0};
@@ -233,7 +269,7 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
     for (std::ptrdiff_t q = 0; q < n; ++q) {
       if (cancelled.load(std::memory_order_relaxed)) continue;
       const std::size_t s = slots[std::size_t(q)];
-      fill_brick(grid, values.brick_coordinates(s), evaluate, lipschitz, values.brick_values(s), scratch);
+      fill_brick(values, s, evaluate, lipschitz, finished, scratch);
       const std::size_t finished = ++done;
 #ifdef _OPENMP
       const bool reporter = omp_get_thread_num() == 0;
