@@ -107,25 +107,46 @@ int corner_index(const Cube& c, int k) {
   return lattice_index(corner_coordinate(c, k, 0), corner_coordinate(c, k, 1), corner_coordinate(c, k, 2));
 }
 
-// True when the corners share a sign and every node of the cube not yet
-// exact is proven by one of them: |f(c)| > L·(|n − c| + h).
-bool settled(const Grid_3& grid, const Cube& c, const double* corner, double lipschitz, double h, const Scratch& s) {
+bool same_sign(const double* corner) {
   for (int k = 1; k < 8; ++k)
     if ((corner[k] < 0) != (corner[0] < 0)) return false;
+  return true;
+}
+
+// True when one of the cube's corners proves the sign of f near `node`:
+// |f(c)| > L·(|n − c| + h), so with |∇f| ≤ L, f keeps c's sign within a cell
+// of the node, and no grid edge at the node changes sign.
+bool proven_by_a_corner(const Grid_3& grid, const Cube& c, const double* corner, const int* node, double lipschitz,
+                        double h) {
+  for (int k = 0; k < 8; ++k) {
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) d2 += CGAL::square((corner_coordinate(c, k, a) - node[a]) * grid.cell_size[a]);
+    if (std::abs(corner[k]) > lipschitz * (std::sqrt(d2) + h)) return true;
+  }
+  return false;
+}
+
+// True when the corners share a sign and prove every node of the cube not yet exact.
+bool settled(const Grid_3& grid, const Cube& c, const double* corner, double lipschitz, double h, const Scratch& s) {
+  if (!same_sign(corner)) return false;
   for (int z = c[2]; z <= c[5]; ++z)
     for (int y = c[1]; y <= c[4]; ++y)
       for (int x = c[0]; x <= c[3]; ++x) {
-        if (s.state[lattice_index(x, y, z)] == exact) continue;
         const int node[3] = {x, y, z};
-        bool proven_here = false;
-        for (int k = 0; k < 8 && !proven_here; ++k) {
-          double d2 = 0;
-          for (int a = 0; a < 3; ++a) d2 += CGAL::square((corner_coordinate(c, k, a) - node[a]) * grid.cell_size[a]);
-          proven_here = std::abs(corner[k]) > lipschitz * (std::sqrt(d2) + h);
-        }
-        if (!proven_here) return false;
+        if (s.state[lattice_index(x, y, z)] != exact && !proven_by_a_corner(grid, c, corner, node, lipschitz, h))
+          return false;
       }
   return true;
+}
+
+// The trilinear interpolation of the cube's corners at a node.
+double interpolated(const Cube& c, const double* corner, const int* node) {
+  double t[3];
+  for (int a = 0; a < 3; ++a) t[a] = c[3 + a] > c[a] ? double(node[a] - c[a]) / (c[3 + a] - c[a]) : 0.0;
+  double value = 0;
+  for (int k = 0; k < 8; ++k)
+    value += corner[k] * (k & 1 ? t[0] : 1 - t[0]) * (k & 2 ? t[1] : 1 - t[1]) * (k & 4 ? t[2] : 1 - t[2]);
+  return value;
 }
 
 // The cube's unknown nodes get the trilinear interpolation of its corners.
@@ -133,15 +154,8 @@ void interpolate(const Cube& c, const double* corner, Scratch& s) {
   for (int z = c[2]; z <= c[5]; ++z)
     for (int y = c[1]; y <= c[4]; ++y)
       for (int x = c[0]; x <= c[3]; ++x) {
-        const int q = lattice_index(x, y, z);
-        if (s.state[q] != unknown) continue;
-        const int node[3] = {x, y, z};
-        double t[3];
-        for (int a = 0; a < 3; ++a) t[a] = c[3 + a] > c[a] ? double(node[a] - c[a]) / (c[3 + a] - c[a]) : 0.0;
-        double interpolated = 0;
-        for (int k = 0; k < 8; ++k)
-          interpolated += corner[k] * (k & 1 ? t[0] : 1 - t[0]) * (k & 2 ? t[1] : 1 - t[1]) * (k & 4 ? t[2] : 1 - t[2]);
-        s.value[q] = interpolated, s.state[q] = proven;
+        const int q = lattice_index(x, y, z), node[3] = {x, y, z};
+        if (s.state[q] == unknown) s.value[q] = interpolated(c, corner, node), s.state[q] = proven;
       }
 }
 
@@ -224,11 +238,29 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
         if (c[3] - c[0] <= 1 && c[4] - c[1] <= 1 && c[5] - c[2] <= 1) continue;  // a single cell: all exact
         double corner[8];
         for (int k = 0; k < 8; ++k) corner[k] = s.value[corner_index(c, k)];
-        if (settled(grid, c, corner, lipschitz, h, s)) interpolate(c, corner, s);
-        else split(c, s.next);
+        if (settled(grid, c, corner, lipschitz, h, s)) {
+          interpolate(c, corner, s);
+        } else if (c[3] - c[0] <= 2 && c[4] - c[1] <= 2 && c[5] - c[2] <= 2 && same_sign(corner)) {
+          // The last split would evaluate every node of the cube; those its
+          // corners prove one by one are interpolated instead (hound.off at
+          // 200: a tenth fewer evaluations, the same mesh).
+          for (int z = c[2]; z <= c[5]; ++z)
+            for (int y = c[1]; y <= c[4]; ++y)
+              for (int x = c[0]; x <= c[3]; ++x) {
+                const int q = lattice_index(x, y, z), node[3] = {x, y, z};
+                if (s.state[q] != unknown) continue;
+                if (proven_by_a_corner(grid, c, corner, node, lipschitz, h))
+                  s.value[q] = interpolated(c, corner, node), s.state[q] = proven;
+                else
+                  request(x, y, z);
+              }
+        } else {
+          split(c, s.next);
+        }
       }
       std::swap(s.cubes, s.next);
     }
+    flush();  // what the last cubes requested
   }
   auto& exact_nodes = finished.exact[slot];
   exact_nodes.fill(0);
@@ -240,6 +272,92 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
         if (s.state[q] == exact) exact_nodes[std::size_t(local / 64)] |= std::uint64_t(1) << (local % 64);
       }
   finished.finished[slot].store(true, std::memory_order_release);
+}
+
+// The own nodes of brick `slot` that were interpolated although an axis
+// neighbour has the other sign: there the Lipschitz bound did not hold.
+void find_unsafe_nodes(const Grid_values& values, std::size_t slot, const Finished_bricks& finished,
+                       std::vector<int>& unsafe) {
+  constexpr int B = Grid_values::brick;
+  unsafe.clear();
+  const std::array<int, 3> b = values.brick_coordinates(slot);
+  const float* v = values.brick_values(slot);
+  const auto& exact_nodes = finished.exact[slot];
+  long face[3][2];  // slot of the brick across each face (axis, side), or -1
+  for (int a = 0; a < 3; ++a)
+    for (int side = 0; side < 2; ++side) {
+      int c[3] = {b[0], b[1], b[2]};
+      c[a] += side ? 1 : -1;
+      face[a][side] = values.slot(c[0], c[1], c[2]);
+    }
+  for (int z = 0; z < B; ++z)
+    for (int y = 0; y < B; ++y)
+      for (int x = 0; x < B; ++x) {
+        const int local = Grid_values::local_index(x, y, z);
+        if (exact_nodes[std::size_t(local / 64)] >> (local % 64) & 1 || std::isnan(v[local])) continue;
+        const bool negative = v[local] < 0;
+        bool unsafe_here = false;
+        for (int a = 0; a < 3 && !unsafe_here; ++a)
+          for (int side = 0; side < 2 && !unsafe_here; ++side) {
+            int c[3] = {x, y, z};
+            c[a] += side ? 1 : -1;
+            const float* w = v;
+            if (c[a] < 0 || c[a] >= B) {
+              if (face[a][side] < 0) continue;
+              w = values.brick_values(std::size_t(face[a][side]));
+              c[a] = side ? 0 : B - 1;
+            }
+            const float neighbour = w[Grid_values::local_index(c[0], c[1], c[2])];
+            unsafe_here = !std::isnan(neighbour) && (neighbour < 0) != negative;
+          }
+        if (unsafe_here) unsafe.push_back(local);
+      }
+}
+
+// Evaluates the unsafe nodes exactly, in rounds until none is left (a node
+// whose exact sign differs can make its neighbours unsafe in turn): marching
+// cubes then sees exact values at both ends of every edge it cuts, whatever
+// |∇f| did. Two phases per round, find then evaluate, so no brick reads a
+// value another is rewriting and the result does not depend on the threads.
+std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::size_t>& slots,
+                                  Finished_bricks& finished, const Cluster_evaluator& evaluate, int threads) {
+  constexpr int B = Grid_values::brick;
+  const std::ptrdiff_t n = std::ptrdiff_t(slots.size());
+  std::vector<std::vector<int>> unsafe(slots.size());
+  std::size_t evaluated = 0;
+  for (int round = 0; round < 16; ++round) {
+    std::size_t found = 0;
+#pragma omp parallel for schedule(dynamic, 16) num_threads(team_size(threads)) reduction(+ : found)
+    for (std::ptrdiff_t q = 0; q < n; ++q) {
+      find_unsafe_nodes(values, slots[std::size_t(q)], finished, unsafe[std::size_t(q)]);
+      found += unsafe[std::size_t(q)].size();
+    }
+    if (found == 0) break;
+    evaluated += found;
+#pragma omp parallel num_threads(team_size(threads))
+    {
+      std::vector<Point_3> xs;
+      std::vector<double> out;
+#pragma omp for schedule(dynamic, 16)
+      for (std::ptrdiff_t q = 0; q < n; ++q) {
+        const std::vector<int>& nodes = unsafe[std::size_t(q)];
+        if (nodes.empty()) continue;
+        const std::size_t slot = slots[std::size_t(q)];
+        const std::array<int, 3> b = values.brick_coordinates(slot);
+        xs.clear();
+        for (int local : nodes)
+          xs.push_back(values.grid().node(b[0] * B + local % B, b[1] * B + local / B % B, b[2] * B + local / (B * B)));
+        out.resize(xs.size());
+        evaluate(xs.data(), xs.size(), out.data());
+        float* v = values.brick_values(slot);
+        for (std::size_t m = 0; m < nodes.size(); ++m) {
+          v[nodes[m]] = float(out[m]);
+          finished.exact[slot][std::size_t(nodes[m] / 64)] |= std::uint64_t(1) << (nodes[m] % 64);
+        }
+      }
+    }
+  }
+  return evaluated;
 }
 
 }  // namespace
@@ -281,6 +399,7 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
     evaluated += scratch.evaluated;
   }
   if (cancelled) throw Cancelled();
+  if (lipschitz > 0) evaluated += evaluate_unsafe_nodes(values, slots, finished, evaluate, threads);
   return evaluated;
 }
 

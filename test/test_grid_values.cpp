@@ -1,0 +1,79 @@
+// Brick evaluation: what the octree's proofs may interpolate, and what not.
+#include <mlsurf/grid_values.h>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+
+using namespace mlsurf;
+
+namespace {
+
+Grid_3 cube_grid(double half, int cells) {
+  Grid_3 grid;
+  grid.origin = Point_3(-half, -half, -half);
+  grid.cell_size = {2 * half / cells, 2 * half / cells, 2 * half / cells};
+  grid.cells = {cells, cells, cells};
+  return grid;
+}
+
+// f = slope · (|x| − 0.7): a sphere whose |∇f| is `slope`.
+double steep_sphere(const Point_3& x, double slope) {
+  return slope * (std::sqrt((x - CGAL::ORIGIN).squared_length()) - 0.7);
+}
+
+}  // namespace
+
+TEST(GridValues, EdgesThatChangeSignHaveExactEnds) {
+  // The proofs assume |∇f| ≤ L; here |∇f| = 6 and L = 1, so some nodes are
+  // interpolated beside a sign change. Those must be found and evaluated:
+  // marching cubes may only ever cut an edge between two exact values.
+  const Grid_3 grid = cube_grid(1.0, 48);
+  const double slope = 6;
+  Grid_values values(grid);
+  values.allocate_all();
+  std::atomic<std::size_t> calls{0};
+  const Cluster_evaluator evaluate = [&](const Point_3* xs, std::size_t n, double* out) {
+    calls += n;
+    for (std::size_t i = 0; i < n; ++i) out[i] = steep_sphere(xs[i], slope);
+  };
+  const std::size_t evaluated = evaluate_bricks(values, {}, evaluate, 1.0, 2);
+  EXPECT_EQ(evaluated, calls.load());
+  const std::size_t nodes = std::size_t(grid.cells[0] + 1) * (grid.cells[1] + 1) * (grid.cells[2] + 1);
+  EXPECT_LT(evaluated, nodes / 2);  // the octree did interpolate
+  std::size_t cut_edges = 0;
+  for (int k = 0; k <= grid.cells[2]; ++k)
+    for (int j = 0; j <= grid.cells[1]; ++j)
+      for (int i = 0; i <= grid.cells[0]; ++i) {
+        float v;
+        ASSERT_TRUE(values.value(i, j, k, v));
+        for (int a = 0; a < 3; ++a) {
+          int n[3] = {i, j, k};
+          if (++n[a] > grid.cells[a]) continue;
+          float w;
+          ASSERT_TRUE(values.value(n[0], n[1], n[2], w));
+          if ((v < 0) == (w < 0)) continue;
+          ++cut_edges;
+          EXPECT_EQ(v, float(steep_sphere(grid.node(i, j, k), slope))) << i << " " << j << " " << k;
+          EXPECT_EQ(w, float(steep_sphere(grid.node(n[0], n[1], n[2]), slope))) << n[0] << " " << n[1] << " " << n[2];
+        }
+      }
+  EXPECT_GT(cut_edges, 1000u);
+}
+
+TEST(GridValues, SameValuesWithOneAndTwoThreads) {
+  const Grid_3 grid = cube_grid(1.0, 40);
+  const Cluster_evaluator evaluate = [](const Point_3* xs, std::size_t n, double* out) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = steep_sphere(xs[i], 3);
+  };
+  Grid_values one(grid), two(grid);
+  one.allocate_all(), two.allocate_all();
+  evaluate_bricks(one, {}, evaluate, 2.0, 1);
+  evaluate_bricks(two, {}, evaluate, 2.0, 2);
+  for (std::size_t s = 0; s < one.brick_count(); ++s)
+    for (int q = 0; q < Grid_values::brick_nodes; ++q) {
+      const float a = one.brick_values(s)[q], b = two.brick_values(s)[q];
+      EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << s << " " << q;
+    }
+}
