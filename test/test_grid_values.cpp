@@ -1,22 +1,15 @@
 // Brick evaluation: what the octree's proofs may interpolate, and what not.
 #include <mlsurf/grid_values.h>
 
-#include <gtest/gtest.h>
+#include "test_support.h"
 
 #include <atomic>
 #include <cmath>
 
 using namespace mlsurf;
+using mlsurf::test::cube_grid;
 
 namespace {
-
-Grid_3 cube_grid(double half, int cells) {
-  Grid_3 grid;
-  grid.origin = Point_3(-half, -half, -half);
-  grid.cell_size = {2 * half / cells, 2 * half / cells, 2 * half / cells};
-  grid.cells = {cells, cells, cells};
-  return grid;
-}
 
 // f = slope · (|x| − 0.7): a sphere whose |∇f| is `slope`.
 double steep_sphere(const Point_3& x, double slope) {

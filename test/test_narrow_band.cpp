@@ -2,21 +2,14 @@
 #include <mlsurf/narrow_band.h>
 #include <mlsurf/shapes.h>
 
-#include <gtest/gtest.h>
+#include "test_support.h"
 
 #include <cmath>
 
 using namespace mlsurf;
+using mlsurf::test::cube_grid;
 
 namespace {
-
-Grid_3 cube_grid(double half, int cells) {
-  Grid_3 grid;
-  grid.origin = Point_3(-half, -half, -half);
-  grid.cell_size = {2 * half / cells, 2 * half / cells, 2 * half / cells};
-  grid.cells = {cells, cells, cells};
-  return grid;
-}
 
 Point_3 brick_centre(const Grid_3& grid, std::uint64_t key) {
   const auto b = Grid_values::decode(key);

@@ -1,5 +1,6 @@
-// Helpers shared by the tests: the shared data folder and temporary files.
+// Helpers shared by the tests: the shared data folder, temporary files, test grids.
 #pragma once
+#include <mlsurf/grid.h>
 #include <mlsurf/types.h>
 
 #include <gtest/gtest.h>
@@ -16,6 +17,15 @@ std::string temp_dir();
 
 /// Writes `content` to `name` in temp_dir() and returns the path.
 std::string write_temp(const std::string& name, const std::string& content);
+
+/// The grid of `cells`³ cells filling the cube [−half, half]³.
+inline Grid_3 cube_grid(double half, int cells) {
+  Grid_3 grid;
+  grid.origin = Point_3(-half, -half, -half);
+  grid.cell_size = {2 * half / cells, 2 * half / cells, 2 * half / cells};
+  grid.cells = {cells, cells, cells};
+  return grid;
+}
 
 }  // namespace mlsurf::test
 
