@@ -115,3 +115,23 @@ TEST(MarchingCubes, CellsWithMissingCornersAreSkipped) {
   EXPECT_FALSE(mesh.triangles.empty());
   for (const Point_3& p : mesh.vertices) EXPECT_NEAR(p.x(), 3.5, 1e-6);
 }
+
+TEST(MarchingCubes, SameMeshOnOneAndTwoThreads) {
+  // A random field over many bricks: pieces meshed in parallel and joined in
+  // order must give the serial mesh exactly, and weld the vertices of the
+  // edges that pieces share (a vertex left twice would open the mesh).
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int n = 70;
+  const Grid_values values = dense_values(n, 1.0, [&](int i, int j, int k) {
+    if (i == 0 || j == 0 || k == 0 || i == n || j == n || k == n) return 1.0;  // keep the zero set inside
+    return u(random);
+  });
+  ASSERT_GT(values.brick_count(), 64u);  // more than one piece of 32 bricks
+  const Triangle_mesh one = marching_cubes(values, 0.0, 1), two = marching_cubes(values, 0.0, 2);
+  EXPECT_EQ(one.triangles, two.triangles);
+  ASSERT_EQ(one.vertices.size(), two.vertices.size());
+  for (std::size_t q = 0; q < one.vertices.size(); ++q) EXPECT_EQ(one.vertices[q], two.vertices[q]) << q;
+  EXPECT_GE(two.vertices.size(), crossing_edges(values));
+  expect_watertight(two, "random field");
+}

@@ -23,7 +23,8 @@ namespace mlsurf {
 ///   stays inside the meshed cells.
 /// - Triangles are oriented counter-clockwise seen from outside (from ≥ iso).
 ///
-/// The output does not depend on brick order or threads.
-Triangle_mesh marching_cubes(const Grid_values& values, double iso = 0.0);
+/// Runs of bricks are meshed on `threads` threads (0: all cores) and joined
+/// in slot order; the output does not depend on the thread count.
+Triangle_mesh marching_cubes(const Grid_values& values, double iso = 0.0, int threads = 0);
 
 }  // namespace mlsurf

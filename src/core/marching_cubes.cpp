@@ -4,6 +4,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "threads.h"
+
 namespace mlsurf {
 
 namespace {
@@ -62,30 +64,52 @@ const Cube_tables& tables() {
   return t;
 }
 
+// What one run of bricks yields: vertices with the grid edge each lies on
+// (no_edge for a loop's centre vertex), and triangles over those vertices.
+struct Piece {
+  static constexpr std::uint64_t no_edge = ~std::uint64_t(0);
+  Triangle_mesh mesh;
+  std::vector<std::uint64_t> edges;
+};
+
 class Extractor {
  public:
   Extractor(const Grid_values& values, double iso) : values_(values), grid_(values.grid()), iso_(iso) {}
 
-  Triangle_mesh run() {
+  // Meshes the cells of bricks [first, last) in slot order.
+  Piece run(std::size_t first, std::size_t last) {
     constexpr int B = Grid_values::brick;
-    for (std::size_t s = 0; s < values_.brick_count(); ++s) {
+    for (std::size_t s = first; s < last; ++s) {
       const auto b = values_.brick_coordinates(s);
+      brick_ = values_.brick_values(s);
       for (int lk = 0; lk < B; ++lk)
         for (int lj = 0; lj < B; ++lj)
-          for (int li = 0; li < B; ++li) cell(b[0] * B + li, b[1] * B + lj, b[2] * B + lk);
+          for (int li = 0; li < B; ++li) cell(b[0] * B + li, b[1] * B + lj, b[2] * B + lk, li, lj, lk);
     }
-    return std::move(mesh_);
+    return std::move(piece_);
   }
 
  private:
-  void cell(int i, int j, int k) {
+  // The value at corner c of cell (i,j,k), read from the current brick when
+  // the cell lies inside it (7 of 8 cells along each axis), else looked up.
+  bool corner_value(int i, int j, int k, int li, int lj, int lk, int c, float& x) const {
+    constexpr int B = Grid_values::brick;
+    const int di = c & 1, dj = c >> 1 & 1, dk = c >> 2 & 1;
+    if (li + di < B && lj + dj < B && lk + dk < B) {
+      x = brick_[Grid_values::local_index(li + di, lj + dj, lk + dk)];
+      return true;
+    }
+    return values_.value(i + di, j + dj, k + dk, x);
+  }
+
+  void cell(int i, int j, int k, int li, int lj, int lk) {
     if (i >= grid_.cells[0] || j >= grid_.cells[1] || k >= grid_.cells[2]) return;
     const Cube_tables& t = tables();
     double v[8];
     int inside = 0;
     for (int c = 0; c < 8; ++c) {
       float x;
-      if (!values_.value(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1), x) || std::isnan(x)) return;
+      if (!corner_value(i, j, k, li, lj, lk, c, x) || std::isnan(x)) return;
       v[c] = double(x) - iso_;
       if (v[c] < 0) inside |= 1 << c;
     }
@@ -155,16 +179,17 @@ class Extractor {
     // No safe fan: a vertex at the loop's centre keeps every new edge inside this cell.
     double c[3] = {0, 0, 0};
     for (int q = 0; q < n; ++q)
-      for (int a = 0; a < 3; ++a) c[a] += mesh_.vertices[ids[q]][a] / n;
-    const std::uint32_t centre = std::uint32_t(mesh_.vertices.size());
-    mesh_.vertices.emplace_back(c[0], c[1], c[2]);
+      for (int a = 0; a < 3; ++a) c[a] += piece_.mesh.vertices[ids[q]][a] / n;
+    const std::uint32_t centre = std::uint32_t(piece_.mesh.vertices.size());
+    piece_.mesh.vertices.emplace_back(c[0], c[1], c[2]);
+    piece_.edges.push_back(Piece::no_edge);
     for (int q = 0; q < n; ++q) add(centre, ids[q], ids[(q + 1) % n]);
   }
 
   void add(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     // Loops turn with the inside on their left seen from outside the cell,
     // which makes them clockwise seen from the outside of the surface.
-    mesh_.triangles.push_back({a, c, b});
+    piece_.mesh.triangles.push_back({a, c, b});
   }
 
   std::uint32_t edge_vertex(int i, int j, int k, const double* v, int e) {
@@ -174,12 +199,13 @@ class Extractor {
     const std::uint64_t key =
         ((std::uint64_t(gk) * std::uint64_t(grid_.cells[1] + 1) + std::uint64_t(gj)) *
              std::uint64_t(grid_.cells[0] + 1) + std::uint64_t(gi)) * 3 + std::uint64_t(t.edge_axis[e]);
-    auto [it, fresh] = vertex_of_edge_.try_emplace(key, std::uint32_t(mesh_.vertices.size()));
+    auto [it, fresh] = vertex_of_edge_.try_emplace(key, std::uint32_t(piece_.mesh.vertices.size()));
     if (fresh) {
       const double s = std::clamp(v[c0] / (v[c0] - v[c1]), 1e-3, 1 - 1e-3);
       const Point_3 a = grid_.node(gi, gj, gk);
       const Vector_3 step = grid_.cell_size[t.edge_axis[e]] * grid_.axes[t.edge_axis[e]];
-      mesh_.vertices.push_back(a + s * step);
+      piece_.mesh.vertices.push_back(a + s * step);
+      piece_.edges.push_back(key);
     }
     return it->second;
   }
@@ -187,12 +213,45 @@ class Extractor {
   const Grid_values& values_;
   const Grid_3& grid_;
   double iso_;
-  Triangle_mesh mesh_;
+  const float* brick_ = nullptr;
+  Piece piece_;
   std::unordered_map<std::uint64_t, std::uint32_t> vertex_of_edge_;
 };
 
 }  // namespace
 
-Triangle_mesh marching_cubes(const Grid_values& values, double iso) { return Extractor(values, iso).run(); }
+Triangle_mesh marching_cubes(const Grid_values& values, double iso, int threads) {
+  // Runs of bricks are meshed in parallel, then joined in slot order, each
+  // edge's vertex kept where it first appears: the same vertices, in the same
+  // order, as one pass over all bricks.
+  constexpr std::size_t bricks_per_piece = 32;
+  const std::size_t bricks = values.brick_count();
+  const std::ptrdiff_t pieces = std::ptrdiff_t((bricks + bricks_per_piece - 1) / bricks_per_piece);
+  std::vector<Piece> piece(static_cast<std::size_t>(pieces));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team_size(threads))
+  for (std::ptrdiff_t p = 0; p < pieces; ++p) {
+    const std::size_t first = std::size_t(p) * bricks_per_piece;
+    piece[std::size_t(p)] = Extractor(values, iso).run(first, std::min(bricks, first + bricks_per_piece));
+  }
+  Triangle_mesh mesh;
+  std::unordered_map<std::uint64_t, std::uint32_t> vertex_of_edge;
+  std::vector<std::uint32_t> id;
+  for (Piece& part : piece) {
+    id.resize(part.mesh.vertices.size());
+    for (std::size_t q = 0; q < id.size(); ++q) {
+      const std::uint32_t next = std::uint32_t(mesh.vertices.size());
+      bool fresh = true;
+      if (part.edges[q] != Piece::no_edge) {
+        const auto [it, inserted] = vertex_of_edge.try_emplace(part.edges[q], next);
+        fresh = inserted;
+        id[q] = it->second;
+      }
+      if (fresh) id[q] = next, mesh.vertices.push_back(part.mesh.vertices[q]);
+    }
+    for (const auto& t : part.mesh.triangles) mesh.triangles.push_back({id[t[0]], id[t[1]], id[t[2]]});
+    part = Piece();  // release as we go
+  }
+  return mesh;
+}
 
 }  // namespace mlsurf

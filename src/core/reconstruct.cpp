@@ -172,7 +172,7 @@ Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_
   options.validate();
   Stopwatch watch(report);
   report_progress(options, "mesh", 0);
-  Triangle_mesh mesh = marching_cubes(values);
+  Triangle_mesh mesh = marching_cubes(values, 0.0, options.threads);
   report.removed_components = remove_small_components(mesh, options.min_component);
   watch.lap("marching_cubes");
 
