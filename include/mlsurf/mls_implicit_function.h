@@ -169,6 +169,10 @@ class Mls_implicit_function_3 {
   /// The largest support of any site (h_i × weight support factor): no site
   /// farther than this from x influences f(x).
   double support_radius() const;
+  /// True when no site's support reaches x (its nearest site is at least
+  /// support_radius() away): f(x) is then the far field alone, and a zero
+  /// there is no surface (see remove_far_field_pockets()).
+  bool beyond_support(const Point_3& x) const;
   double mean_spacing() const;
   double diagonal() const;
   std::size_t site_count() const;  ///< 3N − dropped for constraint MLS, N for normal MLS

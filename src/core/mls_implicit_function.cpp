@@ -593,6 +593,10 @@ Kernel::Sphere_3 Mls_implicit_function_3::bounding_sphere() const {
 const Mls_options& Mls_implicit_function_3::options() const { return state_->options; }
 double Mls_implicit_function_3::radius() const { return state_->h; }
 double Mls_implicit_function_3::support_radius() const { return state_->support; }
+bool Mls_implicit_function_3::beyond_support(const Point_3& x) const {
+  const Point_index& sites = state_->sites_index();
+  return CGAL::squared_distance(x, sites.point(sites.nearest(x))) >= CGAL::square(state_->support);
+}
 double Mls_implicit_function_3::mean_spacing() const { return state_->stats.mean_spacing; }
 double Mls_implicit_function_3::diagonal() const { return state_->stats.diagonal; }
 std::size_t Mls_implicit_function_3::site_count() const { return state_->sites.size(); }

@@ -1,4 +1,5 @@
 #include <mlsurf/error.h>
+#include <mlsurf/far_field_pockets.h>
 #include <mlsurf/marching_cubes.h>
 #include <mlsurf/narrow_band.h>
 #include <mlsurf/peak_memory.h>
@@ -38,7 +39,8 @@ std::string Reconstruction_report::to_json() const {
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
     << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks
     << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
-    << ",\n  \"removed_components\": " << removed_components << ",\n  \"peak_memory_bytes\": " << peak_memory_bytes
+    << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
+    << ",\n  \"peak_memory_bytes\": " << peak_memory_bytes
     << ",\n  \"stages\": {";
   for (std::size_t i = 0; i < stages.size(); ++i)
     s << (i ? ", " : "") << "\"" << stages[i].name << "\": " << stages[i].seconds;
@@ -162,8 +164,12 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
       [&](std::size_t done, std::size_t total) {
         return !options.progress || options.progress("evaluate", double(done) / double(total));
       });
-  values->raise_boundary(float(band));
   watch.lap("evaluate");
+  const Far_field_pockets pockets = remove_far_field_pockets(
+      *values, [&](const Point_3& x) { return function.beyond_support(x); }, 1 << 16, options.threads);
+  report.far_field_pockets = pockets.pockets;
+  values->raise_boundary(float(band));
+  watch.lap("far_field");
   return values;
 }
 

@@ -1,0 +1,163 @@
+// Removing far-field zero crossings out of the sites' reach.
+#include <mlsurf/far_field_pockets.h>
+
+#include <array>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "threads.h"
+
+namespace mlsurf {
+
+namespace {
+
+using Node = std::array<int, 3>;
+
+class Pocket_finder {
+ public:
+  Pocket_finder(Grid_values& values, const std::function<bool(const Point_3&)>& beyond_reach)
+      : values_(values), grid_(values.grid()), beyond_reach_(beyond_reach) {}
+
+  std::uint64_t key(const Node& n) const {
+    return (std::uint64_t(n[2]) * std::uint64_t(grid_.cells[1] + 1) + std::uint64_t(n[1])) *
+               std::uint64_t(grid_.cells[0] + 1) + std::uint64_t(n[0]);
+  }
+
+  bool value(const Node& n, float& v) const { return values_.value(n[0], n[1], n[2], v) && !std::isnan(v); }
+
+  bool beyond(const Node& n) {
+    const auto [it, fresh] = beyond_.try_emplace(key(n), false);
+    if (fresh) it->second = beyond_reach_(grid_.node(n[0], n[1], n[2]));
+    return it->second;
+  }
+
+  // Grows the same-signed nodes out of reach around `a` and `b` in step;
+  // returns the side that closed first, or nothing when both outgrew `cap`.
+  // A side that outgrew the cap is remembered as large, so the many edges
+  // of one large sign change do not each grow it again.
+  std::vector<Node> smaller_side(const Node& a, const Node& b, std::size_t cap) {
+    Side side[2];
+    bool large[2] = {large_.count(key(a)) > 0, large_.count(key(b)) > 0};
+    if (large[0] && large[1]) return {};
+    side[0].start(a, *this), side[1].start(b, *this);
+    while (true) {
+      for (int q = 0; q < 2; ++q) {
+        if (large[q]) continue;
+        Side& s = side[q];
+        if (s.frontier.empty()) return std::move(s.members);
+        s.grow(*this);
+        if (s.members.size() > cap) {
+          large[q] = true;
+          large_.insert(s.seen.begin(), s.seen.end());
+        }
+      }
+      if (large[0] && large[1]) return {};
+    }
+  }
+
+  void turn(const std::vector<Node>& pocket) {
+    for (const Node& n : pocket) {
+      float v;
+      value(n, v);
+      // f → −f; a node at exactly 0 (outside) moves just inside.
+      values_.set(n[0], n[1], n[2], v == 0 ? -std::numeric_limits<float>::min() : -v);
+    }
+  }
+
+ private:
+  struct Side {
+    bool negative = false;
+    std::deque<Node> frontier;
+    std::vector<Node> members;
+    std::unordered_set<std::uint64_t> seen;
+
+    void start(const Node& n, Pocket_finder& f) {
+      float v;
+      f.value(n, v);
+      negative = v < 0;
+      frontier.assign(1, n);
+      members.assign(1, n);
+      seen = {f.key(n)};
+    }
+    void grow(Pocket_finder& f) {
+      const Node n = frontier.front();
+      frontier.pop_front();
+      for (int a = 0; a < 3; ++a)
+        for (int step = -1; step <= 1; step += 2) {
+          Node m = n;
+          m[a] += step;
+          float v;
+          if (m[a] < 0 || m[a] > f.grid_.cells[a] || !f.value(m, v) || (v < 0) != negative) continue;
+          if (!seen.insert(f.key(m)).second || !f.beyond(m)) continue;
+          frontier.push_back(m);
+          members.push_back(m);
+        }
+    }
+  };
+
+  Grid_values& values_;
+  const Grid_3& grid_;
+  const std::function<bool(const Point_3&)>& beyond_reach_;
+  std::unordered_map<std::uint64_t, bool> beyond_;
+  std::unordered_set<std::uint64_t> large_;  // nodes of sides that outgrew the cap
+};
+
+}  // namespace
+
+Far_field_pockets remove_far_field_pockets(Grid_values& values,
+                                           const std::function<bool(const Point_3&)>& beyond_reach,
+                                           std::size_t max_pocket_nodes, int threads) {
+  constexpr int B = Grid_values::brick;
+  const Grid_3& grid = values.grid();
+  // First, in parallel, every edge from a brick's own node along +axis whose
+  // signs differ and whose nodes are both out of reach.
+  std::vector<std::vector<std::array<Node, 2>>> crossings(values.brick_count());
+  const std::ptrdiff_t bricks = std::ptrdiff_t(values.brick_count());
+#pragma omp parallel for schedule(dynamic, 16) num_threads(team_size(threads))
+  for (std::ptrdiff_t q = 0; q < bricks; ++q) {
+    const std::size_t s = std::size_t(q);
+    const auto b = values.brick_coordinates(s);
+    const float* own = values.brick_values(s);
+    for (int z = 0; z < B; ++z)
+      for (int y = 0; y < B; ++y)
+        for (int x = 0; x < B; ++x) {
+          const float v = own[Grid_values::local_index(x, y, z)];
+          if (std::isnan(v)) continue;
+          const Node n = {b[0] * B + x, b[1] * B + y, b[2] * B + z};
+          for (int a = 0; a < 3; ++a) {
+            Node m = n;
+            if (++m[a] > grid.cells[a]) continue;
+            const int local[3] = {x + (a == 0), y + (a == 1), z + (a == 2)};
+            float w;
+            if (local[a] < B) w = own[Grid_values::local_index(local[0], local[1], local[2])];
+            else if (!values.value(m[0], m[1], m[2], w)) continue;
+            if (std::isnan(w) || (v < 0) == (w < 0)) continue;
+            if (beyond_reach(grid.node(n[0], n[1], n[2])) && beyond_reach(grid.node(m[0], m[1], m[2])))
+              crossings[s].push_back({n, m});
+          }
+        }
+  }
+  // Then, serially in brick order, the pockets.
+  Far_field_pockets report;
+  Pocket_finder finder(values, beyond_reach);
+  for (const auto& list : crossings)
+    for (const auto& [n, m] : list) {
+      float v, w;
+      finder.value(n, v), finder.value(m, w);
+      if ((v < 0) == (w < 0)) continue;  // an earlier pocket took it
+      const std::vector<Node> pocket = finder.smaller_side(n, m, max_pocket_nodes);
+      if (pocket.empty()) {
+        ++report.unresolved;
+        continue;
+      }
+      finder.turn(pocket);
+      ++report.pockets;
+      report.nodes += pocket.size();
+    }
+  return report;
+}
+
+}  // namespace mlsurf
