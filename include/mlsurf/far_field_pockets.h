@@ -1,4 +1,4 @@
-// mlsurf: zero crossings of the far field beyond the reach of every site.
+// mlsurf: zero crossings of the far field beyond the support of every site.
 #pragma once
 #include <mlsurf/grid_values.h>
 
@@ -12,22 +12,22 @@ struct Far_field_pockets {
   std::size_t unresolved = 0;  ///< crossings between two sides larger than the cap
 };
 
-/// \brief Removes the zero crossings that lie out of the sites' reach.
+/// \brief Removes the zero crossings that lie beyond every site's support.
 ///
 /// Far from every site f leans on the far field F (the tangent planes of the
 /// nearest points), and a sign change there is no surface: beside a sharp
 /// rim F can turn negative in the open air (doc/method.md, known defects).
-/// For every grid edge whose two nodes are both out of reach
-/// (`beyond_reach`, e.g. Mls_implicit_function_3::beyond_support) and whose
-/// signs differ, the connected same-signed nodes out of reach on each side
+/// For every grid edge whose two nodes are both beyond the support
+/// (`beyond_support`, e.g. Mls_implicit_function_3::beyond_support) and whose
+/// signs differ, the connected same-signed nodes beyond the support on each side
 /// are grown in step, node by node; the side that closes first, within
 /// `max_pocket_nodes`, is a pocket, and its nodes take the other sign
-/// (f → −f). Pockets grow through nodes out of reach only, so nothing near a
+/// (f → −f). Pockets grow through nodes beyond the support only, so nothing near a
 /// site changes. The crossings are found on `threads` threads (0: all
-/// cores; `beyond_reach` must be safe to call from several), the pockets
+/// cores; `beyond_support` must be safe to call from several), the pockets
 /// grown serially in brick order: the result does not depend on threads.
 Far_field_pockets remove_far_field_pockets(Grid_values& values,
-                                           const std::function<bool(const Point_3&)>& beyond_reach,
+                                           const std::function<bool(const Point_3&)>& beyond_support,
                                            std::size_t max_pocket_nodes = 1 << 16, int threads = 0);
 
 }  // namespace mlsurf

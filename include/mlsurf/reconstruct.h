@@ -71,7 +71,7 @@ struct Reconstruction_report {
   std::size_t band_bricks = 0;
   std::size_t grid_memory_bytes = 0;
   std::size_t removed_components = 0;
-  /// Far-field pockets out of the sites' reach whose sign was turned
+  /// Far-field pockets beyond every site's support whose sign was turned
   /// (see remove_far_field_pockets()).
   std::size_t far_field_pockets = 0;
   /// Peak resident memory of the process (see peak_memory_bytes()); for

@@ -94,7 +94,7 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
     std::printf("evaluated:   f at %zu nodes (%.1f%% of the band), the rest interpolated where proven\n",
                 r.evaluations, 100.0 * double(r.evaluations) / double(std::max<std::size_t>(r.band_nodes, 1)));
     if (r.far_field_pockets)
-      std::printf("far field:   %zu sign pockets out of the sites' reach removed\n", r.far_field_pockets);
+      std::printf("far field:   %zu sign pockets beyond every site's support removed\n", r.far_field_pockets);
   }
   std::printf("time:       ");
   for (const Stage_time& s : r.stages) std::printf(" %s %.3fs", s.name.c_str(), s.seconds);

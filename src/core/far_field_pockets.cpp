@@ -1,4 +1,4 @@
-// Removing far-field zero crossings out of the sites' reach.
+// Removing far-field zero crossings beyond every site's support.
 #include <mlsurf/far_field_pockets.h>
 
 #include <array>
@@ -18,8 +18,8 @@ using Node = std::array<int, 3>;
 
 class Pocket_finder {
  public:
-  Pocket_finder(Grid_values& values, const std::function<bool(const Point_3&)>& beyond_reach)
-      : values_(values), grid_(values.grid()), beyond_reach_(beyond_reach) {}
+  Pocket_finder(Grid_values& values, const std::function<bool(const Point_3&)>& beyond_support)
+      : values_(values), grid_(values.grid()), beyond_support_(beyond_support) {}
 
   std::uint64_t key(const Node& n) const {
     return (std::uint64_t(n[2]) * std::uint64_t(grid_.cells[1] + 1) + std::uint64_t(n[1])) *
@@ -30,11 +30,11 @@ class Pocket_finder {
 
   bool beyond(const Node& n) {
     const auto [it, fresh] = beyond_.try_emplace(key(n), false);
-    if (fresh) it->second = beyond_reach_(grid_.node(n[0], n[1], n[2]));
+    if (fresh) it->second = beyond_support_(grid_.node(n[0], n[1], n[2]));
     return it->second;
   }
 
-  // Grows the same-signed nodes out of reach around `a` and `b` in step;
+  // Grows the same-signed nodes beyond the support around `a` and `b` in step;
   // returns the side that closed first, or nothing when both outgrew `cap`.
   // A side that outgrew the cap is remembered as large, so the many edges
   // of one large sign change do not each grow it again.
@@ -100,7 +100,7 @@ class Pocket_finder {
 
   Grid_values& values_;
   const Grid_3& grid_;
-  const std::function<bool(const Point_3&)>& beyond_reach_;
+  const std::function<bool(const Point_3&)>& beyond_support_;
   std::unordered_map<std::uint64_t, bool> beyond_;
   std::unordered_set<std::uint64_t> large_;  // nodes of sides that outgrew the cap
 };
@@ -108,12 +108,12 @@ class Pocket_finder {
 }  // namespace
 
 Far_field_pockets remove_far_field_pockets(Grid_values& values,
-                                           const std::function<bool(const Point_3&)>& beyond_reach,
+                                           const std::function<bool(const Point_3&)>& beyond_support,
                                            std::size_t max_pocket_nodes, int threads) {
   constexpr int B = Grid_values::brick;
   const Grid_3& grid = values.grid();
   // First, in parallel, every edge from a brick's own node along +axis whose
-  // signs differ and whose nodes are both out of reach.
+  // signs differ and whose nodes are both beyond the support.
   std::vector<std::vector<std::array<Node, 2>>> crossings(values.brick_count());
   const std::ptrdiff_t bricks = std::ptrdiff_t(values.brick_count());
 #pragma omp parallel for schedule(dynamic, 16) num_threads(team_size(threads))
@@ -135,14 +135,14 @@ Far_field_pockets remove_far_field_pockets(Grid_values& values,
             if (local[a] < B) w = own[Grid_values::local_index(local[0], local[1], local[2])];
             else if (!values.value(m[0], m[1], m[2], w)) continue;
             if (std::isnan(w) || (v < 0) == (w < 0)) continue;
-            if (beyond_reach(grid.node(n[0], n[1], n[2])) && beyond_reach(grid.node(m[0], m[1], m[2])))
+            if (beyond_support(grid.node(n[0], n[1], n[2])) && beyond_support(grid.node(m[0], m[1], m[2])))
               crossings[s].push_back({n, m});
           }
         }
   }
   // Then, serially in brick order, the pockets.
   Far_field_pockets report;
-  Pocket_finder finder(values, beyond_reach);
+  Pocket_finder finder(values, beyond_support);
   for (const auto& list : crossings)
     for (const auto& [n, m] : list) {
       float v, w;

@@ -437,7 +437,7 @@ Point_cloud reordered(const Point_cloud& cloud, const std::vector<std::uint32_t>
 // The function works on the input in Hilbert order, so points near in space
 // are near in memory: the constraint build and every gather then walk the
 // sites with few cache misses (1M-point bunny sample at resolution 256:
-// 16.9 s → 11.6 s, most of it in building the constraints). What the caller
+// 16.9 s → 11.9 s, most of it in building the constraints). What the caller
 // sees is indexed as the caller's cloud: a constraint's source and ε_i.
 Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud, std::unique_ptr<Constraint_set> given,
                                                  const Mls_options& options) {
