@@ -79,16 +79,18 @@ using Cluster_evaluator = std::function<void(const Point_3* xs, std::size_t n, d
 /// With `lipschitz` > 0 (a bound on |∇f|), each brick is refined as an
 /// octree: a cube's corners are evaluated, and the nodes inside are
 /// interpolated when the corners share a sign and each node is proven by one
-/// of them, |f(c)| > lipschitz·(|n − c| + largest cell side); other cubes
-/// split, and in the last split (cubes two cells wide) only the nodes no
-/// corner proves are evaluated. The full evaluation then runs only within a
-/// few cells of the zero set, on ever sparser lattices farther out, so the
-/// cost follows the surface rather than the band's volume. Where f is
-/// steeper than the bound, a node can be interpolated beside one of the
-/// other sign; a last pass finds every such node and evaluates it, until
-/// none is left, so every grid edge with a sign change has exact values at
-/// both ends whatever |∇f| is. (What the bound can still miss is a pocket of
-/// the other sign no exact node touches.) 0 evaluates every node.
+/// of them, |f(c)| > lipschitz·|n − c|; other cubes split, and in the last
+/// split (cubes two cells wide) only the nodes no corner proves are
+/// evaluated. The full evaluation then runs only within a few cells of the
+/// zero set, on ever sparser lattices farther out, so the cost follows the
+/// surface rather than the band's volume. A proven node can lie beside one
+/// of the other sign (the zero set passes between them), and where f is
+/// steeper than the bound it can have the wrong sign; a last pass finds
+/// every interpolated node with an axis neighbour of the other sign and
+/// evaluates it, until none is left, so every grid edge with a sign change
+/// has exact values at both ends whatever |∇f| is. (What the bound can still
+/// miss is a pocket of the other sign no exact node touches.) 0 evaluates
+/// every node.
 /// `evaluate` must give a point the same value in any cluster: bricks read
 /// the values of their +1 faces from neighbours that evaluated them, and
 /// every value is rounded to float as soon as it is computed, so the result

@@ -113,27 +113,29 @@ bool same_sign(const double* corner) {
   return true;
 }
 
-// True when one of the cube's corners proves the sign of f near `node`:
-// |f(c)| > L·(|n − c| + h), so with |∇f| ≤ L, f keeps c's sign within a cell
-// of the node, and no grid edge at the node changes sign.
-bool proven_by_a_corner(const Grid_3& grid, const Cube& c, const double* corner, const int* node, double lipschitz,
-                        double h) {
+// True when one of the cube's corners proves the sign of f at `node`:
+// |f(c)| > L·|n − c|, so with |∇f| ≤ L, f has c's sign at the node. The
+// proof is for the node alone, not for a cell around it (an earlier margin
+// of L·h cost a third more evaluations on hound.off and changed no mesh):
+// marching cubes reads signs at nodes only, and an edge whose proven node
+// faces a node of the other sign is caught by evaluate_unsafe_nodes().
+bool proven_by_a_corner(const Grid_3& grid, const Cube& c, const double* corner, const int* node, double lipschitz) {
   for (int k = 0; k < 8; ++k) {
     double d2 = 0;
     for (int a = 0; a < 3; ++a) d2 += CGAL::square((corner_coordinate(c, k, a) - node[a]) * grid.cell_size[a]);
-    if (std::abs(corner[k]) > lipschitz * (std::sqrt(d2) + h)) return true;
+    if (std::abs(corner[k]) > lipschitz * std::sqrt(d2)) return true;
   }
   return false;
 }
 
 // True when the corners share a sign and prove every node of the cube not yet exact.
-bool settled(const Grid_3& grid, const Cube& c, const double* corner, double lipschitz, double h, const Scratch& s) {
+bool settled(const Grid_3& grid, const Cube& c, const double* corner, double lipschitz, const Scratch& s) {
   if (!same_sign(corner)) return false;
   for (int z = c[2]; z <= c[5]; ++z)
     for (int y = c[1]; y <= c[4]; ++y)
       for (int x = c[0]; x <= c[3]; ++x) {
         const int node[3] = {x, y, z};
-        if (s.state[lattice_index(x, y, z)] != exact && !proven_by_a_corner(grid, c, corner, node, lipschitz, h))
+        if (s.state[lattice_index(x, y, z)] != exact && !proven_by_a_corner(grid, c, corner, node, lipschitz))
           return false;
       }
   return true;
@@ -162,14 +164,14 @@ void interpolate(const Cube& c, const double* corner, Scratch& s) {
 // The cube's unknown nodes that a corner proves get the interpolation of the
 // corners; the others are requested for exact evaluation.
 template <class Request>
-void interpolate_proven_nodes(const Grid_3& grid, const Cube& c, const double* corner, double lipschitz, double h,
-                              Scratch& s, const Request& request) {
+void interpolate_proven_nodes(const Grid_3& grid, const Cube& c, const double* corner, double lipschitz, Scratch& s,
+                              const Request& request) {
   for (int z = c[2]; z <= c[5]; ++z)
     for (int y = c[1]; y <= c[4]; ++y)
       for (int x = c[0]; x <= c[3]; ++x) {
         const int q = lattice_index(x, y, z), node[3] = {x, y, z};
         if (s.state[q] != unknown) continue;
-        if (proven_by_a_corner(grid, c, corner, node, lipschitz, h))
+        if (proven_by_a_corner(grid, c, corner, node, lipschitz))
           s.value[q] = interpolated(c, corner, node), s.state[q] = proven;
         else
           request(x, y, z);
@@ -192,13 +194,14 @@ void split(const Cube& c, std::vector<Cube>& out) {
 
 // Fills one brick by subdividing it as an octree: a cube's eight corners are
 // evaluated exactly; the cube is settled (see settled()) when, with
-// |∇f| ≤ L, f keeps the corners' sign everywhere inside and cannot reach zero
-// within a cell of any node. Settled nodes are interpolated (same sign);
-// other cubes split in eight until they are single cells. So full
-// evaluations gather within a few cells of the zero set, with a sparser
-// lattice the farther from it, and no grid edge with a sign change ever
-// touches an interpolated node: marching cubes sees exact values wherever it
-// places a vertex. lipschitz ≤ 0 evaluates every node.
+// |∇f| ≤ L, f has the corners' sign at every node inside. Settled nodes are
+// interpolated (same sign); other cubes split in eight until they are
+// single cells. So full evaluations gather within a few cells of the zero
+// set, with a sparser lattice the farther from it. An interpolated node can
+// still face a node of the other sign across an edge (the zero set passes
+// between them); evaluate_unsafe_nodes() then evaluates it, so marching
+// cubes sees exact values wherever it places a vertex. lipschitz ≤ 0
+// evaluates every node.
 void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& evaluate, double lipschitz,
                 Finished_bricks& finished, Scratch& s) {
   constexpr int B = Grid_values::brick;
@@ -243,7 +246,6 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
         for (int x = 0; x <= std::min(extent[0], B - 1); ++x) request(x, y, z);
     flush();
   } else {
-    const double h = std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
     s.cubes.assign(1, {0, 0, 0, extent[0], extent[1], extent[2]});
     while (!s.cubes.empty()) {
       for (const Cube& c : s.cubes)
@@ -255,13 +257,13 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
         if (c[3] - c[0] <= 1 && c[4] - c[1] <= 1 && c[5] - c[2] <= 1) continue;  // a single cell: all exact
         double corner[8];
         for (int k = 0; k < 8; ++k) corner[k] = s.value[corner_index(c, k)];
-        if (settled(grid, c, corner, lipschitz, h, s)) {
+        if (settled(grid, c, corner, lipschitz, s)) {
           interpolate(c, corner, s);
         } else if (c[3] - c[0] <= 2 && c[4] - c[1] <= 2 && c[5] - c[2] <= 2 && same_sign(corner)) {
           // The last split would evaluate every node of the cube; those its
           // corners prove one by one are interpolated instead (hound.off at
           // 200: a quarter fewer evaluations, the same mesh).
-          interpolate_proven_nodes(grid, c, corner, lipschitz, h, s, request);
+          interpolate_proven_nodes(grid, c, corner, lipschitz, s, request);
         } else {
           split(c, s.next);
         }
