@@ -60,21 +60,32 @@ void BM_kd_tree_nearest(benchmark::State& state) {
 }
 BENCHMARK(BM_kd_tree_nearest)->Arg(0)->Arg(1);
 
-// One evaluation of f (through operator()) per iteration; args: method
-// (0 constraint, 1 normal, 2 imls, 3 rimls, 4 apss), degree.
-void BM_mls_evaluate(benchmark::State& state) {
+// The options of a benchmark's args: method (0 constraint, 1 normal, 2 imls,
+// 3 rimls, 4 apss), degree; and its label.
+Mls_options benchmark_options(const benchmark::State& state) {
   using Method = Mls_options::Method;
   const Method methods[] = {Method::constraint, Method::normal, Method::imls, Method::rimls, Method::apss};
   Mls_options o;
   o.method = methods[state.range(0)];
   o.degree = int(state.range(1));
+  return o;
+}
+
+std::string benchmark_label(const benchmark::State& state, const Mls_options& o) {
+  return std::string(Mls_options::method_name(o.method)) +
+         (state.range(0) < 2 ? " degree " + std::to_string(o.degree) : std::string());
+}
+
+// One evaluation of f (through operator()) per iteration; args: method
+// (0 constraint, 1 normal, 2 imls, 3 rimls, 4 apss), degree.
+void BM_mls_evaluate(benchmark::State& state) {
+  const Mls_options o = benchmark_options(state);
   const Mls_implicit_function_3 f(input(), o);
   const auto xs = near_surface(input(), f.radius() / 4, 1024);
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(f(xs[i++ % xs.size()]));
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel(std::string(Mls_options::method_name(o.method)) +
-                 (state.range(0) < 2 ? " degree " + std::to_string(o.degree) : std::string()));
+  state.SetLabel(benchmark_label(state, o));
 }
 BENCHMARK(BM_mls_evaluate)
     ->ArgsProduct({{0, 1}, {0, 1, 2}})
@@ -82,6 +93,37 @@ BENCHMARK(BM_mls_evaluate)
     ->Args({3, 0})
     ->Args({4, 0})
     ->Unit(benchmark::kMicrosecond);
+
+// Evaluations as the grid makes them: one brick of 8³ nodes, one cell per
+// mean spacing, around an input point, through evaluate_cluster() (one
+// neighbour search per brick). Time per node; arg: method, degree as above.
+void BM_mls_evaluate_brick(benchmark::State& state) {
+  const Mls_options o = benchmark_options(state);
+  const Mls_implicit_function_3 f(input(), o);
+  const double cell = f.mean_spacing();
+  std::vector<std::vector<Point_3>> bricks;
+  for (const Point_3& centre : near_surface(input(), 0, 16)) {
+    std::vector<Point_3> nodes;
+    for (int k = 0; k < 8; ++k)
+      for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 8; ++i) nodes.push_back(centre + cell * Vector_3(i - 3.5, j - 3.5, k - 3.5));
+    bricks.push_back(std::move(nodes));
+  }
+  std::vector<double> values(bricks[0].size());
+  std::size_t b = 0;
+  for (auto _ : state) {
+    const std::vector<Point_3>& nodes = bricks[b++ % bricks.size()];
+    f.evaluate_cluster(nodes.data(), nodes.size(), values.data());
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t(bricks[0].size()));
+  state.SetLabel(benchmark_label(state, o));
+}
+BENCHMARK(BM_mls_evaluate_brick)
+    ->ArgsProduct({{0, 1}, {0, 2}})
+    ->Args({3, 0})
+    ->Args({4, 0})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_marching_cubes(benchmark::State& state) {
   const int n = int(state.range(0));

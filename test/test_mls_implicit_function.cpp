@@ -144,7 +144,12 @@ TEST(MlsImplicitFunction, GradientMatchesCentralDifferences) {
         const Mls_implicit_function_3 f(cloud, o);
         std::mt19937 rng(9);
         std::uniform_real_distribution<double> offset(-0.1, 0.1);
-        const double e = 1e-5 * f.radius();
+        // Step 1e-4·h. At 1e-5·h rounding in f dominates the difference
+        // quotient of the degree-2 normal fit, whose normal equations are the
+        // worst conditioned (at one probe it wanders by 1e-4 from the
+        // gradient at 1e-5·h, by 3e-4 at 1e-6·h); at 1e-3·h another probe
+        // is already 1e-4 off (f is only C² where sites cross the support).
+        const double e = 1e-4 * f.radius();
         for (const Point_3& p : surface_points(*shape, 40, 10)) {
           // Near the surface, within the full support, where f is smooth.
           const Point_3 x = p + f.radius() * Vector_3(offset(rng), offset(rng), offset(rng));

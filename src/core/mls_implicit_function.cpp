@@ -3,7 +3,7 @@
 #include <mlsurf/mls_implicit_function.h>
 #include <mlsurf/statistics.h>
 
-#include "neighbour.h"
+#include "support_sites.h"
 
 #include <CGAL/Spatial_sort_traits_adapter_3.h>
 #include <CGAL/hilbert_sort.h>
@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "threads.h"
 
@@ -71,7 +72,7 @@ struct Site {
   double support2;  // squared support radius
 };
 
-using internal::Neighbour;
+using internal::Support_sites;
 
 template <int N>
 Eigen::Matrix<double, N, 1> basis(const double* u) {
@@ -98,61 +99,27 @@ struct Prior {
   Vector_3 weight_gradient = CGAL::NULL_VECTOR;  // ∇λ
 };
 
-// The normal equations' upper triangle (packed row by row) and right-hand
-// side, Σ w b bᵀ and Σ w d b, four neighbours at a time, one per lane of a
-// vector type: written one neighbour at a time, GCC leaves this loop (about
-// half of a whole reconstruction) as dependent scalar updates. The lanes are
-// summed in a fixed order, so the result depends on the neighbours alone.
-template <int N>
-void accumulate_normal_equations(const std::vector<Neighbour>& nb, double* m, double* rhs) {
-  typedef double Lanes __attribute__((vector_size(32)));  // GCC/Clang vector extension: 4 doubles
-  constexpr int packed = N * (N + 1) / 2;
-  Lanes acc[packed + N];
-  for (Lanes& a : acc) a = Lanes{0, 0, 0, 0};
-  const std::size_t count = nb.size();
-  for (std::size_t j = 0; j < count; j += 4) {
-    Lanes u[3] = {}, w = {}, d = {};  // the last block's missing lanes stay zero: no weight
-    for (std::size_t l = 0; l < 4 && j + l < count; ++l) {
-      const Neighbour& n = nb[j + l];
-      u[0][l] = n.u[0], u[1][l] = n.u[1], u[2][l] = n.u[2];
-      w[l] = n.w;
-      d[l] = n.d;
-    }
-    Lanes b[N];
-    b[0] = Lanes{1, 1, 1, 1};
-    if constexpr (N >= 4) b[1] = u[0], b[2] = u[1], b[3] = u[2];
-    if constexpr (N == 10) {
-      b[4] = u[0] * u[0], b[5] = u[1] * u[1], b[6] = u[2] * u[2];
-      b[7] = u[0] * u[1], b[8] = u[0] * u[2], b[9] = u[1] * u[2];
-    }
-    int q = 0;
-    for (int i = 0; i < N; ++i) {
-      const Lanes wb = w * b[i];
-      for (int k = i; k < N; ++k, ++q) acc[q] += wb * b[k];
-      acc[packed + i] += wb * d;
-    }
-  }
-  for (int q = 0; q < packed + N; ++q) {
-    const double sum = (acc[q][0] + acc[q][1]) + (acc[q][2] + acc[q][3]);
-    if (q < packed) m[q] = sum;
-    else rhs[q - packed] = sum;
-  }
-}
-
 // Solves the weighted fit with N basis terms; false when it is ill-posed.
 template <int N>
-bool fit(const std::vector<Neighbour>& nb, const Prior& prior, double s, double& value, Vector_3* gradient) {
-  if (nb.size() < std::size_t(N) && N > 1) return false;
+bool fit(const Support_sites& nb, const Prior& prior, double s, double& value, Vector_3* gradient) {
+  if (nb.count < std::size_t(N) && N > 1) return false;
   using Matrix = Eigen::Matrix<double, N, N>;
   using Vector = Eigen::Matrix<double, N, 1>;
-  constexpr int packed = N * (N + 1) / 2;
-  double m[packed], rhs[N];
-  accumulate_normal_equations<N>(nb, m, rhs);
+  constexpr int degree = N == 10 ? 2 : N == 4 ? 1 : 0;
+  // Σ w b bᵀ holds the moments of the products of two basis terms.
+  constexpr int exponents[10][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {2, 0, 0},
+                                    {0, 2, 0}, {0, 0, 2}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};
+  double moments[internal::moment_slots], rhs[N];
+  internal::accumulate_moments(nb, degree, moments, rhs);
   Matrix M;
   Vector r;
-  for (int i = 0, q = 0; i < N; ++i) {
+  for (int i = 0; i < N; ++i) {
     r(i) = rhs[i];
-    for (int j = i; j < N; ++j, ++q) M(i, j) = M(j, i) = m[q];
+    for (int j = i; j < N; ++j) {
+      const int* a = exponents[i];
+      const int* b = exponents[j];
+      M(i, j) = M(j, i) = moments[internal::monomial_index(a[0] + b[0], a[1] + b[1], a[2] + b[2])];
+    }
   }
   Vector target = Vector::Zero();
   if (prior.weight > 0) {
@@ -175,10 +142,12 @@ bool fit(const std::vector<Neighbour>& nb, const Prior& prior, double s, double&
   // f(x) = P_x(x), so ∇f = ∇P_x(x) + Q(x), where Q is the fit's own change:
   // M ∂c = Σ b_j (∂w_j e_j + w_j ∂d_j), e_j = d_j − P_x(c_j).
   Eigen::Matrix<double, N, 3> R = Eigen::Matrix<double, N, 3>::Zero();
-  for (const Neighbour& n : nb) {
-    const Vector b = basis<N>(n.u);
-    const double e = n.d - b.dot(c);
-    for (int k = 0; k < 3; ++k) R.col(k) += (n.g * (-n.u[k] * s) * e + n.w * n.dd[k]) * b;
+  for (std::size_t q = 0; q < nb.count; ++q) {
+    const double u[3] = {nb.u[0][q], nb.u[1][q], nb.u[2][q]};
+    const Vector b = basis<N>(u);
+    const double e = nb.d[q] - b.dot(c);
+    for (int k = 0; k < 3; ++k)
+      R.col(k) += (nb.g[q] * (-u[k] * s) * e + (nb.normals ? nb.w[q] * nb.dd[k][q] : 0.0)) * b;
   }
   if (prior.weight > 0) {
     // ∂/∂x of λ(π − c): ∇λ (π − c) + λ ∂π, with ∂π ≈ (∇F, 0…).
@@ -217,24 +186,26 @@ struct Mls_implicit_function_3::State {
 
   // Fills `nb` with the candidates (sorted by index) within the support of x;
   // returns their total weight.
-  double gather(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb) const {
-    // The default weight inlined: this loop runs over every candidate of every node.
-    // (A lambda, not the function itself: GCC inlines a lambda's call, not one through a function reference.)
+  double gather(const Point_3& x, const std::vector<std::size_t>& candidates, Support_sites& nb) const {
+    const bool point_sites = options.method != Mls_options::Method::constraint;
+    // The default weight vectorised: this runs over every site in support of every node.
+    // (Other weights as a lambda: GCC inlines a lambda's call, not one through a function reference.)
     if (options.weight.kind == Weight_function::Kind::wendland)
-      return gather_with(x, candidates, nb,
-                         [](double r2, double h, double& w, double& g) { wendland_weight(r2, h, w, g); });
-    return gather_with(x, candidates, nb,
-                       [this](double r2, double h, double& w, double& g) { options.weight.evaluate(r2, h, w, g); });
+      return point_sites ? gather_with<true>(x, candidates, nb, Wendland()) : gather_with<false>(x, candidates, nb, Wendland());
+    auto other = [this](double r2, double h, double& w, double& g) { options.weight.evaluate(r2, h, w, g); };
+    return point_sites ? gather_with<true>(x, candidates, nb, other) : gather_with<false>(x, candidates, nb, other);
   }
 
-  template <class Weight>
-  double gather_with(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb,
+  struct Wendland {};  // the default weight, computed by internal::wendland_weights
+
+  template <bool point_sites, class Weight>
+  double gather_with(const Point_3& x, const std::vector<std::size_t>& candidates, Support_sites& nb,
                      const Weight& weight) const {
     // First the sites in support, compacted without a branch: whether a
     // candidate is in is a coin toss near the support's edge, and a
     // mispredicted branch per candidate cost more than the distance itself.
     thread_local std::vector<std::uint32_t> inside;
-    thread_local std::vector<double> inside_r2;
+    thread_local std::vector<double> inside_r2, inside_h;
     inside.resize(candidates.size());
     inside_r2.resize(candidates.size());
     const double px = x.x(), py = x.y(), pz = x.z();
@@ -247,26 +218,32 @@ struct Mls_implicit_function_3::State {
       inside_r2[count] = r2;
       count += r2 < c.support2;
     }
-    nb.resize(count);
-    double total = 0;
+    nb.reserve_for(count);
+    nb.count = count;
+    nb.normals = point_sites;
+    inside_h.resize(count);
     const double inv_s = 1.0 / support;
-    const bool normal_method = options.method != Mls_options::Method::constraint;
     for (std::size_t q = 0; q < count; ++q) {
       const Site& c = sites[inside[q]];
       const double dx = c.x - px, dy = c.y - py, dz = c.z - pz;
-      Neighbour& n = nb[q];
-      n.u[0] = dx * inv_s, n.u[1] = dy * inv_s, n.u[2] = dz * inv_s;
-      weight(inside_r2[q], c.h, n.w, n.g);
-      if (normal_method) {
-        n.d = -(dx * c.nx + dy * c.ny + dz * c.nz);  // S_k(x) = (x − p_k)·n_k
-        n.dd[0] = c.nx, n.dd[1] = c.ny, n.dd[2] = c.nz;
+      nb.u[0][q] = dx * inv_s, nb.u[1][q] = dy * inv_s, nb.u[2][q] = dz * inv_s;
+      inside_h[q] = c.h;
+      if constexpr (point_sites) {
+        nb.d[q] = -(dx * c.nx + dy * c.ny + dz * c.nz);  // S_k(x) = (x − p_k)·n_k
+        nb.dd[0][q] = c.nx, nb.dd[1][q] = c.ny, nb.dd[2][q] = c.nz;
       } else {
-        n.d = c.d;
-        n.dd[0] = n.dd[1] = n.dd[2] = 0.0;
+        nb.d[q] = c.d;
       }
-      total += n.w;
     }
-    return total;
+    // The weights in a loop of their own, vectorised for the default
+    // (square root and division four at a time: scalar, they were a quarter
+    // of the gather).
+    if constexpr (std::is_same_v<Weight, Wendland>)
+      internal::wendland_weights(inside_r2.data(), inside_h.data(), count, nb.w.data(), nb.g.data());
+    else
+      for (std::size_t q = 0; q < count; ++q) weight(inside_r2[q], inside_h[q], nb.w[q], nb.g[q]);
+    nb.pad();
+    return internal::weight_sum(nb);
   }
 
   // The far field: the tangent-plane distances of the k nearest input
@@ -299,10 +276,10 @@ struct Mls_implicit_function_3::State {
   }
 
   // f(x) from the candidate sites (a superset of those in support, sorted).
-  double evaluate(const Point_3& x, const std::vector<std::size_t>& candidates, std::vector<Neighbour>& nb,
+  double evaluate(const Point_3& x, const std::vector<std::size_t>& candidates, Support_sites& nb,
                   Vector_3* gradient) const {
     const double total = gather(x, candidates, nb);
-    if (nb.empty()) return far_field(x, gradient);
+    if (nb.count == 0) return far_field(x, gradient);
     // The prior's weight fades from λ₀ at W = 0 to nothing at W = τ·W_ref,
     // so well-supported points get the plain fit (and skip the far field).
     Prior prior;
@@ -313,7 +290,8 @@ struct Mls_implicit_function_3::State {
       if (gradient) {
         // ∇λ = −2 λ₀ fade ∇W / (τ W_ref), ∇W = Σ g_j (x − c_j)
         Vector_3 grad_total = CGAL::NULL_VECTOR;
-        for (const Neighbour& n : nb) grad_total = grad_total - (n.g * support) * Vector_3(n.u[0], n.u[1], n.u[2]);
+        for (std::size_t q = 0; q < nb.count; ++q)
+          grad_total = grad_total - (nb.g[q] * support) * Vector_3(nb.u[0][q], nb.u[1][q], nb.u[2][q]);
         prior.weight_gradient = (-2 * prior_weight * fade / (prior_fade * typical_weight)) * grad_total;
       }
     }
@@ -321,10 +299,10 @@ struct Mls_implicit_function_3::State {
     if (options.method == Method::rimls || options.method == Method::apss) {
       double value = 0, g[3] = {0, 0, 0};
       if (options.method == Method::apss) {
-        if (!internal::apss(nb.data(), nb.size(), support, value)) return far_field(x, gradient);
+        if (!internal::apss(nb, support, value)) return far_field(x, gradient);
         if (gradient) *gradient = apss_gradient(x, candidates);
       } else {
-        value = internal::rimls(nb.data(), nb.size(), support, options.rimls_sigma_r * h, options.rimls_sigma_n,
+        value = internal::rimls(nb, support, options.rimls_sigma_r * h, options.rimls_sigma_n,
                                 options.rimls_iterations, 1e-3 * h, gradient ? g : nullptr);
         if (gradient) *gradient = Vector_3(g[0], g[1], g[2]);
       }
@@ -347,16 +325,16 @@ struct Mls_implicit_function_3::State {
   // APSS has no closed-form gradient here: central differences, step 1e-6·h,
   // over the same candidate sites.
   Vector_3 apss_gradient(const Point_3& x, const std::vector<std::size_t>& candidates) const {
-    thread_local std::vector<Neighbour> local;
+    thread_local Support_sites local;
     const double e = 1e-6 * h;
     double g[3];
     for (int k = 0; k < 3; ++k) {
       const Vector_3 step(k == 0 ? e : 0, k == 1 ? e : 0, k == 2 ? e : 0);
       double plus = 0, minus = 0;
       gather(x + step, candidates, local);
-      const bool ok_plus = internal::apss(local.data(), local.size(), support, plus);
+      const bool ok_plus = internal::apss(local, support, plus);
       gather(x - step, candidates, local);
-      const bool ok_minus = internal::apss(local.data(), local.size(), support, minus);
+      const bool ok_minus = internal::apss(local, support, minus);
       g[k] = ok_plus && ok_minus ? (plus - minus) / (2 * e) : 0;
     }
     return Vector_3(g[0], g[1], g[2]);
@@ -390,7 +368,7 @@ struct Mls_implicit_function_3::State {
     const std::size_t n = input.size(), stride = std::max<std::size_t>(1, n / 1000);
     std::vector<double> sums;
     std::vector<std::size_t> candidates;
-    std::vector<Neighbour> nb;
+    Support_sites nb;
     for (std::size_t i = 0; i < n; i += stride) {
       sites_index().within_radius(input.point(i), support * (1 + 1e-9), candidates);
       sums.push_back(gather(input.point(i), candidates, nb));
@@ -506,7 +484,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
 Mls_implicit_function_3::FT Mls_implicit_function_3::value_and_gradient(const Point_3& x,
                                                                        Vector_3* gradient) const noexcept {
   thread_local std::vector<std::size_t> candidates;
-  thread_local std::vector<Neighbour> nb;
+  thread_local Support_sites nb;
   // A hair wider than the support, so the exact test in gather() decides.
   state_->sites_index().within_radius(x, state_->support * (1 + 1e-9), candidates);
   return state_->evaluate(x, candidates, nb, gradient);
@@ -530,7 +508,7 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
                                                Vector_3* gradients) const noexcept {
   if (n == 0) return;
   thread_local std::vector<std::size_t> candidates, octant_candidates;
-  thread_local std::vector<Neighbour> nb;
+  thread_local Support_sites nb;
   thread_local std::vector<std::uint32_t> order;
   thread_local std::vector<unsigned char> octants;
   // One search for the cluster's bounding ball, then, for clusters worth it,

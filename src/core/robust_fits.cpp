@@ -1,30 +1,30 @@
-// The point-based fits RIMLS and APSS, on the gathered neighbourhood.
-#include "neighbour.h"
+// The point-based fits RIMLS and APSS, on the sites in support.
+#include "support_sites.h"
 
 #include <cmath>
 #include <cstddef>
 
 namespace mlsurf::internal {
 
-double rimls(const Neighbour* nb, std::size_t n, double s, double sigma_r, double sigma_n, int iterations,
-             double threshold, double* gradient) {
+double rimls(const Support_sites& nb, double s, double sigma_r, double sigma_n, int iterations, double threshold,
+             double* gradient) {
   double f = 0, grad[3] = {0, 0, 0};
   for (int iteration = 0; iteration <= iterations; ++iteration) {
     double sum_w = 0, sum_wf = 0, sum_gw[3] = {0, 0, 0}, sum_gwf[3] = {0, 0, 0}, sum_wn[3] = {0, 0, 0};
-    for (std::size_t q = 0; q < n; ++q) {
-      const Neighbour& p = nb[q];
+    for (std::size_t q = 0; q < nb.count; ++q) {
+      const double d = nb.d[q], n[3] = {nb.dd[0][q], nb.dd[1][q], nb.dd[2][q]};
       double alpha = 1;
       if (iteration > 0) {  // the first pass is plain IMLS
-        const double r = (p.d - f) / sigma_r;
+        const double r = (d - f) / sigma_r;
         double dn2 = 0;
-        for (int k = 0; k < 3; ++k) dn2 += (p.dd[k] - grad[k]) * (p.dd[k] - grad[k]);
+        for (int k = 0; k < 3; ++k) dn2 += (n[k] - grad[k]) * (n[k] - grad[k]);
         alpha = std::exp(-r * r - dn2 / (sigma_n * sigma_n));
       }
-      const double w = alpha * p.w;
-      sum_w += w, sum_wf += w * p.d;
+      const double w = alpha * nb.w[q];
+      sum_w += w, sum_wf += w * d;
       for (int k = 0; k < 3; ++k) {
-        const double gw = alpha * p.g * (-p.u[k] * s);  // ∇w = g (x − c)
-        sum_gw[k] += gw, sum_gwf[k] += gw * p.d, sum_wn[k] += w * p.dd[k];
+        const double gw = alpha * nb.g[q] * (-nb.u[k][q] * s);  // ∇w = g (x − c)
+        sum_gw[k] += gw, sum_gwf[k] += gw * d, sum_wn[k] += w * n[k];
       }
     }
     if (!(sum_w > 0)) break;  // every neighbour rejected: keep the last estimate
@@ -38,16 +38,16 @@ double rimls(const Neighbour* nb, std::size_t n, double s, double sigma_r, doubl
   return f;
 }
 
-bool apss(const Neighbour* nb, std::size_t n, double s, double& distance) {
+bool apss(const Support_sites& nb, double s, double& distance) {
   // Weighted moments in the scaled frame centred on x (x is the origin).
   double W = 0, p[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, pp = 0, pn = 0;
-  for (std::size_t q = 0; q < n; ++q) {
-    const Neighbour& c = nb[q];
-    const double w = c.w;
+  for (std::size_t q = 0; q < nb.count; ++q) {
+    const double w = nb.w[q], u[3] = {nb.u[0][q], nb.u[1][q], nb.u[2][q]};
+    const double n[3] = {nb.dd[0][q], nb.dd[1][q], nb.dd[2][q]};
     W += w;
-    for (int k = 0; k < 3; ++k) p[k] += w * c.u[k], nrm[k] += w * c.dd[k];
-    pp += w * (c.u[0] * c.u[0] + c.u[1] * c.u[1] + c.u[2] * c.u[2]);
-    pn += w * (c.u[0] * c.dd[0] + c.u[1] * c.dd[1] + c.u[2] * c.dd[2]);
+    for (int k = 0; k < 3; ++k) p[k] += w * u[k], nrm[k] += w * n[k];
+    pp += w * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    pn += w * (u[0] * n[0] + u[1] * n[1] + u[2] * n[2]);
   }
   if (!(W > 0)) return false;
   for (int k = 0; k < 3; ++k) p[k] /= W, nrm[k] /= W;

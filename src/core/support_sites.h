@@ -1,0 +1,70 @@
+// The sites in the support of an evaluation point, as the local fits see them.
+#pragma once
+#include <cstddef>
+#include <vector>
+
+namespace mlsurf::internal {
+
+/// \brief One array per field, so the hot loops load four sites at a time:
+/// with an array of structs, the fit spent as long transposing each block of
+/// four into vector lanes as it spent summing them. The arrays hold
+/// padded() entries; those past `count` have zero weight, value and slope,
+/// so a four-wide loop needs no remainder.
+struct Support_sites {
+  std::size_t count = 0;     ///< sites in support
+  std::vector<double> u[3];  ///< (c − x) / s, s the support radius
+  std::vector<double> w, g;  ///< weight, and ∇ₓw = g (x − c)
+  std::vector<double> d;     ///< right-hand side at x: a constraint value, or (x − p)·n
+  std::vector<double> dd[3];  ///< ∂d/∂x: the point's normal, for point-based methods only
+  bool normals = false;       ///< dd is filled (point-based methods); else ∂d/∂x = 0
+
+  std::size_t padded() const { return (count + 3) / 4 * 4; }
+  /// Room for `n` sites and their padding (never shrinks, so a thread's
+  /// buffers stop reallocating after its first few evaluations).
+  void reserve_for(std::size_t n) {
+    for (std::vector<double>* a : {&u[0], &u[1], &u[2], &w, &g, &d, &dd[0], &dd[1], &dd[2]})
+      if (a->size() < n + 3) a->resize(n + 3);
+  }
+  /// Zeroes the padding after `count` entries were written.
+  void pad() {
+    for (std::size_t q = count; q < padded(); ++q) {
+      for (std::vector<double>* a : {&u[0], &u[1], &u[2], &w, &g, &d}) (*a)[q] = 0;
+      if (normals) dd[0][q] = dd[1][q] = dd[2][q] = 0;
+    }
+  }
+};
+
+/// \brief The moments Σ w·m over the sites, for the monomials m = uˣᵃ uʸᵇ uᶻᶜ
+/// of degree ≤ 2·`degree` (the normal matrix Σ w b bᵀ of a fit of that
+/// degree holds only these: 35 distinct entries of 55 at degree 2), and the
+/// right-hand side Σ w d b for the basis b of that degree. `moments` is
+/// indexed by monomial_index(a, b, c); `rhs` in basis order (1; x, y, z;
+/// x², y², z², xy, xz, yz). Four sites per vector lane block, a few
+/// accumulators per pass so they stay in registers; lanes are summed in a
+/// fixed order, so the result depends on the sites alone.
+void accumulate_moments(const Support_sites& sites, int degree, double* moments, double* rhs);
+constexpr int monomial_index(int a, int b, int c) { return (a * 5 + b) * 5 + c; }
+constexpr int moment_slots = 125;
+
+/// The Wendland weight and its slope factor (wendland_weight()) of `n` sites
+/// at squared distances r2 with radii h.
+void wendland_weights(const double* r2, const double* h, std::size_t n, double* w, double* g);
+
+/// Σ w over the sites, summed as accumulate_moments sums.
+double weight_sum(const Support_sites& sites);
+
+/// RIMLS (Öztireli, Guennebaud, Gross 2009) at the evaluation point from its
+/// sites' plane distances d and normals dd. sigma_r is in the units of d,
+/// sigma_n unitless; iterates until f moves less than `threshold` or
+/// `iterations` refits. ∇f (robust weights held constant, as in the paper)
+/// into *gradient when not null.
+double rimls(const Support_sites& sites, double s, double sigma_r, double sigma_n, int iterations, double threshold,
+             double* gradient);
+
+/// APSS (Guennebaud and Gross 2007): the signed distance from the evaluation
+/// point to the algebraic sphere fitted to the sites' positions and
+/// normals; exact on samples of a sphere, stable in the plane limit. False
+/// when the sites do not determine a sphere (fewer than two distinct).
+bool apss(const Support_sites& sites, double s, double& distance);
+
+}  // namespace mlsurf::internal
