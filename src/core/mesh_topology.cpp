@@ -19,10 +19,6 @@ struct Union_find {
   void join(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
 };
 
-std::uint64_t undirected(std::uint32_t a, std::uint32_t b) {
-  return a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
-}
-
 }  // namespace
 
 int Mesh_topology::genus() const {
@@ -59,38 +55,18 @@ Mesh_topology analyze_topology(const Triangle_mesh& mesh) {
   Mesh_topology t;
   t.triangles = mesh.triangles.size();
   const std::size_t nv = mesh.vertices.size();
-  // Directed edge uses: +1 for a→b with a<b, and a count of uses.
-  struct Edge_use { int uses = 0; int forward = 0; std::uint32_t first_triangle = 0; };
-  std::unordered_map<std::uint64_t, Edge_use> edges;
-  edges.reserve(mesh.triangles.size() * 2);
-  Union_find components(mesh.triangles.size());
   std::vector<char> used(nv, 0);
-  for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f) {
-    const auto& tri = mesh.triangles[f];
+  for (const auto& tri : mesh.triangles) {
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] ||
         CGAL::cross_product(mesh.vertices[tri[1]] - mesh.vertices[tri[0]],
                             mesh.vertices[tri[2]] - mesh.vertices[tri[0]]) == CGAL::NULL_VECTOR)
       ++t.degenerate_triangles;
-    for (int c = 0; c < 3; ++c) {
-      const std::uint32_t a = tri[c], b = tri[(c + 1) % 3];
-      used[a] = 1;
-      Edge_use& e = edges[undirected(a, b)];
-      if (e.uses == 0) e.first_triangle = f;
-      else components.join(f, e.first_triangle);
-      ++e.uses;
-      e.forward += a < b ? 1 : -1;
-    }
+    for (std::uint32_t v : tri) used[v] = 1;
   }
   t.vertices = std::size_t(std::count(used.begin(), used.end(), 1));
-  t.edges = edges.size();
-  for (const auto& [key, e] : edges) {
-    if (e.uses == 1) ++t.boundary_edges;
-    if (e.uses > 2) ++t.non_manifold_edges;
-    if (e.uses == 2 && e.forward != 0) ++t.misoriented_edges;
-  }
-  t.euler_characteristic = int(t.vertices) - int(t.edges) + int(t.triangles);
 
-  // Vertex manifoldness: the edges opposite a vertex must form one connected link.
+  // The triangles around each vertex (a triangle that repeats a vertex is
+  // listed once per corner).
   std::vector<std::uint32_t> first(nv + 1, 0);
   for (const auto& tri : mesh.triangles)
     for (std::uint32_t v : tri) ++first[v + 1];
@@ -99,6 +75,51 @@ Mesh_topology analyze_topology(const Triangle_mesh& mesh) {
   std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
   for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f)
     for (std::uint32_t v : mesh.triangles[f]) incident[fill[v]++] = f;
+
+  // Edges {a, b}, a ≤ b, found from a's triangles: a sort of a handful of
+  // half-edges per vertex instead of a hash map over all edges (1.6 s of a
+  // 1.8M-triangle mesh's 1.7 s went to the map). Uses and orientation: a
+  // consistently oriented closed edge is used once a→b and once b→a.
+  struct Half_edge { std::uint32_t other, triangle; int forward; };
+  struct Edge { std::uint32_t first_triangle; int uses; };
+  std::vector<Edge> edges;
+  edges.reserve(mesh.triangles.size() * 3 / 2 + 1);
+  Union_find components(mesh.triangles.size());
+  std::vector<Half_edge> around;
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    around.clear();
+    for (std::uint32_t q = first[v]; q < first[v + 1]; ++q) {
+      const std::uint32_t f = incident[q];
+      if (q > first[v] && incident[q - 1] == f) continue;  // the same triangle at another corner
+      const auto& tri = mesh.triangles[f];
+      for (int c = 0; c < 3; ++c) {
+        const std::uint32_t a = tri[c], b = tri[(c + 1) % 3];
+        if (a == v && b >= v) around.push_back({b, f, a < b ? 1 : -1});
+        else if (b == v && a > v) around.push_back({a, f, -1});
+      }
+    }
+    std::sort(around.begin(), around.end(), [](const Half_edge& x, const Half_edge& y) {
+      return x.other != y.other ? x.other < y.other : x.triangle < y.triangle;
+    });
+    for (std::size_t begin = 0; begin < around.size();) {
+      std::size_t end = begin;
+      int forward = 0;
+      for (; end < around.size() && around[end].other == around[begin].other; ++end) {
+        forward += around[end].forward;
+        if (end > begin) components.join(around[end].triangle, around[begin].triangle);
+      }
+      const int uses = int(end - begin);
+      if (uses == 1) ++t.boundary_edges;
+      if (uses > 2) ++t.non_manifold_edges;
+      if (uses == 2 && forward != 0) ++t.misoriented_edges;
+      edges.push_back({around[begin].triangle, uses});
+      begin = end;
+    }
+  }
+  t.edges = edges.size();
+  t.euler_characteristic = int(t.vertices) - int(t.edges) + int(t.triangles);
+
+  // Vertex manifoldness: the edges opposite a vertex must form one connected link.
   std::vector<std::uint32_t> link;
   for (std::uint32_t v = 0; v < nv; ++v) {
     if (first[v] == first[v + 1]) continue;
@@ -134,7 +155,7 @@ Mesh_topology analyze_topology(const Triangle_mesh& mesh) {
   std::vector<long> chi(t.components, 0);
   std::vector<char> open(t.components, 0);
   for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f) chi[component[f]] += 1;
-  for (const auto& [key, e] : edges) {
+  for (const Edge& e : edges) {
     chi[component[e.first_triangle]] -= 1;
     if (e.uses != 2) open[component[e.first_triangle]] = 1;
   }
