@@ -13,6 +13,7 @@ endfunction()
 
 mlsurf_test(test_io)
 mlsurf_test(test_point_index)
+mlsurf_test(test_cell_index)
 mlsurf_test(test_weights)
 mlsurf_test(test_constraints)
 mlsurf_test(test_mls_implicit_function)

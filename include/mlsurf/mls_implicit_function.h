@@ -72,8 +72,11 @@ struct Mls_options {
   /// to the median total weight at the input points (see the class comment).
   /// 0 gives the textbook fit everywhere.
   double far_field_weight = 0.1;
-  /// How neighbours are found: CGAL's kd-tree, or a scan of every point
-  /// (same function, for showing and testing what the tree saves).
+  /// How neighbours are found: kd_tree, CGAL's kd-tree for the nearest
+  /// input points (far field, spacing, offsets) and a grid of cells of half
+  /// the support for the sites in support (src/core/cell_index.h says why);
+  /// or brute_force, a scan of every point for both (same function bit for
+  /// bit, for showing and testing what the indexes save).
   Point_index::Search neighbour_search = Point_index::Search::kd_tree;
 
   /// \throws Error on a degree outside 0..2 or another impossible value.

@@ -3,6 +3,7 @@
 #include <mlsurf/mls_implicit_function.h>
 #include <mlsurf/statistics.h>
 
+#include "cell_index.h"
 #include "support_sites.h"
 
 #include <CGAL/Spatial_sort_traits_adapter_3.h>
@@ -173,14 +174,20 @@ struct Mls_implicit_function_3::State {
   Point_index input;
   std::vector<Vector_3> normals;
   std::unique_ptr<Constraint_set> constraints;  // constraint method only
-  std::unique_ptr<Point_index> site_index;      // constraint method; normal MLS uses `input`
+  std::unique_ptr<internal::Cell_index> site_index;  // over `sites`, in its order
   std::vector<Site> sites;
   static constexpr std::size_t far_field_neighbours = 8;
   static constexpr double prior_fade = 0.5;  // τ: the prior is gone where W ≥ τ·W_ref
   double typical_weight = 0;  // W_ref: median total weight at the input points
   double prior_weight = 0;    // λ₀ = far_field_weight × W_ref
 
-  const Point_index& sites_index() const { return site_index ? *site_index : input; }
+  const internal::Cell_index& sites_index() const { return *site_index; }
+  // Cells of half the support (see Cell_index); Point_index::Search::brute_force
+  // scans them all instead.
+  void index_sites(const std::vector<Point_3>& positions) {
+    const bool scan = options.neighbour_search == Point_index::Search::brute_force;
+    site_index = std::make_unique<internal::Cell_index>(positions, support / 2, scan);
+  }
 
   State(const Point_cloud& cloud, const Mls_options& o) : options(o), input(cloud.points, o.neighbour_search), normals(cloud.normals) {}
 
@@ -458,9 +465,9 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
       state->constraints = std::make_unique<Constraint_set>(std::move(set));
     }
     const Constraint_set& set = *state->constraints;
-    state->site_index = std::make_unique<Point_index>(set.positions, state->options.neighbour_search);
+    state->index_sites(set.positions);
     state->sites.reserve(set.size());
-    for (std::size_t j = 0; j < set.size(); ++j) {
+    for (std::uint32_t j : state->sites_index().order()) {
       const Point_3& p = set.positions[j];
       const double h = point_radius[position[set.sources[j]]];
       state->sites.push_back({p.x(), p.y(), p.z(), set.values[j], 0, 0, 0, h, CGAL::square(h * factor)});
@@ -468,8 +475,9 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   } else {
     if (given) throw Error("a constraint set is only used by the constraint method");
     // Every other method fits the points themselves, with their normals.
+    state->index_sites(cloud.points);
     state->sites.reserve(cloud.size());
-    for (std::size_t j = 0; j < cloud.size(); ++j) {
+    for (std::uint32_t j : state->sites_index().order()) {
       const Point_3& p = cloud.points[j];
       const Vector_3& n = cloud.normals[j];
       const double h = point_radius[j];
@@ -572,8 +580,7 @@ const Mls_options& Mls_implicit_function_3::options() const { return state_->opt
 double Mls_implicit_function_3::radius() const { return state_->h; }
 double Mls_implicit_function_3::support_radius() const { return state_->support; }
 bool Mls_implicit_function_3::beyond_support(const Point_3& x) const {
-  const Point_index& sites = state_->sites_index();
-  return CGAL::squared_distance(x, sites.point(sites.nearest(x))) >= CGAL::square(state_->support);
+  return !state_->sites_index().any_within(x, state_->support);
 }
 double Mls_implicit_function_3::mean_spacing() const { return state_->stats.mean_spacing; }
 double Mls_implicit_function_3::diagonal() const { return state_->stats.diagonal; }

@@ -1,0 +1,58 @@
+// Radius queries over the MLS sites through a uniform grid of cells.
+#pragma once
+#include <mlsurf/types.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace mlsurf::internal {
+
+/// \brief The sites sorted into cubic cells, row by row: a row is the cells
+/// of one (y, z) pair, rows in increasing z·ny + y, the points of a row in
+/// increasing x cell. The index renumbers the points in that order
+/// (order()), so a query that walks its rows in increasing order reports
+/// them in increasing index with no sort.
+///
+/// Why not CGAL's kd-tree, which answers the other queries: the fits sum
+/// their sites in index order, so every query's result had to be sorted, and
+/// the sort took as long as the tree's search; and the tree over the 3N
+/// constraint sites of a 1M-point cloud took a second to build, where this
+/// is a counting sort. With cells of half the support, a support query
+/// tests the points of 5 × 5 rows, each a short contiguous run in memory.
+class Cell_index {
+ public:
+  /// \param cell the cells' side (made coarser where the row table would
+  ///   outgrow the points).
+  /// \param scan answer every query by testing every point, in the same
+  ///   order: the brute force that shows what the cells save, with results
+  ///   equal bit for bit.
+  Cell_index(const std::vector<Point_3>& points, double cell, bool scan = false);
+
+  std::size_t size() const { return points_.size(); }
+  /// The point at index i (in the index's order).
+  const Point_3& point(std::size_t i) const { return points_[i]; }
+  /// For each index, the position of its point in the constructor's vector.
+  const std::vector<std::uint32_t>& order() const { return order_; }
+  /// Every point with ‖p − q‖ < r, in increasing index order.
+  void within_radius(const Point_3& q, double r, std::vector<std::size_t>& out) const;
+  /// True when some point has ‖p − q‖ < r.
+  bool any_within(const Point_3& q, double r) const;
+
+ private:
+  // Calls visit(i) for the points of the cells the box [q − r, q + r]
+  // overlaps, in increasing index, until visit returns false.
+  template <class Visit>
+  void for_each_in_box(const Point_3& q, double r, const Visit& visit) const;
+  int cell_of(double x, int axis) const;
+
+  bool scan_ = false;
+  double origin_[3] = {0, 0, 0};
+  double inverse_cell_ = 0;
+  int cells_[3] = {1, 1, 1};
+  std::vector<Point_3> points_;
+  std::vector<std::int32_t> cell_x_;       // x cell of each point
+  std::vector<std::uint32_t> row_start_;  // first index of each row; one more entry at the end
+  std::vector<std::uint32_t> order_;
+};
+
+}  // namespace mlsurf::internal
