@@ -15,17 +15,17 @@ double length(const Point_3& x) { return std::sqrt((x - CGAL::ORIGIN).squared_le
 
 // A sphere of radius 0.5 whose sites reach 0.2 from it, with a spurious
 // negative blob of radius `blob` centred 0.85 from the origin, out of reach.
+double sphere_and_blob(const Point_3& x, double blob) {
+  return std::min(length(x) - 0.5, std::sqrt(CGAL::squared_distance(x, Point_3(0.85, 0, 0))) - blob);
+}
+
 Grid_values sphere_with_blob(double blob) {
   Grid_values values(cube_grid(1.2, 48));
   values.allocate_all();
   const Grid_3& grid = values.grid();
-  const Point_3 centre(0.85, 0, 0);
   for (int k = 0; k <= 48; ++k)
     for (int j = 0; j <= 48; ++j)
-      for (int i = 0; i <= 48; ++i) {
-        const Point_3 x = grid.node(i, j, k);
-        values.set(i, j, k, float(std::min(length(x) - 0.5, std::sqrt(CGAL::squared_distance(x, centre)) - blob)));
-      }
+      for (int i = 0; i <= 48; ++i) values.set(i, j, k, float(sphere_and_blob(grid.node(i, j, k), blob)));
   return values;
 }
 
@@ -69,4 +69,43 @@ TEST(FarFieldPockets, APocketLargerThanTheCapIsLeft) {
   const Far_field_pockets report = remove_far_field_pockets(values, out_of_reach, 5);
   EXPECT_EQ(report.pockets, 0u);
   EXPECT_GT(report.unresolved, 0u);
+}
+
+TEST(FarFieldPockets, BordersWithinReachGetExactEnds) {
+  // A blob of radius 0.2 reaches 0.05 into the sites' reach: its part beyond
+  // is turned, its part within stays, and the border between them becomes a
+  // sign change. With every magnitude scrambled (as the octree leaves the
+  // nodes it interpolates), the evaluator gives both ends of each such edge
+  // their exact values, the turned end negated, as on the exact grid.
+  const auto evaluate = [](const Point_3* xs, std::size_t n, double* out) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = sphere_and_blob(xs[i], 0.2);
+  };
+  Grid_values exact = sphere_with_blob(0.2), scrambled = exact;
+  const Grid_3& grid = exact.grid();
+  for (int k = 0; k <= 48; ++k)
+    for (int j = 0; j <= 48; ++j)
+      for (int i = 0; i <= 48; ++i) {
+        float v;
+        scrambled.value(i, j, k, v);
+        scrambled.set(i, j, k, v * float(1 + 0.5 * std::sin(7 * i + 3 * j + k)));  // same sign
+      }
+  EXPECT_EQ(remove_far_field_pockets(exact, out_of_reach, 1 << 16, 0, evaluate).pockets, 1u);
+  EXPECT_EQ(remove_far_field_pockets(scrambled, out_of_reach, 1 << 16, 0, evaluate).pockets, 1u);
+  std::size_t borders = 0;
+  for (int k = 0; k < 48; ++k)
+    for (int j = 0; j < 48; ++j)
+      for (int i = 0; i < 48; ++i)
+        for (int a = 0; a < 3; ++a) {
+          const int m[3] = {i + (a == 0), j + (a == 1), k + (a == 2)};
+          float v, w, sv, sw;
+          exact.value(i, j, k, v), exact.value(m[0], m[1], m[2], w);
+          scrambled.value(i, j, k, sv), scrambled.value(m[0], m[1], m[2], sw);
+          ASSERT_EQ(v < 0, sv < 0);
+          if ((v < 0) == (w < 0) || out_of_reach(grid.node(i, j, k)) == out_of_reach(grid.node(m[0], m[1], m[2])))
+            continue;
+          ++borders;
+          EXPECT_EQ(sv, v);
+          EXPECT_EQ(sw, w);
+        }
+  EXPECT_GT(borders, 0u);
 }

@@ -26,8 +26,14 @@ struct Far_field_pockets {
 /// site changes. The crossings are found on `threads` threads (0: all
 /// cores; `beyond_support` must be safe to call from several), the pockets
 /// grown serially in brick order: the result does not depend on threads.
+/// Where a turned pocket borders same-signed nodes within the support, that
+/// border is now a sign change; with `evaluate` (f on a cluster of points),
+/// both ends of each such edge are evaluated exactly (the pocket's end
+/// negated), so the mesh does not depend on which nodes evaluate_bricks()
+/// interpolated.
 Far_field_pockets remove_far_field_pockets(Grid_values& values,
                                            const std::function<bool(const Point_3&)>& beyond_support,
-                                           std::size_t max_pocket_nodes = 1 << 16, int threads = 0);
+                                           std::size_t max_pocket_nodes = 1 << 16, int threads = 0,
+                                           const Cluster_evaluator& evaluate = {});
 
 }  // namespace mlsurf

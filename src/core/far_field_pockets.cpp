@@ -107,9 +107,51 @@ class Pocket_finder {
 
 }  // namespace
 
+namespace {
+
+// Where a turned pocket meets same-signed nodes within the support, its
+// border is now a sign change whose ends may be interpolated values (the
+// octree's), which would place the mesh's vertices there by interpolation:
+// both ends are evaluated, the pocket's end negated, so the mesh is the one
+// an all-exact grid gives.
+void evaluate_pocket_borders(Grid_values& values, const std::vector<Node>& turned, const Cluster_evaluator& evaluate) {
+  const Grid_3& grid = values.grid();
+  std::unordered_set<std::uint64_t> turned_keys, queued;
+  auto key = [](const Node& n) { return Grid_values::brick_key(n[0], n[1], n[2]); };
+  for (const Node& n : turned) turned_keys.insert(key(n));
+  std::vector<Node> ends;
+  for (const Node& n : turned) {
+    float v;
+    values.value(n[0], n[1], n[2], v);
+    for (int a = 0; a < 3; ++a)
+      for (int step = -1; step <= 1; step += 2) {
+        Node m = n;
+        m[a] += step;
+        float w;
+        if (m[a] < 0 || m[a] > grid.cells[a] || !values.value(m[0], m[1], m[2], w) || std::isnan(w) ||
+            (w < 0) == (v < 0))
+          continue;
+        for (const Node& e : {n, m})
+          if (queued.insert(key(e)).second) ends.push_back(e);
+      }
+  }
+  std::vector<Point_3> xs;
+  for (const Node& e : ends) xs.push_back(grid.node(e[0], e[1], e[2]));
+  std::vector<double> exact(xs.size());
+  if (!xs.empty()) evaluate(xs.data(), xs.size(), exact.data());
+  for (std::size_t q = 0; q < ends.size(); ++q) {
+    const Node& e = ends[q];
+    const float f = float(exact[q]);
+    values.set(e[0], e[1], e[2], turned_keys.count(key(e)) ? (f == 0 ? -std::numeric_limits<float>::min() : -f) : f);
+  }
+}
+
+}  // namespace
+
 Far_field_pockets remove_far_field_pockets(Grid_values& values,
                                            const std::function<bool(const Point_3&)>& beyond_support,
-                                           std::size_t max_pocket_nodes, int threads) {
+                                           std::size_t max_pocket_nodes, int threads,
+                                           const Cluster_evaluator& evaluate) {
   constexpr int B = Grid_values::brick;
   const Grid_3& grid = values.grid();
   // First, in parallel, every edge from a brick's own node along +axis whose
@@ -143,6 +185,7 @@ Far_field_pockets remove_far_field_pockets(Grid_values& values,
   // Then, serially in brick order, the pockets.
   Far_field_pockets report;
   Pocket_finder finder(values, beyond_support);
+  std::vector<Node> turned;
   for (const auto& list : crossings)
     for (const auto& [n, m] : list) {
       float v, w;
@@ -156,7 +199,9 @@ Far_field_pockets remove_far_field_pockets(Grid_values& values,
       finder.turn(pocket);
       ++report.pockets;
       report.nodes += pocket.size();
+      if (evaluate) turned.insert(turned.end(), pocket.begin(), pocket.end());
     }
+  if (evaluate) evaluate_pocket_borders(values, turned, evaluate);
   return report;
 }
 
