@@ -106,9 +106,12 @@ double mean_spacing(const Point_index& index) {
     std::vector<std::size_t> nn;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
-      // A few neighbours, so that a duplicate (distance 0) does not hide the
-      // real spacing.
-      index.k_nearest(index.point(std::size_t(i)), 8, nn);
+      // The point itself and its nearest other; a few more where that one is
+      // a duplicate (distance 0), so it does not hide the real spacing. (Two
+      // first: an 8-neighbour search for every point was a fifth of the fit.)
+      index.k_nearest(index.point(std::size_t(i)), 2, nn);
+      if (nn.size() == 2 && index.point(nn[0]) == index.point(nn[1]))
+        index.k_nearest(index.point(std::size_t(i)), 8, nn);
       for (std::size_t j : nn) {
         double d = std::sqrt(CGAL::squared_distance(index.point(std::size_t(i)), index.point(j)));
         if (d > 0) {
