@@ -19,7 +19,7 @@ install(TARGETS mlsurf EXPORT mlsurfTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 add_executable(mlsurf_cli cli/main.cpp cli/arguments.cpp cli/input.cpp cli/info.cpp cli/reconstruct.cpp
-  cli/normals.cpp cli/sample.cpp cli/reconstruction_options.cpp cli/metrics.cpp cli/compare.cpp cli/view.cpp)
+  cli/normals.cpp cli/sample.cpp cli/reconstruction_options.cpp cli/metrics.cpp cli/compare.cpp cli/view.cpp cli/huge_pages.cpp)
 set_target_properties(mlsurf_cli PROPERTIES OUTPUT_NAME mlsurf)
 target_link_libraries(mlsurf_cli PRIVATE mlsurf)
 target_compile_options(mlsurf_cli PRIVATE -Wall -Wextra)

@@ -2,6 +2,7 @@
 #include <mlsurf/error.h>
 
 #include "commands.h"
+#include "huge_pages.h"
 
 #include <cstdio>
 #include <cstring>
@@ -31,6 +32,7 @@ Run 'mlsurf <command> --help' for a command's options.
 }  // namespace
 
 int main(int argc, char** argv) {
+  mlsurf::cli::use_huge_pages(argv);
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
     std::fputs(usage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
