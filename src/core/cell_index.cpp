@@ -60,6 +60,7 @@ int Cell_index::cell_of(double x, int axis) const {
 
 template <class Visit>
 void Cell_index::for_each_in_box(const Point_3& q, double r, const Visit& visit) const {
+  if (points_.empty()) return;
   if (scan_) {
     for (std::size_t i = 0; i < points_.size(); ++i)
       if (!visit(i)) return;
