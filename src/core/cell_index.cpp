@@ -15,9 +15,10 @@ Cell_index::Cell_index(const std::vector<Point_3>& points, double cell, bool sca
   for (int a = 0; a < 3; ++a) lo[a] = hi[a] = points[0][a];
   for (const Point_3& p : points)
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
-  // At most about 4 rows per point (and 2^20 rows in any case), so the row
-  // table stays small beside the points on any data; coarser cells only
-  // make each query test more points.
+  // The row table holds at most max(2^20, 4 per point) rows, so it stays
+  // small beside the points on any data (a flat or thin cloud with a tiny
+  // support would otherwise ask for billions); coarser cells only make each
+  // query test more points.
   const double row_cap = std::min(std::max(double(1 << 20), 4.0 * double(n)), double(1u << 31));
   if (!(cell > 0) || !std::isfinite(cell))  // one cell
     cell = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 1.0}) * 2;
