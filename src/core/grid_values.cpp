@@ -285,7 +285,8 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
 }
 
 // The own nodes of brick `slot` that were interpolated although an axis
-// neighbour has the other sign: there the Lipschitz bound did not hold.
+// neighbour has the other sign: the zero set passes between them (a proof
+// covers its node's sign only), or the Lipschitz bound did not hold there.
 void find_unsafe_nodes(const Grid_values& values, std::size_t slot, const Finished_bricks& finished,
                        std::vector<int>& unsafe) {
   constexpr int B = Grid_values::brick;
