@@ -27,6 +27,10 @@ commands:
 INPUT may also be builtin:sphere, builtin:torus or builtin:box (optionally
 builtin:NAME:COUNT), a sample of an analytic shape with a known surface.
 Run 'mlsurf <command> --help' for a command's options.
+
+mlsurf restarts itself once with GLIBC_TUNABLES=glibc.malloc.hugetlb=1, so
+that its large allocations get transparent huge pages (a fifth faster on
+large inputs); it leaves a GLIBC_TUNABLES you set alone (set it empty to opt out).
 )";
 
 }  // namespace
