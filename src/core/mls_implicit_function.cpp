@@ -100,18 +100,25 @@ struct Prior {
   Vector_3 weight_gradient = CGAL::NULL_VECTOR;  // ∇λ
 };
 
+// The sites' moments and right-hand side (internal::accumulate_moments) at
+// the fitted degree; a fit of lower degree reads its own among them.
+struct Moments {
+  double moments[internal::moment_slots];
+  double rhs[10];
+};
+
 // Solves the weighted fit with N basis terms; false when it is ill-posed.
 template <int N>
-bool fit(const Support_sites& nb, const Prior& prior, double s, double& value, Vector_3* gradient) {
+bool fit(const Support_sites& nb, const Moments& sums, const Prior& prior, double s, double& value,
+         Vector_3* gradient) {
   if (nb.count < std::size_t(N) && N > 1) return false;
   using Matrix = Eigen::Matrix<double, N, N>;
   using Vector = Eigen::Matrix<double, N, 1>;
-  constexpr int degree = N == 10 ? 2 : N == 4 ? 1 : 0;
   // Σ w b bᵀ holds the moments of the products of two basis terms.
   constexpr int exponents[10][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {2, 0, 0},
                                     {0, 2, 0}, {0, 0, 2}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};
-  double moments[internal::moment_slots], rhs[N];
-  internal::accumulate_moments(nb, degree, moments, rhs);
+  const double* moments = sums.moments;
+  const double* rhs = sums.rhs;
   Matrix M;
   Vector r;
   for (int i = 0; i < N; ++i) {
@@ -191,9 +198,8 @@ struct Mls_implicit_function_3::State {
 
   State(const Point_cloud& cloud, const Mls_options& o) : options(o), input(cloud.points, o.neighbour_search), normals(cloud.normals) {}
 
-  // Fills `nb` with the candidates (sorted by index) within the support of x;
-  // returns their total weight.
-  double gather(const Point_3& x, const std::vector<std::size_t>& candidates, Support_sites& nb) const {
+  // Fills `nb` with the candidates (sorted by index) within the support of x.
+  void gather(const Point_3& x, const std::vector<std::size_t>& candidates, Support_sites& nb) const {
     const bool point_sites = options.method != Mls_options::Method::constraint;
     // The default weight vectorised: this runs over every site in support of every node.
     // (Other weights as a lambda: GCC inlines a lambda's call, not one through a function reference.)
@@ -206,8 +212,8 @@ struct Mls_implicit_function_3::State {
   struct Wendland {};  // the default weight, computed by internal::wendland_weights
 
   template <bool point_sites, class Weight>
-  double gather_with(const Point_3& x, const std::vector<std::size_t>& candidates, Support_sites& nb,
-                     const Weight& weight) const {
+  void gather_with(const Point_3& x, const std::vector<std::size_t>& candidates, Support_sites& nb,
+                   const Weight& weight) const {
     // First the sites in support, compacted without a branch: whether a
     // candidate is in is a coin toss near the support's edge, and a
     // mispredicted branch per candidate cost more than the distance itself.
@@ -250,7 +256,6 @@ struct Mls_implicit_function_3::State {
     else
       for (std::size_t q = 0; q < count; ++q) weight(inside_r2[q], inside_h[q], nb.w[q], nb.g[q]);
     nb.pad();
-    return internal::weight_sum(nb);
   }
 
   // The far field: the tangent-plane distances of the k nearest input
@@ -285,8 +290,16 @@ struct Mls_implicit_function_3::State {
   // f(x) from the candidate sites (a superset of those in support, sorted).
   double evaluate(const Point_3& x, const std::vector<std::size_t>& candidates, Support_sites& nb,
                   Vector_3* gradient) const {
-    const double total = gather(x, candidates, nb);
+    gather(x, candidates, nb);
     if (nb.count == 0) return far_field(x, gradient);
+    using Method = Mls_options::Method;
+    const bool polynomial = options.method != Method::rimls && options.method != Method::apss;
+    // The polynomial fits' sums once, at the fitted degree: the total weight
+    // W is their first (the same bits as weight_sum()), and a fallback to a
+    // lower degree reads its own sums among them.
+    Moments sums;
+    if (polynomial) internal::accumulate_moments(nb, options.fitted_degree(), sums.moments, sums.rhs);
+    const double total = polynomial ? sums.moments[0] : internal::weight_sum(nb);
     // The prior's weight fades from λ₀ at W = 0 to nothing at W = τ·W_ref,
     // so well-supported points get the plain fit (and skip the far field).
     Prior prior;
@@ -302,8 +315,7 @@ struct Mls_implicit_function_3::State {
         prior.weight_gradient = (-2 * prior_weight * fade / (prior_fade * typical_weight)) * grad_total;
       }
     }
-    using Method = Mls_options::Method;
-    if (options.method == Method::rimls || options.method == Method::apss) {
+    if (!polynomial) {
       double value = 0, g[3] = {0, 0, 0};
       if (options.method == Method::apss) {
         if (!internal::apss(nb, support, value)) return far_field(x, gradient);
@@ -322,9 +334,9 @@ struct Mls_implicit_function_3::State {
     }
     double value = 0;
     switch (options.fitted_degree()) {
-      case 2: if (fit<10>(nb, prior, support, value, gradient)) return value; [[fallthrough]];
-      case 1: if (fit<4>(nb, prior, support, value, gradient)) return value; [[fallthrough]];
-      default: if (fit<1>(nb, prior, support, value, gradient)) return value;
+      case 2: if (fit<10>(nb, sums, prior, support, value, gradient)) return value; [[fallthrough]];
+      case 1: if (fit<4>(nb, sums, prior, support, value, gradient)) return value; [[fallthrough]];
+      default: if (fit<1>(nb, sums, prior, support, value, gradient)) return value;
     }
     return far_field(x, gradient);  // all weights vanished numerically
   }
@@ -378,7 +390,8 @@ struct Mls_implicit_function_3::State {
     Support_sites nb;
     for (std::size_t i = 0; i < n; i += stride) {
       sites_index().within_radius(input.point(i), support * (1 + 1e-9), candidates);
-      sums.push_back(gather(input.point(i), candidates, nb));
+      gather(input.point(i), candidates, nb);
+      sums.push_back(internal::weight_sum(nb));
     }
     std::nth_element(sums.begin(), sums.begin() + long(sums.size() / 2), sums.end());
     return sums[sums.size() / 2];

@@ -50,7 +50,7 @@ constexpr int moment_slots = 125;
 /// at squared distances r2 with radii h.
 void wendland_weights(const double* r2, const double* h, std::size_t n, double* w, double* g);
 
-/// Σ w over the sites, summed as accumulate_moments sums.
+/// Σ w over the sites: the same bits as accumulate_moments' moment of 1.
 double weight_sum(const Support_sites& sites);
 
 /// RIMLS (Öztireli, Guennebaud, Gross 2009) at the evaluation point from its
