@@ -16,15 +16,20 @@ namespace {
 
 using Node = std::array<int, 3>;
 
+std::uint64_t node_key(const Grid_3& grid, const Node& n) {
+  return (std::uint64_t(n[2]) * std::uint64_t(grid.cells[1] + 1) + std::uint64_t(n[1])) *
+             std::uint64_t(grid.cells[0] + 1) + std::uint64_t(n[0]);
+}
+
+// f → −f; a node at exactly 0 (outside) moves just inside.
+float turned(float v) { return v == 0 ? -std::numeric_limits<float>::min() : -v; }
+
 class Pocket_finder {
  public:
   Pocket_finder(Grid_values& values, const std::function<bool(const Point_3&)>& beyond_support)
       : values_(values), grid_(values.grid()), beyond_support_(beyond_support) {}
 
-  std::uint64_t key(const Node& n) const {
-    return (std::uint64_t(n[2]) * std::uint64_t(grid_.cells[1] + 1) + std::uint64_t(n[1])) *
-               std::uint64_t(grid_.cells[0] + 1) + std::uint64_t(n[0]);
-  }
+  std::uint64_t key(const Node& n) const { return node_key(grid_, n); }
 
   bool value(const Node& n, float& v) const { return values_.value(n[0], n[1], n[2], v) && !std::isnan(v); }
 
@@ -62,8 +67,7 @@ class Pocket_finder {
     for (const Node& n : pocket) {
       float v;
       value(n, v);
-      // f → −f; a node at exactly 0 (outside) moves just inside.
-      values_.set(n[0], n[1], n[2], v == 0 ? -std::numeric_limits<float>::min() : -v);
+      values_.set(n[0], n[1], n[2], turned(v));
     }
   }
 
@@ -105,22 +109,18 @@ class Pocket_finder {
   std::unordered_set<std::uint64_t> large_;  // nodes of sides that outgrew the cap
 };
 
-}  // namespace
-
-namespace {
-
 // Where a turned pocket meets same-signed nodes within the support, its
 // border is now a sign change whose ends may be interpolated values (the
 // octree's), which would place the mesh's vertices there by interpolation:
 // both ends are evaluated, the pocket's end negated, so the mesh is the one
 // an all-exact grid gives.
-void evaluate_pocket_borders(Grid_values& values, const std::vector<Node>& turned, const Cluster_evaluator& evaluate) {
+void evaluate_pocket_borders(Grid_values& values, const std::vector<Node>& pockets, const Cluster_evaluator& evaluate) {
   const Grid_3& grid = values.grid();
-  std::unordered_set<std::uint64_t> turned_keys, queued;
-  auto key = [](const Node& n) { return Grid_values::brick_key(n[0], n[1], n[2]); };
-  for (const Node& n : turned) turned_keys.insert(key(n));
+  std::unordered_set<std::uint64_t> pocket_keys, queued;
+  auto key = [&](const Node& n) { return node_key(grid, n); };
+  for (const Node& n : pockets) pocket_keys.insert(key(n));
   std::vector<Node> ends;
-  for (const Node& n : turned) {
+  for (const Node& n : pockets) {
     float v;
     values.value(n[0], n[1], n[2], v);
     for (int a = 0; a < 3; ++a)
@@ -142,7 +142,7 @@ void evaluate_pocket_borders(Grid_values& values, const std::vector<Node>& turne
   for (std::size_t q = 0; q < ends.size(); ++q) {
     const Node& e = ends[q];
     const float f = float(exact[q]);
-    values.set(e[0], e[1], e[2], turned_keys.count(key(e)) ? (f == 0 ? -std::numeric_limits<float>::min() : -f) : f);
+    values.set(e[0], e[1], e[2], pocket_keys.count(key(e)) ? turned(f) : f);
   }
 }
 
@@ -185,7 +185,7 @@ Far_field_pockets remove_far_field_pockets(Grid_values& values,
   // Then, serially in brick order, the pockets.
   Far_field_pockets report;
   Pocket_finder finder(values, beyond_support);
-  std::vector<Node> turned;
+  std::vector<Node> pocket_nodes;  // of every turned pocket
   for (const auto& list : crossings)
     for (const auto& [n, m] : list) {
       float v, w;
@@ -199,9 +199,9 @@ Far_field_pockets remove_far_field_pockets(Grid_values& values,
       finder.turn(pocket);
       ++report.pockets;
       report.nodes += pocket.size();
-      if (evaluate) turned.insert(turned.end(), pocket.begin(), pocket.end());
+      if (evaluate) pocket_nodes.insert(pocket_nodes.end(), pocket.begin(), pocket.end());
     }
-  if (evaluate) evaluate_pocket_borders(values, turned, evaluate);
+  if (evaluate) evaluate_pocket_borders(values, pocket_nodes, evaluate);
   return report;
 }
 

@@ -167,7 +167,7 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   watch.lap("evaluate");
   const Far_field_pockets pockets = remove_far_field_pockets(
       *values, [&](const Point_3& x) { return function.beyond_support(x); }, 1 << 16, options.threads,
-      [&](const Point_3* xs, std::size_t n, double* out) {
+      [&](const Point_3* xs, std::size_t n, double* out) {  // scattered nodes: one search each, not a cluster's
         for (std::size_t i = 0; i < n; ++i) out[i] = function(xs[i]);
       });
   report.far_field_pockets = pockets.pockets;
