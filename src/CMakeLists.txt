@@ -13,7 +13,7 @@ target_link_libraries(mlsurf PUBLIC CGAL::CGAL Eigen3::Eigen OpenMP::OpenMP_CXX)
 # vectorise a loop that takes a square root (the MLS weights).
 target_compile_options(mlsurf PRIVATE -Wall -Wextra -fno-math-errno)
 # The site loops (no CGAL inside) without CGAL's -frounding-math: see the file.
-set_source_files_properties(core/site_kernels.cpp core/cell_index.cpp PROPERTIES COMPILE_OPTIONS -fno-rounding-math)
+set_source_files_properties(core/site_kernels.cpp PROPERTIES COMPILE_OPTIONS -fno-rounding-math)
 set_target_properties(mlsurf PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS mlsurf EXPORT mlsurfTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
