@@ -3,6 +3,7 @@
 #include <mlsurf/mls_implicit_function.h>
 #include <mlsurf/statistics.h>
 
+#include "candidate_sites.h"
 #include "cell_index.h"
 #include "support_sites.h"
 
@@ -64,15 +65,8 @@ const char* Mls_options::method_name(Method method) {
 
 namespace {
 
-// One site of the fit: position, value (constraint MLS) or normal (normal MLS).
-struct Site {
-  double x, y, z;
-  double d;
-  double nx, ny, nz;  // normal (normal MLS)
-  double h;         // weight radius
-  double support2;  // squared support radius
-};
-
+using internal::Candidate_sites;
+using internal::Site;
 using internal::Support_sites;
 
 template <int N>
@@ -198,63 +192,29 @@ struct Mls_implicit_function_3::State {
 
   State(const Point_cloud& cloud, const Mls_options& o) : options(o), input(cloud.points, o.neighbour_search), normals(cloud.normals) {}
 
-  // Fills `nb` with the candidates (sorted by index) within the support of x.
-  void gather(const Point_3& x, const std::vector<std::size_t>& candidates, Support_sites& nb) const {
-    const bool point_sites = options.method != Mls_options::Method::constraint;
-    // The default weight vectorised: this runs over every site in support of every node.
-    // (Other weights as a lambda: GCC inlines a lambda's call, not one through a function reference.)
-    if (options.weight.kind == Weight_function::Kind::wendland)
-      return point_sites ? gather_with<true>(x, candidates, nb, Wendland()) : gather_with<false>(x, candidates, nb, Wendland());
-    auto other = [this](double r2, double h, double& w, double& g) { options.weight.evaluate(r2, h, w, g); };
-    return point_sites ? gather_with<true>(x, candidates, nb, other) : gather_with<false>(x, candidates, nb, other);
+  bool point_sites() const { return options.method != Mls_options::Method::constraint; }
+
+  // The sites within `radius` of `centre` as candidates.
+  void candidates_within(const Point_3& centre, double radius, Candidate_sites& out) const {
+    thread_local std::vector<std::size_t> indices;
+    sites_index().within_radius(centre, radius, indices);
+    out.assign(sites, indices, point_sites());
   }
 
-  struct Wendland {};  // the default weight, computed by internal::wendland_weights
-
-  template <bool point_sites, class Weight>
-  void gather_with(const Point_3& x, const std::vector<std::size_t>& candidates, Support_sites& nb,
-                   const Weight& weight) const {
-    // First the sites in support, compacted without a branch: whether a
-    // candidate is in is a coin toss near the support's edge, and a
-    // mispredicted branch per candidate cost more than the distance itself.
-    thread_local std::vector<std::uint32_t> inside;
-    thread_local std::vector<double> inside_r2, inside_h;
-    inside.resize(candidates.size());
-    inside_r2.resize(candidates.size());
-    const double px = x.x(), py = x.y(), pz = x.z();
-    std::size_t count = 0;
-    for (std::size_t j : candidates) {
-      const Site& c = sites[j];
-      const double dx = c.x - px, dy = c.y - py, dz = c.z - pz;
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      inside[count] = std::uint32_t(j);
-      inside_r2[count] = r2;
-      count += r2 < c.support2;
-    }
-    nb.reserve_for(count);
-    nb.count = count;
-    nb.normals = point_sites;
-    inside_h.resize(count);
-    const double inv_s = 1.0 / support;
-    for (std::size_t q = 0; q < count; ++q) {
-      const Site& c = sites[inside[q]];
-      const double dx = c.x - px, dy = c.y - py, dz = c.z - pz;
-      nb.u[0][q] = dx * inv_s, nb.u[1][q] = dy * inv_s, nb.u[2][q] = dz * inv_s;
-      inside_h[q] = c.h;
-      if constexpr (point_sites) {
-        nb.d[q] = -(dx * c.nx + dy * c.ny + dz * c.nz);  // S_k(x) = (x − p_k)·n_k
-        nb.dd[0][q] = c.nx, nb.dd[1][q] = c.ny, nb.dd[2][q] = c.nz;
-      } else {
-        nb.d[q] = c.d;
-      }
-    }
-    // The weights in a loop of their own, vectorised for the default
-    // (square root and division four at a time: scalar, they were a quarter
-    // of the gather).
-    if constexpr (std::is_same_v<Weight, Wendland>)
-      internal::wendland_weights(inside_r2.data(), inside_h.data(), count, nb.w.data(), nb.g.data());
+  // Fills `nb` with the candidates within the support of x.
+  void gather(const Point_3& x, const Candidate_sites& candidates, Support_sites& nb) const {
+    thread_local std::vector<double> r2, radius;
+    r2.resize(candidates.padded() + 4);
+    radius.resize(candidates.padded() + 4);
+    const double at[3] = {x.x(), x.y(), x.z()};
+    const bool wendland = options.weight.kind == Weight_function::Kind::wendland;
+    internal::select_in_support(candidates, at, 1.0 / support, point_sites(), wendland, nb, r2.data(), radius.data());
+    // The weights in a loop of their own, vectorised for the default (square
+    // roots four at a time: scalar, they were a quarter of the gather).
+    if (wendland)
+      internal::wendland_weights(r2.data(), radius.data(), nb.count, nb.w.data(), nb.g.data());
     else
-      for (std::size_t q = 0; q < count; ++q) weight(inside_r2[q], inside_h[q], nb.w[q], nb.g[q]);
+      for (std::size_t q = 0; q < nb.count; ++q) options.weight.evaluate(r2[q], radius[q], nb.w[q], nb.g[q]);
     nb.pad();
   }
 
@@ -288,7 +248,7 @@ struct Mls_implicit_function_3::State {
   }
 
   // f(x) from the candidate sites (a superset of those in support, sorted).
-  double evaluate(const Point_3& x, const std::vector<std::size_t>& candidates, Support_sites& nb,
+  double evaluate(const Point_3& x, const Candidate_sites& candidates, Support_sites& nb,
                   Vector_3* gradient) const {
     gather(x, candidates, nb);
     if (nb.count == 0) return far_field(x, gradient);
@@ -343,7 +303,7 @@ struct Mls_implicit_function_3::State {
 
   // APSS has no closed-form gradient here: central differences, step 1e-6·h,
   // over the same candidate sites.
-  Vector_3 apss_gradient(const Point_3& x, const std::vector<std::size_t>& candidates) const {
+  Vector_3 apss_gradient(const Point_3& x, const Candidate_sites& candidates) const {
     thread_local Support_sites local;
     const double e = 1e-6 * h;
     double g[3];
@@ -386,10 +346,10 @@ struct Mls_implicit_function_3::State {
   double typical_weight_sum() const {
     const std::size_t n = input.size(), stride = std::max<std::size_t>(1, n / 1000);
     std::vector<double> sums;
-    std::vector<std::size_t> candidates;
+    Candidate_sites candidates;
     Support_sites nb;
     for (std::size_t i = 0; i < n; i += stride) {
-      sites_index().within_radius(input.point(i), support * (1 + 1e-9), candidates);
+      candidates_within(input.point(i), support * (1 + 1e-9), candidates);
       gather(input.point(i), candidates, nb);
       sums.push_back(internal::weight_sum(nb));
     }
@@ -504,10 +464,10 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
 
 Mls_implicit_function_3::FT Mls_implicit_function_3::value_and_gradient(const Point_3& x,
                                                                        Vector_3* gradient) const noexcept {
-  thread_local std::vector<std::size_t> candidates;
+  thread_local Candidate_sites candidates;
   thread_local Support_sites nb;
   // A hair wider than the support, so the exact test in gather() decides.
-  state_->sites_index().within_radius(x, state_->support * (1 + 1e-9), candidates);
+  state_->candidates_within(x, state_->support * (1 + 1e-9), candidates);
   return state_->evaluate(x, candidates, nb, gradient);
 }
 
@@ -529,6 +489,7 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
                                                Vector_3* gradients) const noexcept {
   if (n == 0) return;
   thread_local std::vector<std::size_t> candidates, octant_candidates;
+  thread_local Candidate_sites sites;
   thread_local Support_sites nb;
   thread_local std::vector<std::uint32_t> order;
   thread_local std::vector<unsigned char> octants;
@@ -551,12 +512,13 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
   Point_3 centre;
   const double radius = reach(0, n, centre);
   state_->sites_index().within_radius(centre, radius, candidates);
-  auto evaluate_one = [&](std::size_t i, const std::vector<std::size_t>& list) {
-    const double v = state_->evaluate(xs[i], list, nb, gradients ? gradients + i : nullptr);
+  auto evaluate_one = [&](std::size_t i) {
+    const double v = state_->evaluate(xs[i], sites, nb, gradients ? gradients + i : nullptr);
     if (values) values[i] = v;
   };
   if (n < 16) {
-    for (std::size_t i = 0; i < n; ++i) evaluate_one(i, candidates);
+    sites.assign(state_->sites, candidates, state_->point_sites());
+    for (std::size_t i = 0; i < n; ++i) evaluate_one(i);
     return;
   }
   octants.resize(n);
@@ -569,9 +531,10 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
     Point_3 part_centre;
     const double reach2 = CGAL::square(reach(begin, end, part_centre));
     octant_candidates.clear();
-    for (std::size_t j : candidates)  // stays sorted by index, as gather() wants
+    for (std::size_t j : candidates)  // stays sorted by index: the fits sum in that order
       if (CGAL::squared_distance(part_centre, state_->sites_index().point(j)) <= reach2) octant_candidates.push_back(j);
-    for (std::size_t q = begin; q < end; ++q) evaluate_one(order[q], octant_candidates);
+    sites.assign(state_->sites, octant_candidates, state_->point_sites());
+    for (std::size_t q = begin; q < end; ++q) evaluate_one(order[q]);
     begin = end;
   }
 }

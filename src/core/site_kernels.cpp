@@ -3,11 +3,17 @@
 // equations of the polynomial fits. This file includes no CGAL header and is
 // built without CGAL's -frounding-math, under which GCC treats a square root
 // as a call that may touch memory and vectorises no loop that takes one.
+#include "candidate_sites.h"
 #include "support_sites.h"
 
 #include <mlsurf/weights.h>
 
+#include <cmath>
+#include <cstdint>
 #include <cstring>
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 namespace mlsurf::internal {
 
@@ -53,7 +59,92 @@ void store(const int (*terms)[3], const double* sums, double* moments) {
   for (int k = 0; k < K; ++k) moments[monomial_index(terms[k][0], terms[k][1], terms[k][2])] = sums[k];
 }
 
+#if defined(__AVX2__)
+// For each 4-bit mask, the permutation of a block's eight 32-bit halves that
+// moves the doubles whose bit is set to the front, in order.
+struct Compaction_table {
+  alignas(32) std::int32_t index[16][8];
+  Compaction_table() {
+    for (int mask = 0; mask < 16; ++mask) {
+      int out = 0;
+      for (int lane = 0; lane < 4; ++lane)
+        if (mask >> lane & 1) index[mask][2 * out] = 2 * lane, index[mask][2 * out + 1] = 2 * lane + 1, ++out;
+      for (; out < 4; ++out) index[mask][2 * out] = 0, index[mask][2 * out + 1] = 1;
+    }
+  }
+};
+const Compaction_table compaction;
+
+// Stores the lanes of v that `permutation` selects at out.
+void store_selected(Lanes v, __m256i permutation, double* out) {
+  _mm256_storeu_pd(out, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(__m256d(v)), permutation)));
+}
+#endif
+
+Lanes load(const double* a, std::size_t q) {
+  Lanes v;
+  std::memcpy(&v, a + q, sizeof v);
+  return v;
+}
+
 }  // namespace
+
+void select_in_support(const Candidate_sites& cs, const double* x, double inv_s, bool normals, bool reciprocal,
+                       Support_sites& nb, double* r2_out, double* h_out) {
+  const std::vector<double>& radius = reciprocal ? cs.inv_h : cs.h;
+  const std::size_t n = cs.padded();
+  nb.reserve_for(n + 4);
+  nb.normals = normals;
+  std::size_t count = 0;
+#if defined(__AVX2__)
+  // Four candidates at a time: their distances, then those in support
+  // permuted to the front of each output and stored at `count` (the lanes
+  // past them are overwritten by the next block).
+  const Lanes px = {x[0], x[0], x[0], x[0]}, py = {x[1], x[1], x[1], x[1]}, pz = {x[2], x[2], x[2], x[2]};
+  const Lanes scale = {inv_s, inv_s, inv_s, inv_s};
+  for (std::size_t q = 0; q < n; q += 4) {
+    const Lanes dx = load(cs.x.data(), q) - px, dy = load(cs.y.data(), q) - py, dz = load(cs.z.data(), q) - pz;
+    const Lanes r2 = dx * dx + dy * dy + dz * dz;
+    const int mask = _mm256_movemask_pd(_mm256_cmp_pd(__m256d(r2), __m256d(load(cs.support2.data(), q)), _CMP_LT_OQ));
+    if (mask == 0) continue;
+    const __m256i permutation = _mm256_load_si256(reinterpret_cast<const __m256i*>(compaction.index[mask]));
+    store_selected(dx * scale, permutation, nb.u[0].data() + count);
+    store_selected(dy * scale, permutation, nb.u[1].data() + count);
+    store_selected(dz * scale, permutation, nb.u[2].data() + count);
+    store_selected(r2, permutation, r2_out + count);
+    store_selected(load(radius.data(), q), permutation, h_out + count);
+    if (normals) {
+      const Lanes nx = load(cs.nx.data(), q), ny = load(cs.ny.data(), q), nz = load(cs.nz.data(), q);
+      store_selected(-(dx * nx + dy * ny + dz * nz), permutation, nb.d.data() + count);  // S_k(x) = (x − p_k)·n_k
+      store_selected(nx, permutation, nb.dd[0].data() + count);
+      store_selected(ny, permutation, nb.dd[1].data() + count);
+      store_selected(nz, permutation, nb.dd[2].data() + count);
+    } else {
+      store_selected(load(cs.d.data(), q), permutation, nb.d.data() + count);
+    }
+    count += std::size_t(__builtin_popcount(unsigned(mask)));
+  }
+#else
+  // One at a time, every candidate written at `count` and kept by counting
+  // it: whether a candidate is in is a coin toss near the support's edge,
+  // and a mispredicted branch cost more than the distance itself.
+  for (std::size_t q = 0; q < n; ++q) {
+    const double dx = cs.x[q] - x[0], dy = cs.y[q] - x[1], dz = cs.z[q] - x[2];
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    nb.u[0][count] = dx * inv_s, nb.u[1][count] = dy * inv_s, nb.u[2][count] = dz * inv_s;
+    r2_out[count] = r2;
+    h_out[count] = radius[q];
+    if (normals) {
+      nb.d[count] = -(dx * cs.nx[q] + dy * cs.ny[q] + dz * cs.nz[q]);
+      nb.dd[0][count] = cs.nx[q], nb.dd[1][count] = cs.ny[q], nb.dd[2][count] = cs.nz[q];
+    } else {
+      nb.d[count] = cs.d[q];
+    }
+    count += r2 < cs.support2[q];
+  }
+#endif
+  nb.count = count;
+}
 
 void accumulate_moments(const Support_sites& s, int degree, double* moments, double* rhs) {
   if (degree == 0) {
@@ -103,9 +194,15 @@ void accumulate_moments(const Support_sites& s, int degree, double* moments, dou
   store<15>(quartic_terms, quartic, moments);
 }
 
-void wendland_weights(const double* __restrict r2, const double* __restrict h, std::size_t n, double* __restrict w,
+void wendland_weights(const double* __restrict r2, const double* __restrict inv_h, std::size_t n, double* __restrict w,
                       double* __restrict g) {
-  for (std::size_t q = 0; q < n; ++q) wendland_weight(r2[q], h[q], w[q], g[q]);
+  // wendland_weight() with the radius's reciprocal: multiplications instead
+  // of its two divisions.
+  for (std::size_t q = 0; q < n; ++q) {
+    const double t = std::sqrt(r2[q]) * inv_h[q], s = 1.0 - t, s3 = s * s * s;
+    w[q] = s3 * s * (4.0 * t + 1.0);
+    g[q] = -20.0 * s3 * (inv_h[q] * inv_h[q]);
+  }
 }
 
 double weight_sum(const Support_sites& s) {

@@ -34,6 +34,18 @@ struct Support_sites {
   }
 };
 
+struct Candidate_sites;
+
+/// Fills `sites` with the candidates in their support of x (u = (c − x)·inv_s,
+/// d: a constraint value, or with `normals` the plane distance (x − c)·n and
+/// dd = n), and writes their squared distances and radii (or with
+/// `reciprocal` the radii's reciprocals) to r2 and h (room for
+/// candidates.padded() + 4 each). Weights and padding are the caller's.
+/// Four candidates at a time, those in support moved to the front by a
+/// permutation (AVX2), or one at a time without a branch.
+void select_in_support(const Candidate_sites& candidates, const double* x, double inv_s, bool normals, bool reciprocal,
+                       Support_sites& sites, double* r2, double* h);
+
 /// \brief The moments Σ w·m over the sites, for the monomials m = uˣᵃ uʸᵇ uᶻᶜ
 /// of degree ≤ 2·`degree` (the normal matrix Σ w b bᵀ of a fit of that
 /// degree holds only these: 35 distinct entries of 55 at degree 2), and the
@@ -47,8 +59,8 @@ constexpr int monomial_index(int a, int b, int c) { return (a * 5 + b) * 5 + c; 
 constexpr int moment_slots = 125;
 
 /// The Wendland weight and its slope factor (wendland_weight()) of `n` sites
-/// at squared distances r2 with radii h.
-void wendland_weights(const double* r2, const double* h, std::size_t n, double* w, double* g);
+/// at squared distances r2 with radii 1 / inv_h.
+void wendland_weights(const double* r2, const double* inv_h, std::size_t n, double* w, double* g);
 
 /// Σ w over the sites: the same bits as accumulate_moments' moment of 1.
 double weight_sum(const Support_sites& sites);

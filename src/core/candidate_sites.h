@@ -1,0 +1,51 @@
+// The sites of the MLS fit, and the candidates a cluster of evaluation points
+// may have in support, as the gather reads them.
+#pragma once
+#include <cstddef>
+#include <vector>
+
+namespace mlsurf::internal {
+
+/// One site of the fit: position, value (constraint MLS) or normal (the
+/// point-based methods), weight radius.
+struct Site {
+  double x, y, z;
+  double d;
+  double nx, ny, nz;
+  double h;         ///< weight radius
+  double support2;  ///< squared support radius
+};
+
+/// \brief The candidate sites of one cluster of evaluation points (a brick's
+/// octant, or a single point), one array per field, in increasing site index.
+///
+/// Every node's gather tests every candidate. Read through a list of indices
+/// from the 72-byte Site records, the candidates of a brick (a few thousand,
+/// a few hundred KiB) did not stay in L1 cache, and the loads were most of the
+/// gather's time; copied once per cluster they are read in sequence, 32 bytes
+/// per candidate for the distance test, and that test vectorises.
+struct Candidate_sites {
+  std::size_t count = 0;
+  std::vector<double> x, y, z, support2, d, h, inv_h;  // inv_h = 1 / h
+  std::vector<double> nx, ny, nz;  ///< filled when `normals` was asked for
+
+  /// count rounded up to a whole block of four; the arrays hold this many,
+  /// the padding never in support (support2 = −1).
+  std::size_t padded() const { return (count + 3) / 4 * 4; }
+
+  /// The sites `indices` (increasing) of `sites`.
+  void assign(const std::vector<Site>& sites, const std::vector<std::size_t>& indices, bool normals) {
+    count = indices.size();
+    const std::size_t n = padded();
+    for (std::vector<double>* a : {&x, &y, &z, &support2, &d, &h, &inv_h}) a->resize(n);
+    if (normals)
+      for (std::vector<double>* a : {&nx, &ny, &nz}) a->resize(n);
+    for (std::size_t q = 0; q < n; ++q) {
+      const Site s = q < count ? sites[indices[q]] : Site{0, 0, 0, 0, 0, 0, 0, 1, -1};
+      x[q] = s.x, y[q] = s.y, z[q] = s.z, support2[q] = s.support2, d[q] = s.d, h[q] = s.h, inv_h[q] = 1 / s.h;
+      if (normals) nx[q] = s.nx, ny[q] = s.ny, nz[q] = s.nz;
+    }
+  }
+};
+
+}  // namespace mlsurf::internal
