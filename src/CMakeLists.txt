@@ -12,8 +12,13 @@ target_link_libraries(mlsurf PUBLIC CGAL::CGAL Eigen3::Eigen OpenMP::OpenMP_CXX)
 # -fno-math-errno: nothing here reads errno, and without it GCC cannot
 # vectorise a loop that takes a square root (the MLS weights).
 target_compile_options(mlsurf PRIVATE -Wall -Wextra -fno-math-errno)
-# The site loops (no CGAL inside) without CGAL's -frounding-math: see the file.
-set_source_files_properties(core/site_kernels.cpp PROPERTIES COMPILE_OPTIONS -fno-rounding-math)
+# The site loops (no CGAL inside) without CGAL's -frounding-math, and eight
+# doubles wide where the building CPU has AVX-512: see the file.
+set(site_kernel_options -fno-rounding-math)
+if(MLSURF_NATIVE_AVX512)
+  list(APPEND site_kernel_options -mavx512f -mavx512vl -mavx512dq -mprefer-vector-width=512)
+endif()
+set_source_files_properties(core/site_kernels.cpp PROPERTIES COMPILE_OPTIONS "${site_kernel_options}")
 set_target_properties(mlsurf PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS mlsurf EXPORT mlsurfTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

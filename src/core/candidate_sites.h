@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "support_sites.h"
+
 namespace mlsurf::internal {
 
 /// One site of the fit: position, value (constraint MLS) or normal (the
@@ -29,9 +31,9 @@ struct Candidate_sites {
   std::vector<double> x, y, z, support2, d, h, inv_h;  // inv_h = 1 / h
   std::vector<double> nx, ny, nz;  ///< filled when `normals` was asked for
 
-  /// count rounded up to a whole block of four; the arrays hold this many,
-  /// the padding never in support (support2 = −1).
-  std::size_t padded() const { return (count + 3) / 4 * 4; }
+  /// count rounded up to whole blocks (site_block); the arrays hold this
+  /// many, the padding never in support (support2 = −1).
+  std::size_t padded() const { return padded_count(count); }
 
   /// The sites `indices` (increasing) of `sites`.
   void assign(const std::vector<Site>& sites, const std::vector<std::size_t>& indices, bool normals) {

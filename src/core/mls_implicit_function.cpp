@@ -204,8 +204,8 @@ struct Mls_implicit_function_3::State {
   // Fills `nb` with the candidates within the support of x.
   void gather(const Point_3& x, const Candidate_sites& candidates, Support_sites& nb) const {
     thread_local std::vector<double> r2, radius;
-    r2.resize(candidates.padded() + 4);
-    radius.resize(candidates.padded() + 4);
+    r2.resize(candidates.padded() + internal::site_block);
+    radius.resize(candidates.padded() + internal::site_block);
     const double at[3] = {x.x(), x.y(), x.z()};
     const bool wendland = options.weight.kind == Weight_function::Kind::wendland;
     internal::select_in_support(candidates, at, 1.0 / support, point_sites(), wendland, nb, r2.data(), radius.data());

@@ -1,8 +1,11 @@
-// The hot loops over the sites in support, four sites per vector lane
-// block: the weights, and the weighted moments that make the normal
-// equations of the polynomial fits. This file includes no CGAL header and is
-// built without CGAL's -frounding-math, under which GCC treats a square root
-// as a call that may touch memory and vectorises no loop that takes one.
+// The hot loops over the sites, a vector of sites at a time (eight doubles
+// with AVX-512, four with AVX2): the selection of those in support, their
+// weights, and the weighted moments that make the normal equations of the
+// polynomial fits. This file includes no CGAL header and is built without
+// CGAL's -frounding-math, under which GCC treats a square root as a call that
+// may touch memory and vectorises no loop that takes one; and with AVX-512
+// where the building CPU has it (src/CMakeLists.txt), which the rest of the
+// library is not (GCC 12 warns throughout Eigen's AVX-512 code).
 #include "candidate_sites.h"
 #include "support_sites.h"
 
@@ -11,7 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#if defined(__AVX2__)
+#if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
 #endif
 
@@ -19,12 +22,33 @@ namespace mlsurf::internal {
 
 namespace {
 
-typedef double Lanes __attribute__((vector_size(32)));  // GCC/Clang vector extension: 4 doubles
+#if defined(__AVX512F__)
+constexpr int width = 8;
+#else
+constexpr int width = 4;
+#endif
+static_assert(site_block % width == 0, "the arrays are padded to whole vectors");
+// GCC/Clang vector extension: `width` doubles.
+typedef double Lanes __attribute__((vector_size(width * sizeof(double))));
 
-Lanes load(const std::vector<double>& a, std::size_t q) {
+Lanes broadcast(double x) {
   Lanes v;
-  std::memcpy(&v, a.data() + q, sizeof v);
+  for (int k = 0; k < width; ++k) v[k] = x;
   return v;
+}
+
+Lanes load(const double* a, std::size_t q) {
+  Lanes v;
+  std::memcpy(&v, a + q, sizeof v);
+  return v;
+}
+Lanes load(const std::vector<double>& a, std::size_t q) { return load(a.data(), q); }
+
+// The lanes of v summed pairwise, in a fixed order.
+double lane_sum(Lanes v) {
+  for (int half = width / 2; half >= 1; half /= 2)
+    for (int k = 0; k < half; ++k) v[k] += v[k + half];
+  return v[0];
 }
 
 // out[k] = Σ over the sites of the k-th of the K lanes `terms` computes from
@@ -34,15 +58,15 @@ Lanes load(const std::vector<double>& a, std::size_t q) {
 template <int K, class Terms>
 void sum_terms(const Support_sites& s, const Terms& terms, double* out) {
   Lanes acc[K];
-  for (Lanes& a : acc) a = Lanes{0, 0, 0, 0};
+  for (Lanes& a : acc) a = broadcast(0);
   const std::size_t n = s.padded();
-  for (std::size_t q = 0; q < n; q += 4) {
+  for (std::size_t q = 0; q < n; q += width) {
     const Lanes x = load(s.u[0], q), y = load(s.u[1], q), z = load(s.u[2], q), w = load(s.w, q), d = load(s.d, q);
     Lanes t[K];
     terms(x, y, z, w, d, t);
     for (int k = 0; k < K; ++k) acc[k] += t[k];
   }
-  for (int k = 0; k < K; ++k) out[k] = (acc[k][0] + acc[k][1]) + (acc[k][2] + acc[k][3]);
+  for (int k = 0; k < K; ++k) out[k] = lane_sum(acc[k]);
 }
 
 // Exponents (a, b, c) of the terms each pass sums, in its order.
@@ -59,9 +83,25 @@ void store(const int (*terms)[3], const double* sums, double* moments) {
   for (int k = 0; k < K; ++k) moments[monomial_index(terms[k][0], terms[k][1], terms[k][2])] = sums[k];
 }
 
-#if defined(__AVX2__)
+// Which lanes of a block are in support (a bit per lane), and storing those
+// lanes of a vector packed to the front (the lanes after them are garbage,
+// overwritten by the next block's store).
+#if defined(__AVX512F__)
+unsigned lanes_in_support(Lanes r2, Lanes support2) {
+  return _mm512_cmp_pd_mask(__m512d(r2), __m512d(support2), _CMP_LT_OQ);
+}
+struct Selected_lanes {
+  explicit Selected_lanes(unsigned m) : mask(__mmask8(m)) {}
+  void store(Lanes v, double* out) const { _mm512_storeu_pd(out, _mm512_maskz_compress_pd(mask, __m512d(v))); }
+  __mmask8 mask;
+};
+#elif defined(__AVX2__)
+unsigned lanes_in_support(Lanes r2, Lanes support2) {
+  return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(__m256d(r2), __m256d(support2), _CMP_LT_OQ)));
+}
 // For each 4-bit mask, the permutation of a block's eight 32-bit halves that
-// moves the doubles whose bit is set to the front, in order.
+// moves the doubles whose bit is set to the front, in order (AVX2 has no
+// compress).
 struct Compaction_table {
   alignas(32) std::int32_t index[16][8];
   Compaction_table() {
@@ -74,18 +114,15 @@ struct Compaction_table {
   }
 };
 const Compaction_table compaction;
-
-// Stores the lanes of v that `permutation` selects at out.
-void store_selected(Lanes v, __m256i permutation, double* out) {
-  _mm256_storeu_pd(out, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(__m256d(v)), permutation)));
-}
+struct Selected_lanes {
+  explicit Selected_lanes(unsigned m)
+      : permutation(_mm256_load_si256(reinterpret_cast<const __m256i*>(compaction.index[m]))) {}
+  void store(Lanes v, double* out) const {
+    _mm256_storeu_pd(out, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(__m256d(v)), permutation)));
+  }
+  __m256i permutation;
+};
 #endif
-
-Lanes load(const double* a, std::size_t q) {
-  Lanes v;
-  std::memcpy(&v, a + q, sizeof v);
-  return v;
-}
 
 }  // namespace
 
@@ -93,36 +130,34 @@ void select_in_support(const Candidate_sites& cs, const double* x, double inv_s,
                        Support_sites& nb, double* r2_out, double* h_out) {
   const std::vector<double>& radius = reciprocal ? cs.inv_h : cs.h;
   const std::size_t n = cs.padded();
-  nb.reserve_for(n + 4);
+  nb.reserve_for(n);
   nb.normals = normals;
   std::size_t count = 0;
-#if defined(__AVX2__)
-  // Four candidates at a time: their distances, then those in support
-  // permuted to the front of each output and stored at `count` (the lanes
-  // past them are overwritten by the next block).
-  const Lanes px = {x[0], x[0], x[0], x[0]}, py = {x[1], x[1], x[1], x[1]}, pz = {x[2], x[2], x[2], x[2]};
-  const Lanes scale = {inv_s, inv_s, inv_s, inv_s};
-  for (std::size_t q = 0; q < n; q += 4) {
-    const Lanes dx = load(cs.x.data(), q) - px, dy = load(cs.y.data(), q) - py, dz = load(cs.z.data(), q) - pz;
+#if defined(__AVX512F__) || defined(__AVX2__)
+  // A vector of candidates at a time: their distances, then those in
+  // support packed to the front of each output at `count`.
+  const Lanes px = broadcast(x[0]), py = broadcast(x[1]), pz = broadcast(x[2]), scale = broadcast(inv_s);
+  for (std::size_t q = 0; q < n; q += width) {
+    const Lanes dx = load(cs.x, q) - px, dy = load(cs.y, q) - py, dz = load(cs.z, q) - pz;
     const Lanes r2 = dx * dx + dy * dy + dz * dz;
-    const int mask = _mm256_movemask_pd(_mm256_cmp_pd(__m256d(r2), __m256d(load(cs.support2.data(), q)), _CMP_LT_OQ));
+    const unsigned mask = lanes_in_support(r2, load(cs.support2, q));
     if (mask == 0) continue;
-    const __m256i permutation = _mm256_load_si256(reinterpret_cast<const __m256i*>(compaction.index[mask]));
-    store_selected(dx * scale, permutation, nb.u[0].data() + count);
-    store_selected(dy * scale, permutation, nb.u[1].data() + count);
-    store_selected(dz * scale, permutation, nb.u[2].data() + count);
-    store_selected(r2, permutation, r2_out + count);
-    store_selected(load(radius.data(), q), permutation, h_out + count);
+    const Selected_lanes selected(mask);
+    selected.store(dx * scale, nb.u[0].data() + count);
+    selected.store(dy * scale, nb.u[1].data() + count);
+    selected.store(dz * scale, nb.u[2].data() + count);
+    selected.store(r2, r2_out + count);
+    selected.store(load(radius, q), h_out + count);
     if (normals) {
-      const Lanes nx = load(cs.nx.data(), q), ny = load(cs.ny.data(), q), nz = load(cs.nz.data(), q);
-      store_selected(-(dx * nx + dy * ny + dz * nz), permutation, nb.d.data() + count);  // S_k(x) = (x − p_k)·n_k
-      store_selected(nx, permutation, nb.dd[0].data() + count);
-      store_selected(ny, permutation, nb.dd[1].data() + count);
-      store_selected(nz, permutation, nb.dd[2].data() + count);
+      const Lanes nx = load(cs.nx, q), ny = load(cs.ny, q), nz = load(cs.nz, q);
+      selected.store(-(dx * nx + dy * ny + dz * nz), nb.d.data() + count);  // S_k(x) = (x − p_k)·n_k
+      selected.store(nx, nb.dd[0].data() + count);
+      selected.store(ny, nb.dd[1].data() + count);
+      selected.store(nz, nb.dd[2].data() + count);
     } else {
-      store_selected(load(cs.d.data(), q), permutation, nb.d.data() + count);
+      selected.store(load(cs.d, q), nb.d.data() + count);
     }
-    count += std::size_t(__builtin_popcount(unsigned(mask)));
+    count += std::size_t(__builtin_popcount(mask));
   }
 #else
   // One at a time, every candidate written at `count` and kept by counting

@@ -5,11 +5,16 @@
 
 namespace mlsurf::internal {
 
+/// Sites per block of the vectorised loops (src/core/site_kernels.cpp): the
+/// arrays are padded to a whole number of blocks of the widest vectors used.
+constexpr std::size_t site_block = 8;
+constexpr std::size_t padded_count(std::size_t n) { return (n + site_block - 1) / site_block * site_block; }
+
 /// \brief One array per field, so the hot loops load four sites at a time:
 /// with an array of structs, the fit spent as long transposing each block of
 /// four into vector lanes as it spent summing them. The arrays hold
 /// padded() entries; those past `count` have zero weight, value and slope,
-/// so a four-wide loop needs no remainder.
+/// so a vector loop needs no remainder.
 struct Support_sites {
   std::size_t count = 0;     ///< sites in support
   std::vector<double> u[3];  ///< (c − x) / s, s the support radius
@@ -18,12 +23,12 @@ struct Support_sites {
   std::vector<double> dd[3];  ///< ∂d/∂x: the point's normal, for point-based methods only
   bool normals = false;       ///< dd is filled (point-based methods); else ∂d/∂x = 0
 
-  std::size_t padded() const { return (count + 3) / 4 * 4; }
+  std::size_t padded() const { return padded_count(count); }
   /// Room for `n` sites and their padding (never shrinks, so a thread's
   /// buffers stop reallocating after its first few evaluations).
   void reserve_for(std::size_t n) {
     for (std::vector<double>* a : {&u[0], &u[1], &u[2], &w, &g, &d, &dd[0], &dd[1], &dd[2]})
-      if (a->size() < n + 3) a->resize(n + 3);
+      if (a->size() < padded_count(n) + site_block) a->resize(padded_count(n) + site_block);
   }
   /// Zeroes the padding after `count` entries were written.
   void pad() {
@@ -40,9 +45,10 @@ struct Candidate_sites;
 /// d: a constraint value, or with `normals` the plane distance (x − c)·n and
 /// dd = n), and writes their squared distances and radii (or with
 /// `reciprocal` the radii's reciprocals) to r2 and h (room for
-/// candidates.padded() + 4 each). Weights and padding are the caller's.
-/// Four candidates at a time, those in support moved to the front by a
-/// permutation (AVX2), or one at a time without a branch.
+/// candidates.padded() + site_block each). Weights and padding are the
+/// caller's. A vector of candidates at a time, those in support moved to the
+/// front by a compress (AVX-512) or a permutation (AVX2), or one at a time
+/// without a branch.
 void select_in_support(const Candidate_sites& candidates, const double* x, double inv_s, bool normals, bool reciprocal,
                        Support_sites& sites, double* r2, double* h);
 
