@@ -351,15 +351,35 @@ std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::si
   constexpr int B = Grid_values::brick;
   const std::ptrdiff_t n = std::ptrdiff_t(slots.size());
   std::vector<std::vector<int>> unsafe(slots.size());
+  // After the first round only bricks that changed, or beside one that did
+  // (across a face), can have new unsafe nodes: the later rounds (hound.off
+  // at 200: five, the last three finding 56, 4 and 0 nodes) scan those alone.
+  std::vector<char> changed(values.brick_count(), 1);
+  auto near_a_change = [&](std::size_t slot) {
+    if (changed[slot]) return true;
+    const std::array<int, 3> b = values.brick_coordinates(slot);
+    for (int a = 0; a < 3; ++a)
+      for (int side = -1; side <= 1; side += 2) {
+        int c[3] = {b[0], b[1], b[2]};
+        c[a] += side;
+        const long neighbour = values.slot(c[0], c[1], c[2]);
+        if (neighbour >= 0 && changed[std::size_t(neighbour)]) return true;
+      }
+    return false;
+  };
   std::size_t evaluated = 0;
   while (true) {  // ends: every round makes at least one more node exact
     std::size_t found = 0;
 #pragma omp parallel for schedule(dynamic, 16) num_threads(team_size(threads)) reduction(+ : found)
     for (std::ptrdiff_t q = 0; q < n; ++q) {
-      find_unsafe_nodes(values, slots[std::size_t(q)], finished, unsafe[std::size_t(q)]);
+      const std::size_t slot = slots[std::size_t(q)];
+      unsafe[std::size_t(q)].clear();
+      if (near_a_change(slot)) find_unsafe_nodes(values, slot, finished, unsafe[std::size_t(q)]);
       found += unsafe[std::size_t(q)].size();
     }
     if (found == 0) break;
+    std::fill(changed.begin(), changed.end(), 0);
+    for (std::ptrdiff_t q = 0; q < n; ++q) changed[slots[std::size_t(q)]] = !unsafe[std::size_t(q)].empty();
     evaluated += found;
 #pragma omp parallel num_threads(team_size(threads))
     {
