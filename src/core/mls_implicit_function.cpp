@@ -439,11 +439,16 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
     }
     const Constraint_set& set = *state->constraints;
     state->index_sites(set.positions);
-    state->sites.reserve(set.size());
-    for (std::uint32_t j : state->sites_index().order()) {
+    // In parallel: the reads are scattered (1M points: 0.4 s serial).
+    const std::vector<std::uint32_t>& site_order = state->sites_index().order();
+    state->sites.resize(set.size());
+    const std::ptrdiff_t count = std::ptrdiff_t(set.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t q = 0; q < count; ++q) {
+      const std::uint32_t j = site_order[std::size_t(q)];
       const Point_3& p = set.positions[j];
       const double h = point_radius[position[set.sources[j]]];
-      state->sites.push_back({p.x(), p.y(), p.z(), set.values[j], 0, 0, 0, h, CGAL::square(h * factor)});
+      state->sites[std::size_t(q)] = {p.x(), p.y(), p.z(), set.values[j], 0, 0, 0, h, CGAL::square(h * factor)};
     }
   } else {
     if (given) throw Error("a constraint set is only used by the constraint method");
