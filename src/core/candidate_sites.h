@@ -42,10 +42,19 @@ struct Candidate_sites {
     for (std::vector<double>* a : {&x, &y, &z, &support2, &d, &h, &inv_h}) a->resize(n);
     if (normals)
       for (std::vector<double>* a : {&nx, &ny, &nz}) a->resize(n);
-    for (std::size_t q = 0; q < n; ++q) {
-      const Site s = q < count ? sites[indices[q]] : Site{0, 0, 0, 0, 0, 0, 0, 1, -1};
+    for (std::size_t q = 0; q < count; ++q) {
+      const Site& s = sites[indices[q]];
       x[q] = s.x, y[q] = s.y, z[q] = s.z, support2[q] = s.support2, d[q] = s.d, h[q] = s.h, inv_h[q] = 1 / s.h;
       if (normals) nx[q] = s.nx, ny[q] = s.ny, nz[q] = s.nz;
+    }
+    pad(normals);
+  }
+
+  /// Fills the entries from count to padded() with sites never in support.
+  void pad(bool normals) {
+    for (std::size_t q = count; q < padded(); ++q) {
+      x[q] = y[q] = z[q] = d[q] = 0, h[q] = inv_h[q] = 1, support2[q] = -1;
+      if (normals) nx[q] = ny[q] = nz[q] = 0;
     }
   }
 };

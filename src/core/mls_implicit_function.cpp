@@ -493,8 +493,8 @@ void Mls_implicit_function_3::evaluate(const std::vector<Point_3>& xs, std::vect
 void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n, double* values,
                                                Vector_3* gradients) const noexcept {
   if (n == 0) return;
-  thread_local std::vector<std::size_t> candidates, octant_candidates;
-  thread_local Candidate_sites sites;
+  thread_local std::vector<std::size_t> candidates;
+  thread_local Candidate_sites cluster_sites, sites;
   thread_local Support_sites nb;
   thread_local std::vector<std::uint32_t> order;
   thread_local std::vector<unsigned char> octants;
@@ -526,6 +526,7 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
     for (std::size_t i = 0; i < n; ++i) evaluate_one(i);
     return;
   }
+  cluster_sites.assign(state_->sites, candidates, state_->point_sites());
   octants.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     octants[i] = (xs[i].x() > centre.x()) | (xs[i].y() > centre.y()) << 1 | (xs[i].z() > centre.z()) << 2;
@@ -535,10 +536,8 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
     while (end < n && octants[order[end]] == octants[order[begin]]) ++end;
     Point_3 part_centre;
     const double reach2 = CGAL::square(reach(begin, end, part_centre));
-    octant_candidates.clear();
-    for (std::size_t j : candidates)  // stays sorted by index: the fits sum in that order
-      if (CGAL::squared_distance(part_centre, state_->sites_index().point(j)) <= reach2) octant_candidates.push_back(j);
-    sites.assign(state_->sites, octant_candidates, state_->point_sites());
+    const double at[3] = {part_centre.x(), part_centre.y(), part_centre.z()};
+    internal::select_candidates(cluster_sites, at, reach2, state_->point_sites(), sites);  // in index order, as the fits sum
     for (std::size_t q = begin; q < end; ++q) evaluate_one(order[q]);
     begin = end;
   }

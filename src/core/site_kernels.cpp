@@ -181,6 +181,37 @@ void select_in_support(const Candidate_sites& cs, const double* x, double inv_s,
   nb.count = count;
 }
 
+void select_candidates(const Candidate_sites& from, const double* centre, double reach2, bool normals,
+                       Candidate_sites& to) {
+  const std::size_t n = from.padded();
+  std::vector<double>* fields[] = {&to.x, &to.y, &to.z, &to.support2, &to.d, &to.h, &to.inv_h, &to.nx, &to.ny, &to.nz};
+  const std::vector<double>* sources[] = {&from.x, &from.y, &from.z, &from.support2, &from.d,
+                                          &from.h, &from.inv_h, &from.nx, &from.ny, &from.nz};
+  const int field_count = normals ? 10 : 7;
+  for (int f = 0; f < field_count; ++f) fields[f]->resize(n + site_block);
+  std::size_t count = 0;
+#if defined(__AVX512F__) || defined(__AVX2__)
+  const Lanes cx = broadcast(centre[0]), cy = broadcast(centre[1]), cz = broadcast(centre[2]), reach = broadcast(reach2);
+  for (std::size_t q = 0; q < n; q += width) {
+    const Lanes dx = load(from.x, q) - cx, dy = load(from.y, q) - cy, dz = load(from.z, q) - cz;
+    unsigned mask = lanes_in_support(dx * dx + dy * dy + dz * dz, reach);
+    if (from.count - q < std::size_t(width)) mask &= (1u << (from.count - q)) - 1;  // not the padding
+    if (mask == 0) continue;
+    const Selected_lanes selected(mask);
+    for (int f = 0; f < field_count; ++f) selected.store(load(*sources[f], q), fields[f]->data() + count);
+    count += std::size_t(__builtin_popcount(mask));
+  }
+#else
+  for (std::size_t q = 0; q < from.count; ++q) {
+    const double dx = from.x[q] - centre[0], dy = from.y[q] - centre[1], dz = from.z[q] - centre[2];
+    for (int f = 0; f < field_count; ++f) (*fields[f])[count] = (*sources[f])[q];
+    count += dx * dx + dy * dy + dz * dz < reach2;
+  }
+#endif
+  to.count = count;
+  to.pad(normals);
+}
+
 void accumulate_moments(const Support_sites& s, int degree, double* moments, double* rhs) {
   if (degree == 0) {
     double sums[2];

@@ -52,6 +52,11 @@ struct Candidate_sites;
 void select_in_support(const Candidate_sites& candidates, const double* x, double inv_s, bool normals, bool reciprocal,
                        Support_sites& sites, double* r2, double* h);
 
+/// The candidates of `from` nearer than √reach2 to `centre` into `to`, in
+/// their order: a cluster's candidates split among its parts.
+void select_candidates(const Candidate_sites& from, const double* centre, double reach2, bool normals,
+                       Candidate_sites& to);
+
 /// \brief The moments Σ w·m over the sites, for the monomials m = uˣᵃ uʸᵇ uᶻᶜ
 /// of degree ≤ 2·`degree` (the normal matrix Σ w b bᵀ of a fit of that
 /// degree holds only these: 35 distinct entries of 55 at degree 2), and the
