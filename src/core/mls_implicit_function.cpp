@@ -494,7 +494,7 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
                                                Vector_3* gradients) const noexcept {
   if (n == 0) return;
   thread_local std::vector<std::size_t> candidates;
-  thread_local Candidate_sites cluster_sites, sites;
+  thread_local Candidate_sites sites;
   thread_local Support_sites nb;
   thread_local std::vector<std::uint32_t> order;
   thread_local std::vector<unsigned char> octants;
@@ -517,30 +517,47 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
   Point_3 centre;
   const double radius = reach(0, n, centre);
   state_->sites_index().within_radius(centre, radius, candidates);
-  auto evaluate_one = [&](std::size_t i) {
-    const double v = state_->evaluate(xs[i], sites, nb, gradients ? gradients + i : nullptr);
+  auto evaluate_one = [&](std::size_t i, const Candidate_sites& list) {
+    const double v = state_->evaluate(xs[i], list, nb, gradients ? gradients + i : nullptr);
     if (values) values[i] = v;
   };
   if (n < 16) {
     sites.assign(state_->sites, candidates, state_->point_sites());
-    for (std::size_t i = 0; i < n; ++i) evaluate_one(i);
+    for (std::size_t i = 0; i < n; ++i) evaluate_one(i, sites);
     return;
   }
-  cluster_sites.assign(state_->sites, candidates, state_->point_sites());
+  // A part of 16 nodes or more is split by the octants of its bounding box,
+  // each octant taking from the part's candidates those within its own
+  // reach, until the parts are small (a brick: 512, 64, then 8 nodes).
+  constexpr int max_depth = 8;
+  thread_local std::vector<Candidate_sites> levels(max_depth + 1);
+  levels[0].assign(state_->sites, candidates, state_->point_sites());
+  auto split = [&](auto& self, std::size_t begin, std::size_t end, const Point_3& c, int depth) -> void {
+    const Candidate_sites& list = levels[std::size_t(depth)];
+    if (end - begin < 16 || depth == max_depth) {
+      for (std::size_t q = begin; q < end; ++q) evaluate_one(order[q], list);
+      return;
+    }
+    for (std::size_t q = begin; q < end; ++q) {
+      const Point_3& x = xs[order[q]];
+      octants[order[q]] = (x.x() > c.x()) | (x.y() > c.y()) << 1 | (x.z() > c.z()) << 2;
+    }
+    std::stable_sort(order.begin() + std::ptrdiff_t(begin), order.begin() + std::ptrdiff_t(end),
+                     [&](std::uint32_t a, std::uint32_t b) { return octants[a] < octants[b]; });
+    for (std::size_t part = begin; part < end;) {
+      std::size_t part_end = part;
+      while (part_end < end && octants[order[part_end]] == octants[order[part]]) ++part_end;
+      Point_3 part_centre;
+      const double reach2 = CGAL::square(reach(part, part_end, part_centre));
+      const double at[3] = {part_centre.x(), part_centre.y(), part_centre.z()};
+      // In index order, as the fits sum.
+      internal::select_candidates(list, at, reach2, state_->point_sites(), levels[std::size_t(depth) + 1]);
+      self(self, part, part_end, part_centre, depth + 1);
+      part = part_end;
+    }
+  };
   octants.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    octants[i] = (xs[i].x() > centre.x()) | (xs[i].y() > centre.y()) << 1 | (xs[i].z() > centre.z()) << 2;
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return octants[a] < octants[b]; });
-  for (std::size_t begin = 0; begin < n;) {
-    std::size_t end = begin;
-    while (end < n && octants[order[end]] == octants[order[begin]]) ++end;
-    Point_3 part_centre;
-    const double reach2 = CGAL::square(reach(begin, end, part_centre));
-    const double at[3] = {part_centre.x(), part_centre.y(), part_centre.z()};
-    internal::select_candidates(cluster_sites, at, reach2, state_->point_sites(), sites);  // in index order, as the fits sum
-    for (std::size_t q = begin; q < end; ++q) evaluate_one(order[q]);
-    begin = end;
-  }
+  split(split, 0, n, centre, 0);
 }
 
 Mls_implicit_function_3::FT Mls_implicit_function_3::far_field(const Point_3& x) const noexcept {
