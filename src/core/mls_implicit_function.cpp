@@ -209,8 +209,9 @@ struct Mls_implicit_function_3::State {
     const double at[3] = {x.x(), x.y(), x.z()};
     const bool wendland = options.weight.kind == Weight_function::Kind::wendland;
     internal::select_in_support(candidates, at, 1.0 / support, point_sites(), wendland, nb, r2.data(), radius.data());
-    // The weights in a loop of their own, vectorised for the default (square
-    // roots four at a time: scalar, they were a quarter of the gather).
+    // The weights in a loop of their own, vectorised for the default (a
+    // vector of square roots at a time: scalar, they were a quarter of the
+    // gather).
     if (wendland)
       internal::wendland_weights(r2.data(), radius.data(), nb.count, nb.w.data(), nb.g.data());
     else

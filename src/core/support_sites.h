@@ -10,7 +10,7 @@ namespace mlsurf::internal {
 constexpr std::size_t site_block = 8;
 constexpr std::size_t padded_count(std::size_t n) { return (n + site_block - 1) / site_block * site_block; }
 
-/// \brief One array per field, so the hot loops load four sites at a time:
+/// \brief One array per field, so the hot loops load a vector of sites at a time:
 /// with an array of structs, the fit spent as long transposing each block of
 /// four into vector lanes as it spent summing them. The arrays hold
 /// padded() entries; those past `count` have zero weight, value and slope,
