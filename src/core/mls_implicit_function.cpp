@@ -346,13 +346,19 @@ struct Mls_implicit_function_3::State {
   // Median total weight at the input points: what "fully supported" means here.
   double typical_weight_sum() const {
     const std::size_t n = input.size(), stride = std::max<std::size_t>(1, n / 1000);
-    std::vector<double> sums;
-    Candidate_sites candidates;
-    Support_sites nb;
-    for (std::size_t i = 0; i < n; i += stride) {
-      candidates_within(input.point(i), support * (1 + 1e-9), candidates);
-      gather(input.point(i), candidates, nb);
-      sums.push_back(internal::weight_sum(nb));
+    std::vector<double> sums((n + stride - 1) / stride);
+    const std::ptrdiff_t samples = std::ptrdiff_t(sums.size());
+#pragma omp parallel
+    {
+      Candidate_sites candidates;
+      Support_sites nb;
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t q = 0; q < samples; ++q) {
+        const Point_3& p = input.point(std::size_t(q) * stride);
+        candidates_within(p, support * (1 + 1e-9), candidates);
+        gather(p, candidates, nb);
+        sums[std::size_t(q)] = internal::weight_sum(nb);
+      }
     }
     std::nth_element(sums.begin(), sums.begin() + long(sums.size() / 2), sums.end());
     return sums[sums.size() / 2];
