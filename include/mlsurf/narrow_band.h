@@ -19,7 +19,8 @@ namespace mlsurf {
 /// construction, however the function behaves at the band's edge.
 ///
 /// The region labels need one int per brick (4 bytes per 512 nodes: 8 MiB at
-/// 1024³), the only storage that grows with the grid's volume.
+/// 1024³), the only storage that grows with the grid's volume (a flag per
+/// brick marks the band first, freed before the labels are made).
 struct Narrow_band {
   std::vector<std::uint64_t> band;   ///< sorted brick keys
   std::vector<std::uint64_t> shell;  ///< sorted brick keys, disjoint from band

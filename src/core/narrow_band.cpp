@@ -9,11 +9,14 @@ namespace {
 
 constexpr int B = Grid_values::brick;
 
-// Bricks whose nodes can lie within `radius` of some point (ball bounding box).
+// Bricks whose nodes can lie within `radius` of some point (ball bounding
+// box), in increasing key order. Marked in a flag per brick of the grid (the
+// region labels below take an int per brick anyway): sorting the ~20 keys
+// each point touches, to drop the duplicates, was most of this stage.
 std::vector<std::uint64_t> bricks_near_points(const Grid_3& grid, const std::array<int, 3>& counts,
                                               const std::vector<Point_3>& points, double radius) {
-  std::vector<std::uint64_t> keys;
-  keys.reserve(points.size() * 2);
+  auto linear = [&](int i, int j, int k) { return (std::size_t(i) * counts[1] + j) * counts[2] + k; };
+  std::vector<char> near(std::size_t(counts[0]) * counts[1] * counts[2], 0);
   for (const Point_3& p : points) {
     const auto g = grid.to_grid(p);
     int lo[3], hi[3];
@@ -24,14 +27,13 @@ std::vector<std::uint64_t> bricks_near_points(const Grid_3& grid, const std::arr
     }
     for (int i = lo[0]; i <= hi[0]; ++i)
       for (int j = lo[1]; j <= hi[1]; ++j)
-        for (int k = lo[2]; k <= hi[2]; ++k) keys.push_back(Grid_values::brick_key(i, j, k));
-    if (keys.size() > 4 * points.size() + 4096) {  // bound the duplicates
-      std::sort(keys.begin(), keys.end());
-      keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-    }
+        for (int k = lo[2]; k <= hi[2]; ++k) near[linear(i, j, k)] = 1;
   }
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<std::uint64_t> keys;  // i, then j, then k: increasing key
+  for (int i = 0; i < counts[0]; ++i)
+    for (int j = 0; j < counts[1]; ++j)
+      for (int k = 0; k < counts[2]; ++k)
+        if (near[linear(i, j, k)]) keys.push_back(Grid_values::brick_key(i, j, k));
   return keys;
 }
 

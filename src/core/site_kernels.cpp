@@ -9,8 +9,6 @@
 #include "candidate_sites.h"
 #include "support_sites.h"
 
-#include <mlsurf/weights.h>
-
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -83,21 +81,19 @@ void store(const int (*terms)[3], const double* sums, double* moments) {
   for (int k = 0; k < K; ++k) moments[monomial_index(terms[k][0], terms[k][1], terms[k][2])] = sums[k];
 }
 
-// Which lanes of a block are in support (a bit per lane), and storing those
-// lanes of a vector packed to the front (the lanes after them are garbage,
+// Which lanes of a are below b (a bit per lane), and storing the lanes of a
+// mask packed to the front of a block (the lanes after them are garbage,
 // overwritten by the next block's store).
 #if defined(__AVX512F__)
-unsigned lanes_in_support(Lanes r2, Lanes support2) {
-  return _mm512_cmp_pd_mask(__m512d(r2), __m512d(support2), _CMP_LT_OQ);
-}
+unsigned lanes_below(Lanes a, Lanes b) { return _mm512_cmp_pd_mask(__m512d(a), __m512d(b), _CMP_LT_OQ); }
 struct Selected_lanes {
   explicit Selected_lanes(unsigned m) : mask(__mmask8(m)) {}
   void store(Lanes v, double* out) const { _mm512_storeu_pd(out, _mm512_maskz_compress_pd(mask, __m512d(v))); }
   __mmask8 mask;
 };
 #elif defined(__AVX2__)
-unsigned lanes_in_support(Lanes r2, Lanes support2) {
-  return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(__m256d(r2), __m256d(support2), _CMP_LT_OQ)));
+unsigned lanes_below(Lanes a, Lanes b) {
+  return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(__m256d(a), __m256d(b), _CMP_LT_OQ)));
 }
 // For each 4-bit mask, the permutation of a block's eight 32-bit halves that
 // moves the doubles whose bit is set to the front, in order (AVX2 has no
@@ -140,7 +136,7 @@ void select_in_support(const Candidate_sites& cs, const double* x, double inv_s,
   for (std::size_t q = 0; q < n; q += width) {
     const Lanes dx = load(cs.x, q) - px, dy = load(cs.y, q) - py, dz = load(cs.z, q) - pz;
     const Lanes r2 = dx * dx + dy * dy + dz * dz;
-    const unsigned mask = lanes_in_support(r2, load(cs.support2, q));
+    const unsigned mask = lanes_below(r2, load(cs.support2, q));
     if (mask == 0) continue;
     const Selected_lanes selected(mask);
     selected.store(dx * scale, nb.u[0].data() + count);
@@ -194,7 +190,7 @@ void select_candidates(const Candidate_sites& from, const double* centre, double
   const Lanes cx = broadcast(centre[0]), cy = broadcast(centre[1]), cz = broadcast(centre[2]), reach = broadcast(reach2);
   for (std::size_t q = 0; q < n; q += width) {
     const Lanes dx = load(from.x, q) - cx, dy = load(from.y, q) - cy, dz = load(from.z, q) - cz;
-    unsigned mask = lanes_in_support(dx * dx + dy * dy + dz * dz, reach);
+    unsigned mask = lanes_below(dx * dx + dy * dy + dz * dz, reach);
     if (from.count - q < std::size_t(width)) mask &= (1u << (from.count - q)) - 1;  // not the padding
     if (mask == 0) continue;
     const Selected_lanes selected(mask);
@@ -262,8 +258,8 @@ void accumulate_moments(const Support_sites& s, int degree, double* moments, dou
 
 void wendland_weights(const double* __restrict r2, const double* __restrict inv_h, std::size_t n, double* __restrict w,
                       double* __restrict g) {
-  // wendland_weight() with the radius's reciprocal: multiplications instead
-  // of its two divisions.
+  // wendland_weight() (mlsurf/weights.h) with the radius's reciprocal:
+  // multiplications instead of its two divisions.
   for (std::size_t q = 0; q < n; ++q) {
     const double t = std::sqrt(r2[q]) * inv_h[q], s = 1.0 - t, s3 = s * s * s;
     w[q] = s3 * s * (4.0 * t + 1.0);
