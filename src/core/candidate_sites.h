@@ -18,8 +18,9 @@ struct Site {
   double support2;  ///< squared support radius
 };
 
-/// \brief The candidate sites of one cluster of evaluation points (a brick's
-/// octant, or a single point), one array per field, in increasing site index.
+/// \brief The candidate sites of one cluster of evaluation points (a brick,
+/// a part of one, or a single point), one array per field, in increasing
+/// site index.
 ///
 /// Every node's gather tests every candidate. Read through a list of indices
 /// from the 72-byte Site records, the candidates of a brick (a few thousand,

@@ -501,13 +501,14 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
                                                Vector_3* gradients) const noexcept {
   if (n == 0) return;
   thread_local std::vector<std::size_t> candidates;
-  thread_local Candidate_sites sites;
   thread_local Support_sites nb;
   thread_local std::vector<std::uint32_t> order;
   thread_local std::vector<unsigned char> octants;
-  // One search for the cluster's bounding ball, then, for clusters worth it,
-  // one candidate list per octant of its bounding box: each node then tests
-  // the sites near its octant only (about half as many on a brick).
+  // One search for the cluster's bounding ball, copied into one array per
+  // field; then a part of 16 nodes or more is split by the octants of its
+  // bounding box, each octant keeping of the part's candidates those within
+  // its own reach, until the parts are small (a brick: 512, 64, then 8
+  // nodes), so each node tests the sites near its part only.
   order.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
   // Centre of the bounding box of xs[order[begin..end)], and the radius that
@@ -528,15 +529,7 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
     const double v = state_->evaluate(xs[i], list, nb, gradients ? gradients + i : nullptr);
     if (values) values[i] = v;
   };
-  if (n < 16) {
-    sites.assign(state_->sites, candidates, state_->point_sites());
-    for (std::size_t i = 0; i < n; ++i) evaluate_one(i, sites);
-    return;
-  }
-  // A part of 16 nodes or more is split by the octants of its bounding box,
-  // each octant taking from the part's candidates those within its own
-  // reach, until the parts are small (a brick: 512, 64, then 8 nodes).
-  constexpr int max_depth = 8;
+  constexpr int max_depth = 8;  // parts of equal nodes do not split
   thread_local std::vector<Candidate_sites> levels(max_depth + 1);
   levels[0].assign(state_->sites, candidates, state_->point_sites());
   auto split = [&](auto& self, std::size_t begin, std::size_t end, const Point_3& c, int depth) -> void {
