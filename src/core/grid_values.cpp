@@ -114,16 +114,21 @@ bool same_sign(const double* corner) {
 }
 
 // The first of the cube's corners that proves the sign of f at `node`, or
-// −1: |f(c)| > L·|n − c|, so with |∇f| ≤ L, f has c's sign at the node. The
+// −1 (its distance |n − c| into *distance when asked): |f(c)| > L·|n − c|,
+// so with |∇f| ≤ L, f has c's sign at the node. The
 // proof is for the node alone, not for a cell around it (an earlier margin
 // of L·h cost a third more evaluations on hound.off and changed no mesh):
 // marching cubes reads signs at nodes only, and an edge whose proven node
 // faces a node of the other sign is caught by evaluate_unsafe_nodes().
-int proving_corner(const Grid_3& grid, const Cube& c, const double* corner, const int* node, double lipschitz) {
+int proving_corner(const Grid_3& grid, const Cube& c, const double* corner, const int* node, double lipschitz,
+                   double* distance = nullptr) {
   for (int k = 0; k < 8; ++k) {
     double d2 = 0;
     for (int a = 0; a < 3; ++a) d2 += CGAL::square((corner_coordinate(c, k, a) - node[a]) * grid.cell_size[a]);
-    if (std::abs(corner[k]) > lipschitz * std::sqrt(d2)) return k;
+    if (std::abs(corner[k]) > lipschitz * std::sqrt(d2)) {
+      if (distance) *distance = std::sqrt(d2);
+      return k;
+    }
   }
   return -1;
 }
@@ -177,17 +182,14 @@ void interpolate_proven_nodes(const Grid_3& grid, const Cube& c, const double* c
       for (int x = c[0]; x <= c[3]; ++x) {
         const int q = lattice_index(x, y, z), node[3] = {x, y, z};
         if (s.state[q] != unknown) continue;
-        const int k = proving_corner(grid, c, corner, node, lipschitz);
+        double distance = 0;
+        const int k = proving_corner(grid, c, corner, node, lipschitz, &distance);
         if (k < 0) {
           request(x, y, z);
           continue;
         }
         double value = interpolated(c, corner, node);
-        if ((value < 0) != (corner[k] < 0)) {
-          double d2 = 0;
-          for (int a = 0; a < 3; ++a) d2 += CGAL::square((corner_coordinate(c, k, a) - node[a]) * grid.cell_size[a]);
-          value = std::copysign(std::abs(corner[k]) - std::min(lipschitz, 1.0) * std::sqrt(d2), corner[k]);
-        }
+        if ((value < 0) != (corner[k] < 0)) value = std::copysign(std::abs(corner[k]) - lipschitz * distance, corner[k]);
         s.value[q] = value, s.state[q] = proven;
       }
 }
