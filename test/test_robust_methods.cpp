@@ -75,13 +75,21 @@ TEST(RobustMethods, RimlsKeepsSharpEdgesBetter) {
 
 TEST(RobustMethods, RimlsResistsNoiseAndOutliers) {
   const auto sphere = make_sphere();
-  Sample_options s{20000, 54};
-  s.noise = 0.002;
-  s.outlier_fraction = 0.01;
-  const Point_cloud cloud = sample_shape(*sphere, s);
-  const Reconstruction plain = reconstruct(cloud, Method::constraint), robust = reconstruct(cloud, Method::rimls);
+  const Point_cloud cloud = test::noisy_sphere_with_outliers();
+  // The surface itself (the largest component; the isolated outliers make
+  // small blobs of their own): RIMLS refits IMLS with weights that discount
+  // the outliers and the noise, so its surface lies nearer the sphere.
+  auto surface = [&](Method method) {
+    Reconstruction_options o;
+    o.mls.method = method;
+    o.min_component = 0.99;
+    return reconstruct_surface(cloud, o);
+  };
+  const Reconstruction plain = surface(Method::imls), robust = surface(Method::rimls);
   EXPECT_TRUE(robust.report.topology.watertight()) << robust.report.topology.summary();
+  EXPECT_EQ(robust.report.topology.genus(), 0) << robust.report.topology.summary();
   EXPECT_LT(mean_error(robust.mesh, *sphere), mean_error(plain.mesh, *sphere));
+  EXPECT_LT(mean_error(robust.mesh, *sphere), 0.005);
 }
 
 TEST(RobustMethods, GradientsPointAlongTheFiniteDifferences) {

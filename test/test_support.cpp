@@ -1,11 +1,20 @@
 #include "test_support.h"
 
+#include <mlsurf/shapes.h>
+
 #include <cstdlib>
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
 
 namespace mlsurf::test {
+
+Point_cloud noisy_sphere_with_outliers() {
+  Sample_options s{20000, 54};
+  s.noise = 0.002;
+  s.outlier_fraction = 0.01;
+  return sample_shape(*make_sphere(), s);
+}
 
 std::string shared_data(const std::string& relative) {
   const std::filesystem::path p = std::filesystem::path(MLSURF_SHARED_DATA) / relative;

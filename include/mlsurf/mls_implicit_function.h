@@ -72,6 +72,22 @@ struct Mls_options {
   /// to the median total weight at the input points (see the class comment).
   /// 0 gives the textbook fit everywhere.
   double far_field_weight = 0.1;
+  /// Cap holes in the sample (unsampled ends, gaps, outliers' stray
+  /// fits): where f < 0, f becomes g = max(f, min(d − δ, d·(1 − 4w))), d the
+  /// distance to the nearest input point, δ = hole_margin and w the points'
+  /// generalised winding number (Barill et al. 2018), about 1 inside a closed
+  /// sample and 0 outside. Across a hole the fit carries the surface around
+  /// it on by up to a support radius (cat.off, whose end is an unsampled cap:
+  /// a tube 470 units long, a third of the diagonal); g closes it where w
+  /// falls to ¼, about 0.6 hole radii beyond the rim. g = f wherever f ≥ 0 or
+  /// f ≥ d − δ (inside, within about δ/2 of the surface); elsewhere g keeps
+  /// f's sign or turns it positive. Holes wider than the band around the
+  /// points (about two supports) stay open as a hollow: the band's outer
+  /// region reaches in (doc/method.md, section 2c).
+  bool cap_holes = true;
+  /// δ of cap_holes: no point nearer than this to an input point is capped
+  /// unless f puts it deeper inside than δ − d.
+  Relative_length hole_margin{Relative_length::Unit::spacing, 2.0};
   /// How neighbours are found: kd_tree, CGAL's kd-tree for the nearest
   /// input points (far field, spacing, offsets) and a grid of cells of half
   /// the support for the sites in support (src/core/cell_index.h says why);

@@ -45,6 +45,10 @@ function:
                      half the radius; a value given here is used as is)
   --far-field-weight W  pull towards the far field where data is thin
                      (default 0.1; 0: textbook MLS, see the docs)
+  --no-hole-cap      keep the fit's extension across holes in the sample
+                     (by default f is cut where the points' winding number
+                     falls below 1/4, farther than --hole-margin from them)
+  --hole-margin L    no point nearer than L to the data is capped (default 2s)
 grid:
   --resolution N     N cells along the longest side of the data and its band
                      (plus a padding cell each side), or NX,NY,NZ per axis

@@ -11,11 +11,12 @@ namespace mlsurf::cli {
 
 std::set<std::string> reconstruction_value_options() {
   return {"--degree", "--sigma-r", "--sigma-n", "--iterations", "--weight", "--power", "--radius", "--epsilon",
-          "--far-field-weight", "--resolution", "--cell-size", "--lipschitz", "--align", "--min-component",
+          "--far-field-weight", "--hole-margin", "--resolution", "--cell-size", "--lipschitz", "--align", "--min-component",
           "--threads", "--memory-limit", "--k", "--orient", "--viewpoint", "--normal-method"};
 }
 
-std::set<std::string> reconstruction_flags() { return {"--estimate-normals", "--dense", "--adaptive-radius", "--project", "--exact-normals"}; }
+std::set<std::string> reconstruction_flags() { return {"--estimate-normals", "--dense", "--adaptive-radius", "--no-hole-cap", "--project",
+          "--exact-normals"}; }
 
 // "512M", "2G", "1.5G", "800000K" or plain bytes.
 std::size_t parse_bytes(const std::string& text) {
@@ -50,6 +51,8 @@ Reconstruction_options parse_reconstruction_options(const Arguments& args) {
   o.mls.adaptive_radius = args.has("--adaptive-radius");
   if (args.has("--radius")) o.mls.radius = Relative_length::parse(args.get("--radius"));
   o.mls.far_field_weight = args.get_double("--far-field-weight", o.mls.far_field_weight);
+  o.mls.cap_holes = !args.has("--no-hole-cap");
+  if (args.has("--hole-margin")) o.mls.hole_margin = Relative_length::parse(args.get("--hole-margin"));
   if (args.has("--epsilon")) {  // a value asked for is used as given
     o.mls.epsilon = Relative_length::parse(args.get("--epsilon"));
     o.mls.max_epsilon_radius = 0;

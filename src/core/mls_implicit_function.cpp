@@ -6,6 +6,7 @@
 #include "candidate_sites.h"
 #include "cell_index.h"
 #include "support_sites.h"
+#include "winding_number.h"
 
 #include <CGAL/Spatial_sort_traits_adapter_3.h>
 #include <CGAL/hilbert_sort.h>
@@ -41,6 +42,8 @@ void Mls_options::validate() const {
     throw Error("RIMLS needs sigma_r > 0, sigma_n > 0 and 0..100 iterations");
   if (!(far_field_weight >= 0) || !std::isfinite(far_field_weight))
     throw Error("the far-field weight must be zero or positive");
+  if (!(hole_margin.value > 0) || !std::isfinite(hole_margin.value))
+    throw Error("the hole margin must be positive");
 }
 
 Mls_options::Method Mls_options::parse_method(const std::string& name) {
@@ -181,6 +184,18 @@ struct Mls_implicit_function_3::State {
   static constexpr double prior_fade = 0.5;  // τ: the prior is gone where W ≥ τ·W_ref
   double typical_weight = 0;  // W_ref: median total weight at the input points
   double prior_weight = 0;    // λ₀ = far_field_weight × W_ref
+  std::unique_ptr<internal::Winding_number> winding;  // with cap_holes only
+  double hole_margin = 0;     // δ: nothing nearer than this to an input point is capped
+  double smallest_support = 0;  // of any site
+  // τ: the cap's winding number. At ½ (where a Poisson indicator would close
+  // a hole) it cut into hound.off's sparse stretches, where the fit is right
+  // and w, from rough areas, is not (genus 5, 10 stray components); at ¼ the
+  // meshes of the closed samples stay as they were.
+  static constexpr double hole_level = 0.25;
+  // A site of value 0 is an input point (the built-in constraints, and the
+  // point-based methods, whose sites are the points): then the nearest such
+  // site in support bounds the distance to the data without a search.
+  bool zero_sites_are_points = true;
 
   const internal::Cell_index& sites_index() const { return *site_index; }
   // Cells of half the support (see Cell_index); Point_index::Search::brute_force
@@ -248,9 +263,57 @@ struct Mls_implicit_function_3::State {
     return sum / weight;
   }
 
-  // f(x) from the candidate sites (a superset of those in support, sorted).
+  // f(x) from the candidate sites (a superset of those in support, sorted):
+  // the fit, capped across holes in the sample.
   double evaluate(const Point_3& x, const Candidate_sites& candidates, Support_sites& nb,
                   Vector_3* gradient) const {
+    const double value = fitted(x, candidates, nb, gradient);
+    return winding ? capped(x, value, nb, gradient) : value;
+  }
+
+  // The distance from x to the nearest input point and that point's index.
+  // A site of value 0 is an input point (see zero_sites_are_points), and
+  // every input point nearer than the smallest support is among the sites in
+  // support, so the nearest zero site there, if nearer than that, is the
+  // nearest point; otherwise the kd-tree says.
+  double nearest_point(const Point_3& x, const Support_sites& nb, Vector_3& offset) const {
+    double best = std::numeric_limits<double>::infinity();
+    const std::size_t at = zero_sites_are_points ? internal::nearest_site(nb, !point_sites(), best) : 0;
+    const double d = std::sqrt(best) * support;
+    if (d < smallest_support) {
+      offset = -support * Vector_3(nb.u[0][at], nb.u[1][at], nb.u[2][at]);
+      return d;
+    }
+    offset = x - input.point(input.nearest(x));
+    return std::sqrt(offset.squared_length());
+  }
+
+  // The hole cap (Mls_options::cap_holes): where f < 0,
+  // g = max(f, min(d − δ, d(1 − w/τ))), d the distance to the nearest input
+  // point and w the winding number; elsewhere g = f. g is continuous except
+  // on f = 0 where the cap is positive, a removed sheet, and there it is ≥ 0
+  // on both sides, so no zero crossing and no sign proof of the grid changes
+  // (a positive g still bounds a positive region; a negative g is a negative
+  // f and a negative cap, each bounding its own).
+  double capped(const Point_3& x, double f, const Support_sites& nb, Vector_3* gradient) const {
+    if (!(f < 0)) return f;
+    Vector_3 offset;
+    const double d = nearest_point(x, nb, offset);
+    if (d - hole_margin <= f) return f;  // within δ of the data
+    Vector_3 grad_w;
+    const double w = (*winding)(x, gradient ? &grad_w : nullptr);
+    const double solid = d * (1 - w / hole_level);  // negative where w > τ, |·| = d at w = 0
+    const double cap = std::min(d - hole_margin, solid);
+    if (cap <= f) return f;
+    if (gradient) {
+      const Vector_3 unit = d > 0 ? offset / d : CGAL::NULL_VECTOR;
+      *gradient = d - hole_margin <= solid ? unit : (1 - w / hole_level) * unit - (d / hole_level) * grad_w;
+    }
+    return cap;
+  }
+
+  // The weighted fit at x (or the far field where it is ill-posed).
+  double fitted(const Point_3& x, const Candidate_sites& candidates, Support_sites& nb, Vector_3* gradient) const {
     gather(x, candidates, nb);
     if (nb.count == 0) return far_field(x, gradient);
     using Method = Mls_options::Method;
@@ -471,6 +534,12 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   }
   state->typical_weight = state->typical_weight_sum();
   state->prior_weight = options.far_field_weight * state->typical_weight;
+  if (options.cap_holes) {
+    state->winding = std::make_unique<internal::Winding_number>(state->input, state->normals);
+    state->hole_margin = options.hole_margin.resolve(state->stats.mean_spacing, state->stats.diagonal);
+    state->zero_sites_are_points = !given;
+    state->smallest_support = *std::min_element(point_radius.begin(), point_radius.end()) * factor;
+  }
   state_ = std::move(state);
 }
 

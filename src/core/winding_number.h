@@ -1,0 +1,55 @@
+// The generalised winding number of an oriented point cloud.
+#pragma once
+#include <mlsurf/point_index.h>
+#include <mlsurf/types.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace mlsurf::internal {
+
+/// \brief w(x) = Σ a_i (p_i − x)·n_i / (4π‖p_i − x‖³): the solid angle the
+/// oriented points subtend at x, as a fraction of the sphere (Barill,
+/// Dickson, Schmidt, Levin, Jacobson 2018, "Fast winding numbers for soups
+/// and clouds"). About 1 inside a closed sampled surface and 0 outside; across
+/// a hole in the sample it goes from one to the other as the harmonic
+/// closure of the sampled part, much as a Poisson indicator does, so w = ½
+/// caps the hole near its rim.
+///
+/// a_i, the area each point stands for, is π r²/k with r the distance to
+/// its k = 8th neighbour (the density estimate of its neighbourhood). The
+/// kernel is softened within √(a_i/π) of p_i, so w is smooth and bounded
+/// near the samples. Sums run over a kd-tree of the points (median splits on
+/// the widest axis, leaves of at most 16): a node whose points all lie within
+/// r of their area-weighted centre c and is farther than β·r from x
+/// contributes the first two terms of its expansion about c (the dipole
+/// (c − x)·Σ a_i n_i / (4π‖c − x‖³) and the term of Σ a_i n_i (p_i − c)ᵀ)
+/// instead of its points. The traversal is fixed by x and the tree, so w(x) is the same bits
+/// however it is called.
+class Winding_number {
+ public:
+  /// `index` holds `points` in the same order; `normals` are unit.
+  Winding_number(const Point_index& index, const std::vector<Vector_3>& normals);
+
+  /// w(x); ∇w(x) into *gradient when it is not null.
+  double operator()(const Point_3& x, Vector_3* gradient = nullptr) const;
+
+ private:
+  struct Node {
+    double centre[3];
+    double dipole[3];  // Σ a_i n_i
+    double moment[9];  // Σ a_i n_i (p_i − c)ᵀ, row-major: the next term of the expansion
+    double radius2;    // (β · radius)², the far-field threshold
+    std::uint32_t begin, end;
+    std::int32_t left = -1, right = -1;  // children, −1 at a leaf
+  };
+  std::int32_t build(std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& order,
+                     const std::vector<Point_3>& points, const std::vector<Vector_3>& normals);
+
+  std::vector<Node> nodes_;
+  // The points in tree order: position, a_i n_i, softening² (a_i / π).
+  std::vector<double> px_, py_, pz_, anx_, any_, anz_, soft2_;
+  std::vector<double> area_;  // a_i in input order, while building
+};
+
+}  // namespace mlsurf::internal

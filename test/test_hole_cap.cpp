@@ -1,0 +1,191 @@
+// The winding number against brute force and its own derivative, and the hole
+// cap it gives the MLS function: open ends closed near their rim, outliers'
+// phantom shells gone, closed samples unchanged.
+#include "../src/core/winding_number.h"
+
+#include <mlsurf/mls_implicit_function.h>
+#include <mlsurf/reconstruct.h>
+#include <mlsurf/shapes.h>
+
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+using namespace mlsurf;
+
+namespace {
+
+// w(x) as the plain sum over every point (areas from the same 8th neighbour).
+double brute_force_winding(const Point_cloud& cloud, const Point_3& x) {
+  const Point_index index(cloud.points, Point_index::Search::brute_force);
+  double w = 0;
+  std::vector<std::size_t> nn;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    index.k_nearest(cloud.points[i], 9, nn);
+    const double area = M_PI * CGAL::squared_distance(cloud.points[i], cloud.points[nn.back()]) / 8;
+    const Vector_3 r = cloud.points[i] - x;
+    const double rho = r.squared_length() + area / M_PI;
+    w += area * (r * cloud.normals[i]) / (4 * M_PI * rho * std::sqrt(rho));
+  }
+  return w;
+}
+
+// The sides of a box 0.2 × 0.2 × 3 along z, its two ends left unsampled: an
+// open tube. (Its opening is narrower than the band around the points, as
+// any hole the cap can close must be; doc/method.md, section 2c.)
+Point_cloud open_tube(std::size_t count) {
+  const auto box = make_box(0.1, 0.1, 1.5);
+  const Point_cloud all = sample_shape(*box, {count, 7});
+  Point_cloud tube;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (std::abs(all.normals[i].z()) < 0.5) {
+      tube.points.push_back(all.points[i]);
+      tube.normals.push_back(all.normals[i]);
+    }
+  return tube;
+}
+
+// The vertices with |z| below `z`, sorted.
+std::vector<Point_3> vertices_below(const Triangle_mesh& mesh, double z) {
+  std::vector<Point_3> out;
+  for (const Point_3& p : mesh.vertices)
+    if (std::abs(p.z()) < z) out.push_back(p);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+double max_abs_z(const Triangle_mesh& mesh) {
+  double z = 0;
+  for (const Point_3& p : mesh.vertices) z = std::max(z, std::abs(p.z()));
+  return z;
+}
+
+}  // namespace
+
+TEST(WindingNumber, InsideOneOutsideZeroAndNearBruteForce) {
+  const auto sphere = make_sphere();
+  const Point_cloud cloud = sample_shape(*sphere, {4000, 3});
+  const Point_index index(cloud.points);
+  const internal::Winding_number w(index, cloud.normals);
+  EXPECT_NEAR(w(Point_3(0, 0, 0)), 1.0, 0.25);
+  EXPECT_NEAR(w(Point_3(0.3, -0.2, 0.4)), 1.0, 0.25);
+  EXPECT_NEAR(w(Point_3(2, 1, 0)), 0.0, 0.02);
+  EXPECT_NEAR(w(Point_3(0, 0, -1.3)), 0.0, 0.05);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.6, 1.6);
+  for (int q = 0; q < 40; ++q) {
+    const Point_3 x(u(rng), u(rng), u(rng));
+    EXPECT_NEAR(w(x), brute_force_winding(cloud, x), 0.08) << x;
+  }
+}
+
+TEST(WindingNumber, GradientMatchesCentralDifferences) {
+  const auto torus = make_torus();
+  const Point_cloud cloud = sample_shape(*torus, {3000, 4});
+  const Point_index index(cloud.points);
+  const internal::Winding_number w(index, cloud.normals);
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(-1.8, 1.8);
+  for (int q = 0; q < 40; ++q) {
+    const Point_3 x(u(rng), u(rng), u(rng) / 3);
+    Vector_3 g;
+    w(x, &g);
+    const double e = 1e-6;
+    for (int a = 0; a < 3; ++a) {
+      const Vector_3 step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
+      // The traversal is fixed per point, so tiny steps can switch a node
+      // between its expansion and its points: a loose tolerance.
+      EXPECT_NEAR(g[a], (w(x + step) - w(x - step)) / (2 * e), 1e-3 + 0.02 * std::abs(g[a])) << x << " axis " << a;
+    }
+  }
+}
+
+TEST(HoleCap, ClosesAnOpenTubeNearItsEnds) {
+  // Without the cap the fit carries the tube's walls on past its open ends by
+  // about a support radius; with it each end closes where w falls to ¼,
+  // about 0.58 half-widths beyond the rim (on the axis of a round tube of
+  // radius R, w = ½(1 − z/√(z² + R²))).
+  const Point_cloud tube = open_tube(6000);
+  Reconstruction_options capped, open;
+  open.mls.cap_holes = false;
+  const Reconstruction with = reconstruct_surface(tube, capped), without = reconstruct_surface(tube, open);
+  const double cell = with.values->grid().cell_size[2];
+  EXPECT_TRUE(with.report.topology.watertight()) << with.report.topology.summary();
+  EXPECT_EQ(with.report.topology.genus(), 0) << with.report.topology.summary();
+  EXPECT_GT(max_abs_z(without.mesh), 1.5 + 0.8 * without.report.support);
+  EXPECT_LT(max_abs_z(with.mesh), 1.5 + 0.6 * 0.1 + 2 * cell);
+  // Away from the ends the walls are the fit's: g = f wherever f ≥ d − δ,
+  // which leaves out only nodes the fit puts deep inside next to a gap in
+  // the sample, and there the cap pulls the surface towards the data.
+  const auto box = make_box(0.1, 0.1, 1.5);
+  auto error = [&](const Triangle_mesh& mesh, double& worst) {
+    double sum = 0;
+    worst = 0;
+    const std::vector<Point_3> walls = vertices_below(mesh, 1.3);
+    for (const Point_3& p : walls) {
+      sum += std::abs(box->signed_distance(p));
+      worst = std::max(worst, std::abs(box->signed_distance(p)));
+    }
+    return sum / double(walls.size());
+  };
+  double worst_with = 0, worst_without = 0;
+  EXPECT_LE(error(with.mesh, worst_with), error(without.mesh, worst_without));
+  EXPECT_LE(worst_with, worst_without);
+  const std::vector<Point_3> a = vertices_below(with.mesh, 1.3), b = vertices_below(without.mesh, 1.3);
+  std::vector<Point_3> moved;
+  std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(moved));
+  EXPECT_LT(moved.size(), a.size() / 1000);
+}
+
+TEST(HoleCap, OutliersGrowNoPhantomShells) {
+  // Outliers with random normals: without the cap their fits extrapolate
+  // into sheets that join the sphere into one shell of genus 18; with it the
+  // sphere comes out alone, and each outlier at most as a blob of its own.
+  const auto sphere = make_sphere();
+  const Point_cloud cloud = test::noisy_sphere_with_outliers();
+  Reconstruction_options o;
+  o.min_component = 0.99;  // the largest component only
+  const Reconstruction r = reconstruct_surface(cloud, o);
+  EXPECT_EQ(r.report.topology.genus(), 0) << r.report.topology.summary();
+  double worst = 0;
+  for (const Point_3& p : r.mesh.vertices) worst = std::max(worst, std::abs(sphere->signed_distance(p)));
+  EXPECT_LT(worst, 0.05);
+}
+
+TEST(HoleCap, LeavesClosedSamplesAlone) {
+  const auto torus = make_torus();
+  const Point_cloud cloud = sample_shape(*torus, {8000, 9});
+  Reconstruction_options open;
+  open.mls.cap_holes = false;
+  const Reconstruction with = reconstruct_surface(cloud, {}), without = reconstruct_surface(cloud, open);
+  ASSERT_EQ(with.mesh.vertices.size(), without.mesh.vertices.size());
+  for (std::size_t i = 0; i < with.mesh.vertices.size(); ++i) ASSERT_EQ(with.mesh.vertices[i], without.mesh.vertices[i]);
+}
+
+TEST(HoleCap, GradientMatchesCentralDifferencesWhereItCaps) {
+  // Beyond the tube's open end, where g is the cap rather than the fit.
+  const Point_cloud tube = open_tube(12000);
+  const Mls_implicit_function_3 f(tube);
+  Mls_options open;
+  open.cap_holes = false;
+  const Mls_implicit_function_3 fit(tube, open);
+  int capped = 0;
+  for (double z = 1.52; z < 1.8; z += 0.02) {
+    const Point_3 x(0.02, -0.01, z);  // near the axis, away from the walls' extension (f = 0)
+    if (f(x) == fit(x)) continue;
+    ++capped;
+    EXPECT_GT(f(x), fit(x));
+    Vector_3 g;
+    f.value_and_gradient(x, &g);
+    const double e = 1e-6;
+    for (int a = 0; a < 3; ++a) {
+      const Vector_3 step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
+      EXPECT_NEAR(g[a], (f(x + step) - f(x - step)) / (2 * e), 0.02 + 0.02 * std::abs(g[a])) << x << " axis " << a;
+    }
+  }
+  EXPECT_GT(capped, 3);
+}
