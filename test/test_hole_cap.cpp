@@ -111,6 +111,7 @@ TEST(HoleCap, ClosesAnOpenTubeNearItsEnds) {
   // radius R, w = ½(1 − z/√(z² + R²))).
   const Point_cloud tube = open_tube(6000);
   Reconstruction_options capped, open;
+  capped.mls.radius = open.mls.radius = {Relative_length::Unit::spacing, 10};  // a band wider than the opening
   open.mls.cap_holes = false;
   const Reconstruction with = reconstruct_surface(tube, capped), without = reconstruct_surface(tube, open);
   const double cell = with.values->grid().cell_size[2];

@@ -26,9 +26,9 @@ struct Mls_options {
   /// Polynomial degree 0, 1 or 2 (1, 4 or 10 basis terms; degree 2 has xy, xz, yz)
   /// of the constraint and normal methods (the others ignore it); −1, the
   /// default, picks the method's own (fitted_degree()):
-  /// - constraint: 2. With the default support of 10 spacings, lower degrees
-  ///   cannot bend with the surface and shrink it (sphere.off: radius 0.88 at
-  ///   degree 1, 0.9997 at degree 2).
+  /// - constraint: 2. With the default support of 6 spacings, lower degrees
+  ///   cannot bend with the surface and shrink it (sphere.off: radius 0.95 at
+  ///   degree 1, 1.0000 to 1.0004 at degree 2).
   /// - normal: 0, as Shen et al. use. Its sites all lie on the surface, so the
   ///   normal-direction terms of a degree 1 or 2 fit are extrapolated from the
   ///   curvature of the sample alone; on dense samples that grows extra sheets
@@ -38,11 +38,13 @@ struct Mls_options {
   /// The degree actually fitted: `degree`, or the method's default.
   int fitted_degree() const;
   Weight_function weight;
-  /// The weight's radius h. Default 10 × mean spacing: a support ball then
-  /// holds about 300 points of a uniform sample. Smaller radii keep finer
-  /// detail but start to resolve folds and cavities of real scans as tunnels
-  /// (hound.off at degree 2: genus 5 at 8×, 0 at 10× and 12×; doc/method.md).
-  Relative_length radius{Relative_length::Unit::spacing, 10.0};
+  /// The weight's radius h. Default 6 × mean spacing: a support ball then
+  /// holds about 110 points of a uniform sample. It follows the F-score
+  /// against the reference meshes (cat, luigi and hound.off all gain from 10×
+  /// down to 6×; luigi 0.919 → 0.999); larger radii smooth thin parts away,
+  /// and hound.off, whose mesh is six overlapping shells, comes out with
+  /// tunnels where the shells meet below 10× (doc/method.md, Radius and degree).
+  Relative_length radius{Relative_length::Unit::spacing, 6.0};
   /// Grow each site's radius where the sampling is sparse: h_i = h ×
   /// clamp(d₆(p_i) / mean d₆, 1, 3), d₆ the distance to the 6th nearest
   /// neighbour, for samples of uneven density. Dense regions keep h.

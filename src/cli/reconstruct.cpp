@@ -38,7 +38,7 @@ function:
                      0 for normal, as in Shen et al.)
   --weight W         wendland (default), gaussian (cut at 3h) or inverse
   --power P          exponent of the inverse weight (default 2)
-  --radius L         weight radius h (default 10s)
+  --radius L         weight radius h (default 6s)
   --adaptive-radius  grow each point's radius up to 3x where the sampling
                      is sparse (default: one radius everywhere)
   --epsilon L        initial constraint offset (default 0.01d, but at most

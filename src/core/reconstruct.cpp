@@ -76,18 +76,43 @@ std::size_t grid_bricks(const Grid_values& values) {
 // build_narrow_band()'s one int per brick of the whole grid.
 std::size_t region_label_bytes(const Grid_values& values) { return grid_bricks(values) * sizeof(int); }
 
-// Throws when `bytes` exceed the limit, naming a resolution that would fit:
-// memory ∝ resolution³, as the band is as wide as the support in space, so
-// its thickness in cells grows with the resolution.
-void require_memory(std::size_t bytes, const Grid_3& grid, std::size_t limit) {
+// The grid's storage: every brick (dense), or the band's and shell's bricks
+// and the region labels; the band into *narrow when it is not null.
+std::size_t grid_memory(const Grid_3& grid, const Point_cloud& cloud, const Mls_implicit_function_3& function,
+                        bool dense, Narrow_band* narrow) {
+  const Grid_values shape(grid);
+  if (dense) return Grid_values::memory_bytes(grid_bricks(shape));
+  Narrow_band band = build_narrow_band(grid, cloud.points, function.support_radius(),
+                                       [&](const Point_3& x) { return function.far_field(x); });
+  const std::size_t bytes = Grid_values::memory_bytes(band.band.size() + band.shell.size()) + region_label_bytes(shape);
+  if (narrow) *narrow = std::move(band);
+  return bytes;
+}
+
+// Throws when `bytes` exceed the limit, naming a resolution that fits: from
+// memory ∝ resolution³ (the band is as wide as the support in space, so its
+// thickness in cells grows with the resolution), checked and lowered until
+// the grid at that resolution fits (bricks round the band up, so the
+// estimate alone can miss).
+void require_memory(std::size_t bytes, const Grid_3& grid, const Point_cloud& cloud,
+                    const Mls_implicit_function_3& function, const Reconstruction_options& options) {
+  const std::size_t limit = options.memory_limit;
   if (limit == 0 || bytes <= limit) return;
   const int longest = std::max({grid.cells[0], grid.cells[1], grid.cells[2]});
-  const int fits = int(longest * std::cbrt(double(limit) / double(bytes)) * 0.95);
+  Grid_options smaller = options.grid;
+  smaller.cell_size = 0;
+  int fits = std::max(2, int(longest * std::cbrt(double(limit) / double(bytes)) * 0.95));
+  for (int attempt = 0; attempt < 30 && fits > 2; ++attempt) {
+    smaller.resolution = {fits, 0, 0};
+    const Grid_3 candidate = make_grid(cloud.points, smaller, function.support_radius(), function.mean_spacing());
+    if (grid_memory(candidate, cloud, function, options.dense, nullptr) <= limit) break;
+    fits = std::max(2, std::min(fits - 1, int(fits * 0.9)));
+  }
   char message[256];
   std::snprintf(message, sizeof message,
                 "the grid needs %.0f MiB at %d cells along its longest side, over the memory limit of %.0f MiB; "
                 "try --resolution %d or less, or raise --memory-limit",
-                double(bytes) / 1048576.0, longest, double(limit) / 1048576.0, std::max(fits, 1));
+                double(bytes) / 1048576.0, longest, double(limit) / 1048576.0, fits);
   throw Error(message);
 }
 
@@ -140,16 +165,14 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   const Grid_3 grid = make_grid(cloud.points, options.grid, band, function.mean_spacing());
   auto values = std::make_shared<Grid_values>(grid);
   Narrow_band narrow;
-  if (options.dense) {
-    require_memory(Grid_values::memory_bytes(grid_bricks(*values)), grid, options.memory_limit);
+  // The region labels first: they alone follow the grid's volume, so a far
+  // too fine grid fails before the band is even built.
+  if (!options.dense) require_memory(region_label_bytes(*values), grid, cloud, function, options);
+  require_memory(grid_memory(grid, cloud, function, options.dense, &narrow), grid, cloud, function, options);
+  if (options.dense)
     values->allocate_all();
-  } else {
-    require_memory(region_label_bytes(*values), grid, options.memory_limit);
-    narrow = build_narrow_band(grid, cloud.points, band, [&](const Point_3& x) { return function.far_field(x); });
-    require_memory(Grid_values::memory_bytes(narrow.band.size() + narrow.shell.size()) + region_label_bytes(*values),
-                   grid, options.memory_limit);
+  else
     allocate_narrow_band(*values, narrow, band);
-  }
   report.grid_cells = grid.cells;
   report.grid_nodes = grid.node_count();
   report.band_bricks = options.dense ? values->brick_count() : narrow.band.size();
