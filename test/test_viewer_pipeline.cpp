@@ -63,10 +63,14 @@ TEST(ViewerPipeline, ReRunsOnlyTheStagesAfterAChange) {
   EXPECT_EQ(pipeline.runs(Stage::fit), 2);
   EXPECT_EQ(pipeline.runs(Stage::mesh), 4);
 
+  p.reconstruction.mls.cap_holes = false;  // a different function: the fit again
+  expect_closed(pipeline.run(p));
+  EXPECT_EQ(pipeline.runs(Stage::fit), 3);
+
   p.estimate_normals = true;
   expect_closed(pipeline.run(p));
   EXPECT_EQ(pipeline.runs(Stage::normals), 2);
-  EXPECT_EQ(pipeline.runs(Stage::fit), 3);
+  EXPECT_EQ(pipeline.runs(Stage::fit), 4);
 }
 
 TEST(ViewerPipeline, AFailedStageReportsAndLeavesNothingStale) {

@@ -135,6 +135,9 @@ struct Mls_options {
 /// support f goes smoothly to F, and where no site is in support f = F. So f is
 /// continuous across the edge of the support.
 ///
+/// With Mls_options::cap_holes (the default), f is then cut off across holes
+/// in the sample, where no fit should reach: see there.
+///
 /// Guarantees:
 /// - models CGAL's ImplicitFunction: `FT operator()(const Point_3&) const`;
 /// - cheap to copy (the state is shared, immutable);
@@ -144,7 +147,7 @@ struct Mls_options {
 /// - gradient() is the exact derivative of f, including the derivative of the
 ///   weights (checked against central differences in the tests), wherever the
 ///   prior is inactive (W ≥ ½W_ref); where it is active, ∇F is approximated by
-///   the blended normal.
+///   the blended normal; where the hole cap acts, it is the cap's own.
 class Mls_implicit_function_3 {
  public:
   using Geom_traits = Kernel;

@@ -271,8 +271,8 @@ struct Mls_implicit_function_3::State {
     return winding ? capped(x, value, nb, gradient) : value;
   }
 
-  // The distance from x to the nearest input point and that point's index.
-  // A site of value 0 is an input point (see zero_sites_are_points), and
+  // The distance from x to the nearest input point, and x minus that point
+  // into `offset`. A site of value 0 is an input point (see zero_sites_are_points), and
   // every input point nearer than the smallest support is among the sites in
   // support, so the nearest zero site there, if nearer than that, is the
   // nearest point; otherwise the kd-tree says.

@@ -308,6 +308,10 @@ class Viewer_app {
       mls.epsilon.value = epsilon;
       mls.max_epsilon_radius = 0;  // the slider's value, as with --epsilon
     }
+    ImGui::Checkbox("cap holes", &mls.cap_holes);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("cut the fit off across holes in the sample, where the points' winding\n"
+                        "number falls below 1/4 (--no-hole-cap turns it off)");
     int search = int(mls.neighbour_search);
     if (ImGui::Combo("neighbours", &search, "kd-tree\0brute force\0"))
       mls.neighbour_search = Point_index::Search(search);
