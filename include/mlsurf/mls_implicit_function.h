@@ -193,6 +193,8 @@ class Mls_implicit_function_3 {
   /// The largest support of any site (h_i × weight support factor): no site
   /// farther than this from x influences f(x).
   double support_radius() const;
+  /// δ of the hole cap, absolute; 0 when the cap is off (Mls_options::cap_holes).
+  double hole_margin() const;
   /// True when no site's support reaches x (its nearest site is at least
   /// support_radius() away): f(x) is then the far field alone, and a zero
   /// there is no surface (see remove_far_field_pockets()).

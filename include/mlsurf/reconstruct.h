@@ -64,6 +64,7 @@ struct Reconstruction_report {
   std::size_t constraints = 0;        ///< fitted sites (3N − 2·dropped for constraint MLS; N for normal MLS)
   std::size_t dropped_offsets = 0;
   double mean_spacing = 0, diagonal = 0, radius = 0, support = 0;
+  double hole_margin = 0;             ///< δ of the hole cap; 0 when it is off
   std::array<int, 3> grid_cells{0, 0, 0};
   std::size_t grid_nodes = 0;         ///< all nodes of the grid
   std::size_t band_nodes = 0;         ///< nodes of the band's bricks

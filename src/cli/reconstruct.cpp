@@ -91,7 +91,9 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
   } else {
     std::printf("function:    %s MLS, %zu sites", r.method.c_str(), r.constraints);
     if (r.dropped_offsets) std::printf(" (%zu points kept no offsets)", r.dropped_offsets);
-    std::printf(", radius %g, support %g\n", r.radius, r.support);
+    std::printf(", radius %g, support %g", r.radius, r.support);
+    if (r.hole_margin > 0) std::printf(", holes capped beyond %g", r.hole_margin);
+    std::printf("\n");
     std::printf("grid:        %d x %d x %d cells, %zu band nodes of %zu (%.1f%%), %.1f MiB\n", r.grid_cells[0],
                 r.grid_cells[1], r.grid_cells[2], r.band_nodes, r.grid_nodes,
                 100.0 * double(r.band_nodes) / double(r.grid_nodes), double(r.grid_memory_bytes) / 1048576.0);

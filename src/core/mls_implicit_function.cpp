@@ -645,6 +645,7 @@ Kernel::Sphere_3 Mls_implicit_function_3::bounding_sphere() const {
 const Mls_options& Mls_implicit_function_3::options() const { return state_->options; }
 double Mls_implicit_function_3::radius() const { return state_->h; }
 double Mls_implicit_function_3::support_radius() const { return state_->support; }
+double Mls_implicit_function_3::hole_margin() const { return state_->winding ? state_->hole_margin : 0.0; }
 bool Mls_implicit_function_3::beyond_support(const Point_3& x) const {
   return !state_->sites_index().any_within(x, state_->support);
 }

@@ -35,6 +35,7 @@ std::string Reconstruction_report::to_json() const {
   s << "{\n  \"method\": \"" << method << "\",\n  \"points\": " << points << ",\n  \"constraints\": " << constraints
     << ",\n  \"dropped_offsets\": " << dropped_offsets << ",\n  \"mean_spacing\": " << mean_spacing
     << ",\n  \"diagonal\": " << diagonal << ",\n  \"radius\": " << radius << ",\n  \"support\": " << support
+    << ",\n  \"hole_margin\": " << hole_margin
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
     << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks
@@ -152,6 +153,7 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
   report.diagonal = function->diagonal();
   report.radius = function->radius();
   report.support = function->support_radius();
+  report.hole_margin = function->hole_margin();
   return function;
 }
 

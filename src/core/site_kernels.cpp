@@ -293,7 +293,8 @@ std::size_t nearest_site(const Support_sites& s, bool zero_only, double& r2) {
   std::size_t at = std::size_t(best_index[0]);
   r2 = best[0];
   for (int k = 1; k < width; ++k)  // ties to the lowest index, as a scan would
-    if (best[k] < r2 || (best[k] == r2 && std::size_t(best_index[k]) < at)) r2 = best[k], at = std::size_t(best_index[k]);
+    if (best[k] < r2 || (best[k] == r2 && std::size_t(best_index[k]) < at))
+      r2 = best[k], at = std::size_t(best_index[k]);
   return at;
 }
 
