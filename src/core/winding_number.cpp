@@ -10,8 +10,11 @@ namespace mlsurf::internal {
 namespace {
 constexpr std::size_t area_neighbours = 8;
 constexpr std::uint32_t leaf_size = 16;
-constexpr double beta = 1.5;  // a node is far beyond β × its radius (hound.off: |error| 0.016 median, 0.07 at the 99th percentile, 1 µs)
-constexpr double inv_4pi = 0.25 / 3.14159265358979323846;
+// A node is far beyond β × its radius: on hound.off |error| 0.016 median and
+// 0.07 at the 99th percentile against the plain sum, 1 µs a query.
+constexpr double beta = 1.5;
+constexpr double pi = 3.14159265358979323846;
+constexpr double inv_4pi = 0.25 / pi;
 }  // namespace
 
 Winding_number::Winding_number(const Point_index& index, const std::vector<Vector_3>& normals) {
@@ -27,7 +30,7 @@ Winding_number::Winding_number(const Point_index& index, const std::vector<Vecto
       const Point_3& p = points[std::size_t(i)];
       index.k_nearest(p, area_neighbours + 1, nn);  // the point itself first
       const double r2 = CGAL::squared_distance(p, points[nn.back()]);
-      area_[std::size_t(i)] = 3.14159265358979323846 * r2 / double(std::max<std::size_t>(1, nn.size() - 1));
+      area_[std::size_t(i)] = pi * r2 / double(std::max<std::size_t>(1, nn.size() - 1));
     }
   }
   std::vector<std::uint32_t> order(n);
@@ -40,7 +43,7 @@ Winding_number::Winding_number(const Point_index& index, const std::vector<Vecto
     const double a = area_[i];
     px_[q] = points[i].x(), py_[q] = points[i].y(), pz_[q] = points[i].z();
     anx_[q] = a * normals[i].x(), any_[q] = a * normals[i].y(), anz_[q] = a * normals[i].z();
-    soft2_[q] = a / 3.14159265358979323846;
+    soft2_[q] = a / pi;
   }
   area_.clear();
   area_.shrink_to_fit();
