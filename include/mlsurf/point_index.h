@@ -54,4 +54,9 @@ class Point_index {
 /// stays positive as long as the points are not all identical.
 double mean_spacing(const Point_index& index);
 
+/// \brief Distance from each indexed point to its k-th nearest other point
+/// (the farthest there is, when the index holds k points or fewer), in index
+/// order: a local density scale (adaptive radii, the winding number's areas).
+std::vector<double> kth_neighbour_distances(const Point_index& index, std::size_t k);
+
 }  // namespace mlsurf

@@ -17,10 +17,10 @@ namespace mlsurf::cli {
 static const char* view_help = R"(usage: mlsurf view [INPUT] [options]
 
 Shows a point cloud and its reconstruction, with a panel to change the
-method, degree, weight, radius, epsilon, resolution, alignment, normals and
-neighbour search; only the stages after a changed parameter rerun, on a
-background thread. INPUT defaults to builtin:torus; drop a file onto the
-window to open another.
+method, degree, weight, radius, epsilon, hole cap, resolution, alignment,
+normals and neighbour search; only the stages after a changed parameter
+rerun, on a background thread. INPUT defaults to builtin:torus; drop a file
+onto the window to open another.
 
   keys 1-4       views: 1 points (+normals), 2 constraints (surface blue,
                  outside red, inside green), 3 grid nodes coloured by f

@@ -387,17 +387,7 @@ struct Mls_implicit_function_3::State {
   std::vector<double> point_radii(const Point_cloud& cloud) const {
     std::vector<double> radii(cloud.size(), h);
     if (!options.adaptive_radius || cloud.size() < 7) return radii;
-    std::vector<double> d6(cloud.size());
-    const std::ptrdiff_t n = std::ptrdiff_t(cloud.size());
-#pragma omp parallel
-    {
-      std::vector<std::size_t> nn;
-#pragma omp for schedule(static)
-      for (std::ptrdiff_t i = 0; i < n; ++i) {
-        input.k_nearest(cloud.points[std::size_t(i)], 7, nn);
-        d6[std::size_t(i)] = std::sqrt(CGAL::squared_distance(cloud.points[std::size_t(i)], input.point(nn.back())));
-      }
-    }
+    const std::vector<double> d6 = kth_neighbour_distances(input, 6);  // `input` holds cloud.points
     double mean = 0;
     for (double d : d6) mean += d;
     mean /= double(d6.size());

@@ -129,4 +129,20 @@ double mean_spacing(const Point_index& index) {
   return counted ? sum / double(counted) : 0;
 }
 
+std::vector<double> kth_neighbour_distances(const Point_index& index, std::size_t k) {
+  const std::ptrdiff_t n = std::ptrdiff_t(index.size());
+  std::vector<double> distance(index.size(), 0.0);
+#pragma omp parallel
+  {
+    std::vector<std::size_t> nn;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      const Point_3& p = index.point(std::size_t(i));
+      index.k_nearest(p, k + 1, nn);  // the point itself first
+      distance[std::size_t(i)] = std::sqrt(CGAL::squared_distance(p, index.point(nn.back())));
+    }
+  }
+  return distance;
+}
+
 }  // namespace mlsurf

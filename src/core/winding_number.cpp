@@ -20,66 +20,52 @@ constexpr double inv_4pi = 0.25 / pi;
 Winding_number::Winding_number(const Point_index& index, const std::vector<Vector_3>& normals) {
   const std::vector<Point_3>& points = index.points();
   const std::size_t n = points.size();
-  area_.assign(n, 0.0);
-  const std::ptrdiff_t count = std::ptrdiff_t(n);
-#pragma omp parallel
-  {
-    std::vector<std::size_t> nn;
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t i = 0; i < count; ++i) {
-      const Point_3& p = points[std::size_t(i)];
-      index.k_nearest(p, area_neighbours + 1, nn);  // the point itself first
-      const double r2 = CGAL::squared_distance(p, points[nn.back()]);
-      area_[std::size_t(i)] = pi * r2 / double(std::max<std::size_t>(1, nn.size() - 1));
-    }
-  }
+  // a_i = π r²/k, r the distance to the k-th neighbour (fewer in a tiny cloud).
+  std::vector<double> areas = kth_neighbour_distances(index, area_neighbours);
+  const double neighbours = double(std::max<std::size_t>(1, std::min(area_neighbours, n - 1)));
+  for (double& a : areas) a = pi * a * a / neighbours;
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
   nodes_.reserve(2 * n / leaf_size + 2);
-  build(0, std::uint32_t(n), order, points, normals);
+  build(0, std::uint32_t(n), order, {points, normals, areas});
   px_.resize(n), py_.resize(n), pz_.resize(n), anx_.resize(n), any_.resize(n), anz_.resize(n), soft2_.resize(n);
   for (std::size_t q = 0; q < n; ++q) {
     const std::uint32_t i = order[q];
-    const double a = area_[i];
+    const double a = areas[i];
     px_[q] = points[i].x(), py_[q] = points[i].y(), pz_[q] = points[i].z();
     anx_[q] = a * normals[i].x(), any_[q] = a * normals[i].y(), anz_[q] = a * normals[i].z();
     soft2_[q] = a / pi;
   }
-  area_.clear();
-  area_.shrink_to_fit();
 }
 
 std::int32_t Winding_number::build(std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& order,
-                                   const std::vector<Point_3>& points, const std::vector<Vector_3>& normals) {
+                                   const Oriented_areas& in) {
   const std::int32_t id = std::int32_t(nodes_.size());
   nodes_.emplace_back();
-  double area = 0, centre[3] = {0, 0, 0}, dipole[3] = {0, 0, 0}, lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = points[order[begin]][k];
+  Node node;
+  double area = 0, centre[3] = {0, 0, 0}, lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = in.points[order[begin]][k], node.dipole[k] = 0;
   for (std::uint32_t q = begin; q < end; ++q) {
-    const Point_3& p = points[order[q]];
-    const double a = area_[order[q]];
-    area += a;
+    const std::uint32_t i = order[q];
+    const Point_3& p = in.points[i];
+    area += in.areas[i];
     for (int k = 0; k < 3; ++k) {
-      centre[k] += a * p[k];
-      dipole[k] += a * normals[order[q]][k];
+      centre[k] += in.areas[i] * p[k];
+      node.dipole[k] += in.areas[i] * in.normals[i][k];
       lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
     }
   }
-  for (int k = 0; k < 3; ++k) centre[k] = area > 0 ? centre[k] / area : (lo[k] + hi[k]) / 2;
+  for (int k = 0; k < 3; ++k) node.centre[k] = area > 0 ? centre[k] / area : (lo[k] + hi[k]) / 2;
+  // About the centre: the points' radius and the moment Σ a_i n_i (p_i − c)ᵀ.
   double radius2 = 0;
-  for (std::uint32_t q = begin; q < end; ++q) {
-    const Point_3& p = points[order[q]];
-    double r2 = 0;
-    for (int k = 0; k < 3; ++k) r2 += (p[k] - centre[k]) * (p[k] - centre[k]);
-    radius2 = std::max(radius2, r2);
-  }
-  Node node;
-  for (int k = 0; k < 3; ++k) node.centre[k] = centre[k], node.dipole[k] = dipole[k];
   for (double& m : node.moment) m = 0;
   for (std::uint32_t q = begin; q < end; ++q) {
     const std::uint32_t i = order[q];
+    double t[3], r2 = 0;
+    for (int k = 0; k < 3; ++k) t[k] = in.points[i][k] - node.centre[k], r2 += t[k] * t[k];
+    radius2 = std::max(radius2, r2);
     for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) node.moment[3 * j + k] += area_[i] * normals[i][j] * (points[i][k] - centre[k]);
+      for (int k = 0; k < 3; ++k) node.moment[3 * j + k] += in.areas[i] * in.normals[i][j] * t[k];
   }
   node.radius2 = beta * beta * radius2;
   node.begin = begin, node.end = end;
@@ -89,9 +75,9 @@ std::int32_t Winding_number::build(std::uint32_t begin, std::uint32_t end, std::
       if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
     const std::uint32_t mid = begin + (end - begin) / 2;
     std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                     [&](std::uint32_t a, std::uint32_t b) { return points[a][axis] < points[b][axis]; });
-    node.left = build(begin, mid, order, points, normals);
-    node.right = build(mid, end, order, points, normals);
+                     [&](std::uint32_t a, std::uint32_t b) { return in.points[a][axis] < in.points[b][axis]; });
+    node.left = build(begin, mid, order, in);
+    node.right = build(mid, end, order, in);
   }
   nodes_[std::size_t(id)] = node;
   return id;

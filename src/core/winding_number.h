@@ -43,13 +43,17 @@ class Winding_number {
     std::uint32_t begin, end;
     std::int32_t left = -1, right = -1;  // children, −1 at a leaf
   };
+  struct Oriented_areas {  // the input, while building
+    const std::vector<Point_3>& points;
+    const std::vector<Vector_3>& normals;
+    const std::vector<double>& areas;  // a_i
+  };
   std::int32_t build(std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& order,
-                     const std::vector<Point_3>& points, const std::vector<Vector_3>& normals);
+                     const Oriented_areas& in);
 
   std::vector<Node> nodes_;
   // The points in tree order: position, a_i n_i, softening² (a_i / π).
   std::vector<double> px_, py_, pz_, anx_, any_, anz_, soft2_;
-  std::vector<double> area_;  // a_i in input order, while building
 };
 
 }  // namespace mlsurf::internal
