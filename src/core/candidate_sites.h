@@ -9,7 +9,8 @@
 namespace mlsurf::internal {
 
 /// One site of the fit: position, value (constraint MLS) or normal (the
-/// point-based methods), weight radius.
+/// point-based methods; constraint MLS keeps the input point's own at its
+/// zero site, for the far field), weight radius.
 struct Site {
   double x, y, z;
   double d;
@@ -30,32 +31,29 @@ struct Site {
 struct Candidate_sites {
   std::size_t count = 0;
   std::vector<double> x, y, z, support2, d, h, inv_h;  // inv_h = 1 / h
-  std::vector<double> nx, ny, nz;  ///< filled when `normals` was asked for
+  std::vector<double> nx, ny, nz;
 
   /// count rounded up to whole blocks (site_block); the arrays hold this
   /// many, the padding never in support (support2 = −1).
   std::size_t padded() const { return padded_count(count); }
 
   /// The sites `indices` (increasing) of `sites`.
-  void assign(const std::vector<Site>& sites, const std::vector<std::size_t>& indices, bool normals) {
+  void assign(const std::vector<Site>& sites, const std::vector<std::size_t>& indices) {
     count = indices.size();
     const std::size_t n = padded();
-    for (std::vector<double>* a : {&x, &y, &z, &support2, &d, &h, &inv_h}) a->resize(n);
-    if (normals)
-      for (std::vector<double>* a : {&nx, &ny, &nz}) a->resize(n);
+    for (std::vector<double>* a : {&x, &y, &z, &support2, &d, &h, &inv_h, &nx, &ny, &nz}) a->resize(n);
     for (std::size_t q = 0; q < count; ++q) {
       const Site& s = sites[indices[q]];
       x[q] = s.x, y[q] = s.y, z[q] = s.z, support2[q] = s.support2, d[q] = s.d, h[q] = s.h, inv_h[q] = 1 / s.h;
-      if (normals) nx[q] = s.nx, ny[q] = s.ny, nz[q] = s.nz;
+      nx[q] = s.nx, ny[q] = s.ny, nz[q] = s.nz;
     }
-    pad(normals);
+    pad();
   }
 
   /// Fills the entries from count to padded() with sites never in support.
-  void pad(bool normals) {
+  void pad() {
     for (std::size_t q = count; q < padded(); ++q) {
-      x[q] = y[q] = z[q] = d[q] = 0, h[q] = inv_h[q] = 1, support2[q] = -1;
-      if (normals) nx[q] = ny[q] = nz[q] = 0;
+      x[q] = y[q] = z[q] = d[q] = nx[q] = ny[q] = nz[q] = 0, h[q] = inv_h[q] = 1, support2[q] = -1;
     }
   }
 };

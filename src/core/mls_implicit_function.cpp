@@ -213,24 +213,23 @@ struct Mls_implicit_function_3::State {
   void candidates_within(const Point_3& centre, double radius, Candidate_sites& out) const {
     thread_local std::vector<std::size_t> indices;
     sites_index().within_radius(centre, radius, indices);
-    out.assign(sites, indices, point_sites());
+    out.assign(sites, indices);
   }
 
   // Fills `nb` with the candidates within the support of x.
   void gather(const Point_3& x, const Candidate_sites& candidates, Support_sites& nb) const {
-    thread_local std::vector<double> r2, radius;
-    r2.resize(candidates.padded() + internal::site_block);
+    thread_local std::vector<double> radius;
     radius.resize(candidates.padded() + internal::site_block);
     const double at[3] = {x.x(), x.y(), x.z()};
     const bool wendland = options.weight.kind == Weight_function::Kind::wendland;
-    internal::select_in_support(candidates, at, 1.0 / support, point_sites(), wendland, nb, r2.data(), radius.data());
+    internal::select_in_support(candidates, at, 1.0 / support, point_sites(), wendland, nb, radius.data());
     // The weights in a loop of their own, vectorised for the default (a
     // vector of square roots at a time: scalar, they were a quarter of the
     // gather).
     if (wendland)
-      internal::wendland_weights(r2.data(), radius.data(), nb.count, nb.w.data(), nb.g.data());
+      internal::wendland_weights(nb.r2.data(), radius.data(), nb.count, nb.w.data(), nb.g.data());
     else
-      for (std::size_t q = 0; q < nb.count; ++q) options.weight.evaluate(r2[q], radius[q], nb.w[q], nb.g[q]);
+      for (std::size_t q = 0; q < nb.count; ++q) options.weight.evaluate(nb.r2[q], radius[q], nb.w[q], nb.g[q]);
     nb.pad();
   }
 
@@ -242,25 +241,56 @@ struct Mls_implicit_function_3::State {
   // The gradient returned is the blend of the normals (the weights' own
   // derivative is left out; documented).
   double far_field(const Point_3& x, Vector_3* gradient) const {
-    constexpr std::size_t k = far_field_neighbours;
     thread_local std::vector<std::size_t> nn;
-    input.k_nearest(x, k + 1, nn);
-    const double outer2 = CGAL::squared_distance(x, input.point(nn.back()));
+    input.k_nearest(x, far_field_neighbours + 1, nn);
+    return blend_planes(
+        x, nn.size(), [&](std::size_t q) { return input.point(nn[q]); }, [&](std::size_t q) { return normals[nn[q]]; },
+        gradient);
+  }
+
+  // F from the `count` input points nearest to x, nearest first (point(q)
+  // and normal(q) the q-th): the k-th's and farther weigh nothing.
+  template <class Point_at, class Normal_at>
+  static double blend_planes(const Point_3& x, std::size_t count, Point_at point, Normal_at normal,
+                             Vector_3* gradient) {
+    const double outer2 = CGAL::squared_distance(x, point(count - 1));
     double sum = 0, weight = 0;
-    Vector_3 normal = CGAL::NULL_VECTOR;
-    for (std::size_t q = 0; q + 1 < nn.size(); ++q) {
-      const double d2 = CGAL::squared_distance(x, input.point(nn[q]));
-      const double t = outer2 > 0 ? 1 - d2 / outer2 : 0, w = t * t;
-      sum += w * ((x - input.point(nn[q])) * normals[nn[q]]);
-      normal = normal + w * normals[nn[q]];
+    Vector_3 blend = CGAL::NULL_VECTOR;
+    for (std::size_t q = 0; q + 1 < count; ++q) {
+      const Point_3 p = point(q);
+      const Vector_3 n = normal(q);
+      const double t = outer2 > 0 ? 1 - CGAL::squared_distance(x, p) / outer2 : 0, w = t * t;
+      sum += w * ((x - p) * n);
+      blend = blend + w * n;
       weight += w;
     }
     if (!(weight > 0)) {  // k + 1 equidistant points: take the nearest plane
-      if (gradient) *gradient = normals[nn[0]];
-      return (x - input.point(nn[0])) * normals[nn[0]];
+      if (gradient) *gradient = normal(0);
+      return (x - point(0)) * normal(0);
     }
-    if (gradient) *gradient = normal / weight;
+    if (gradient) *gradient = blend / weight;
     return sum / weight;
+  }
+
+  // F at x from the sites in support when the k + 1 input points nearest to
+  // x are among them: the same F as the kd-tree's (ties in distance aside)
+  // without its search, which was a fifth of the evaluation on hound.off,
+  // where the prior is on at three evaluations in four. Every input point
+  // nearer than the smallest support is a site in support of x, so the
+  // k + 1 nearest found there are the nearest overall when the last of them
+  // is nearer than that.
+  double far_field(const Point_3& x, const Candidate_sites& candidates, const Support_sites& nb,
+                   Vector_3* gradient) const {
+    constexpr std::size_t k = far_field_neighbours;
+    double best[k + 1];     // ‖c − x‖² of the nearest input points in support, ascending
+    std::size_t at[k + 1];  // and their positions in nb
+    const std::size_t found = zero_sites_are_points ? internal::nearest_sites(nb, !point_sites(), k + 1, at, best) : 0;
+    if (found < k + 1 || !(best[k] < smallest_support * smallest_support)) return far_field(x, gradient);
+    auto site = [&](std::size_t q) { return std::size_t(nb.candidate[at[q]]); };
+    return blend_planes(
+        x, k + 1, [&](std::size_t q) { return Point_3(candidates.x[site(q)], candidates.y[site(q)], candidates.z[site(q)]); },
+        [&](std::size_t q) { return Vector_3(candidates.nx[site(q)], candidates.ny[site(q)], candidates.nz[site(q)]); },
+        gradient);
   }
 
   // f(x) from the candidate sites (a superset of those in support, sorted):
@@ -330,7 +360,7 @@ struct Mls_implicit_function_3::State {
     const double fade = 1 - total / (prior_fade * typical_weight);
     if (prior_weight > 0 && fade > 0) {
       prior.weight = prior_weight * fade * fade;
-      prior.value = far_field(x, &prior.gradient);
+      prior.value = far_field(x, candidates, nb, &prior.gradient);
       if (gradient) {
         // ∇λ = −2 λ₀ fade ∇W / (τ W_ref), ∇W = Σ g_j (x − c_j)
         Vector_3 grad_total = CGAL::NULL_VECTOR;
@@ -468,6 +498,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   }
   if (caller_cloud.size() > std::numeric_limits<std::uint32_t>::max())
     throw Error("MLS takes at most 2^32 - 1 points");
+  const bool given_constraints = given != nullptr;  // `given` is moved from below
   const std::vector<std::uint32_t> order = hilbert_order(caller_cloud.points);  // sorted position -> caller's index
   const Point_cloud cloud = reordered(caller_cloud, order);
   std::vector<std::uint32_t> position(order.size());  // caller's index -> sorted position
@@ -507,8 +538,10 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
     for (std::ptrdiff_t q = 0; q < count; ++q) {
       const std::uint32_t j = site_order[std::size_t(q)];
       const Point_3& p = set.positions[j];
-      const double h = point_radius[position[set.sources[j]]];
-      state->sites[std::size_t(q)] = {p.x(), p.y(), p.z(), set.values[j], 0, 0, 0, h, CGAL::square(h * factor)};
+      const std::uint32_t source = position[set.sources[j]];
+      const double h = point_radius[source];
+      const Vector_3 n = set.values[j] == 0 ? cloud.normals[source] : CGAL::NULL_VECTOR;
+      state->sites[std::size_t(q)] = {p.x(), p.y(), p.z(), set.values[j], n.x(), n.y(), n.z(), h, CGAL::square(h * factor)};
     }
   } else {
     if (given) throw Error("a constraint set is only used by the constraint method");
@@ -522,13 +555,13 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
       state->sites.push_back({p.x(), p.y(), p.z(), 0, n.x(), n.y(), n.z(), h, CGAL::square(h * factor)});
     }
   }
+  state->zero_sites_are_points = !given_constraints;
+  state->smallest_support = *std::min_element(point_radius.begin(), point_radius.end()) * factor;
   state->typical_weight = state->typical_weight_sum();
   state->prior_weight = options.far_field_weight * state->typical_weight;
   if (options.cap_holes) {
     state->winding = std::make_unique<internal::Winding_number>(state->input, state->normals);
     state->hole_margin = options.hole_margin.resolve(state->stats.mean_spacing, state->stats.diagonal);
-    state->zero_sites_are_points = !given;
-    state->smallest_support = *std::min_element(point_radius.begin(), point_radius.end()) * factor;
   }
   state_ = std::move(state);
 }
@@ -574,8 +607,8 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
   // reaches every site in support of one of them.
   const double support = state_->support;
   auto reach = [&](std::size_t begin, std::size_t end, Point_3& centre) {
-    CGAL::Bbox_3 box = xs[order[begin]].bbox();
-    for (std::size_t q = begin + 1; q < end; ++q) box += xs[order[q]].bbox();
+    CGAL::Bbox_3 box;  // empty: the first point sets it
+    for (std::size_t q = begin; q < end; ++q) box += xs[order[q]].bbox();
     centre = Point_3((box.xmin() + box.xmax()) / 2, (box.ymin() + box.ymax()) / 2, (box.zmin() + box.zmax()) / 2);
     double spread2 = 0;
     for (std::size_t q = begin; q < end; ++q) spread2 = std::max(spread2, CGAL::squared_distance(centre, xs[order[q]]));
@@ -590,7 +623,7 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
   };
   constexpr int max_depth = 8;  // parts of equal nodes do not split
   thread_local std::vector<Candidate_sites> levels(max_depth + 1);
-  levels[0].assign(state_->sites, candidates, state_->point_sites());
+  levels[0].assign(state_->sites, candidates);
   auto split = [&](auto& self, std::size_t begin, std::size_t end, const Point_3& c, int depth) -> void {
     const Candidate_sites& list = levels[std::size_t(depth)];
     if (end - begin < 16 || depth == max_depth) {
@@ -610,7 +643,7 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
       const double reach2 = CGAL::square(reach(part, part_end, part_centre));
       const double at[3] = {part_centre.x(), part_centre.y(), part_centre.z()};
       // In index order, as the fits sum.
-      internal::select_candidates(list, at, reach2, state_->point_sites(), levels[std::size_t(depth) + 1]);
+      internal::select_candidates(list, at, reach2, levels[std::size_t(depth) + 1]);
       self(self, part, part_end, part_centre, depth + 1);
       part = part_end;
     }

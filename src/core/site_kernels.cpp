@@ -118,12 +118,18 @@ struct Selected_lanes {
   }
   __m256i permutation;
 };
+#else
+unsigned lanes_below(Lanes a, Lanes b) {
+  unsigned mask = 0;
+  for (int k = 0; k < width; ++k) mask |= unsigned(a[k] < b[k]) << k;
+  return mask;
+}
 #endif
 
 }  // namespace
 
 void select_in_support(const Candidate_sites& cs, const double* x, double inv_s, bool normals, bool reciprocal,
-                       Support_sites& nb, double* r2_out, double* h_out) {
+                       Support_sites& nb, double* h_out) {
   const std::vector<double>& radius = reciprocal ? cs.inv_h : cs.h;
   const std::size_t n = cs.padded();
   nb.reserve_for(n);
@@ -133,7 +139,9 @@ void select_in_support(const Candidate_sites& cs, const double* x, double inv_s,
   // A vector of candidates at a time: their distances, then those in
   // support packed to the front of each output at `count`.
   const Lanes px = broadcast(x[0]), py = broadcast(x[1]), pz = broadcast(x[2]), scale = broadcast(inv_s);
-  for (std::size_t q = 0; q < n; q += width) {
+  Lanes index;
+  for (int k = 0; k < width; ++k) index[k] = k;
+  for (std::size_t q = 0; q < n; q += width, index += width) {
     const Lanes dx = load(cs.x, q) - px, dy = load(cs.y, q) - py, dz = load(cs.z, q) - pz;
     const Lanes r2 = dx * dx + dy * dy + dz * dz;
     const unsigned mask = lanes_below(r2, load(cs.support2, q));
@@ -142,7 +150,8 @@ void select_in_support(const Candidate_sites& cs, const double* x, double inv_s,
     selected.store(dx * scale, nb.u[0].data() + count);
     selected.store(dy * scale, nb.u[1].data() + count);
     selected.store(dz * scale, nb.u[2].data() + count);
-    selected.store(r2, r2_out + count);
+    selected.store(r2, nb.r2.data() + count);
+    selected.store(index, nb.candidate.data() + count);
     selected.store(load(radius, q), h_out + count);
     if (normals) {
       const Lanes nx = load(cs.nx, q), ny = load(cs.ny, q), nz = load(cs.nz, q);
@@ -163,7 +172,8 @@ void select_in_support(const Candidate_sites& cs, const double* x, double inv_s,
     const double dx = cs.x[q] - x[0], dy = cs.y[q] - x[1], dz = cs.z[q] - x[2];
     const double r2 = dx * dx + dy * dy + dz * dz;
     nb.u[0][count] = dx * inv_s, nb.u[1][count] = dy * inv_s, nb.u[2][count] = dz * inv_s;
-    r2_out[count] = r2;
+    nb.r2[count] = r2;
+    nb.candidate[count] = double(q);
     h_out[count] = radius[q];
     if (normals) {
       nb.d[count] = -(dx * cs.nx[q] + dy * cs.ny[q] + dz * cs.nz[q]);
@@ -177,13 +187,12 @@ void select_in_support(const Candidate_sites& cs, const double* x, double inv_s,
   nb.count = count;
 }
 
-void select_candidates(const Candidate_sites& from, const double* centre, double reach2, bool normals,
-                       Candidate_sites& to) {
+void select_candidates(const Candidate_sites& from, const double* centre, double reach2, Candidate_sites& to) {
   const std::size_t n = from.padded();
   std::vector<double>* fields[] = {&to.x, &to.y, &to.z, &to.support2, &to.d, &to.h, &to.inv_h, &to.nx, &to.ny, &to.nz};
   const std::vector<double>* sources[] = {&from.x, &from.y, &from.z, &from.support2, &from.d,
                                           &from.h, &from.inv_h, &from.nx, &from.ny, &from.nz};
-  const int field_count = normals ? 10 : 7;
+  constexpr int field_count = 10;
   for (int f = 0; f < field_count; ++f) fields[f]->resize(n + site_block);
   std::size_t count = 0;
 #if defined(__AVX512F__) || defined(__AVX2__)
@@ -205,7 +214,7 @@ void select_candidates(const Candidate_sites& from, const double* centre, double
   }
 #endif
   to.count = count;
-  to.pad(normals);
+  to.pad();
 }
 
 void accumulate_moments(const Support_sites& s, int degree, double* moments, double* rhs) {
@@ -296,6 +305,30 @@ std::size_t nearest_site(const Support_sites& s, bool zero_only, double& r2) {
     if (best[k] < r2 || (best[k] == r2 && std::size_t(best_index[k]) < at))
       r2 = best[k], at = std::size_t(best_index[k]);
   return at;
+}
+
+std::size_t nearest_sites(const Support_sites& s, bool zero_only, std::size_t k, std::size_t* at, double* r2) {
+  if (k == 0) return 0;
+  std::size_t found = 0;
+  const Lanes inf = broadcast(HUGE_VAL);
+  for (std::size_t q = 0; q < s.count; q += width) {
+    Lanes key = load(s.r2, q);
+    if (zero_only) key = load(s.d, q) == 0 ? key : inf;
+    unsigned mask = lanes_below(key, broadcast(found == k ? r2[k - 1] : HUGE_VAL));
+    if (s.count - q < std::size_t(width)) mask &= (1u << (s.count - q)) - 1;  // not the padding
+    if (mask == 0) continue;
+    double keys[width];
+    std::memcpy(keys, &key, sizeof keys);
+    for (; mask; mask &= mask - 1) {
+      const int lane = __builtin_ctz(mask);
+      const double d2 = keys[lane];
+      if (found == k && !(d2 < r2[k - 1])) continue;  // the list moved on within this block
+      std::size_t j = found < k ? found++ : k - 1;
+      for (; j > 0 && d2 < r2[j - 1]; --j) r2[j] = r2[j - 1], at[j] = at[j - 1];
+      r2[j] = d2, at[j] = q + std::size_t(lane);
+    }
+  }
+  return found;
 }
 
 }  // namespace mlsurf::internal

@@ -22,12 +22,14 @@ struct Support_sites {
   std::vector<double> d;     ///< right-hand side at x: a constraint value, or (x − p)·n
   std::vector<double> dd[3];  ///< ∂d/∂x: the point's normal, for point-based methods only
   bool normals = false;       ///< dd is filled (point-based methods); else ∂d/∂x = 0
+  std::vector<double> r2;         ///< ‖c − x‖², unscaled
+  std::vector<double> candidate;  ///< each site's index in the candidate list it came from (exact in a double)
 
   std::size_t padded() const { return padded_count(count); }
   /// Room for `n` sites and their padding (never shrinks, so a thread's
   /// buffers stop reallocating after its first few evaluations).
   void reserve_for(std::size_t n) {
-    for (std::vector<double>* a : {&u[0], &u[1], &u[2], &w, &g, &d, &dd[0], &dd[1], &dd[2]})
+    for (std::vector<double>* a : {&u[0], &u[1], &u[2], &w, &g, &d, &dd[0], &dd[1], &dd[2], &r2, &candidate})
       if (a->size() < padded_count(n) + site_block) a->resize(padded_count(n) + site_block);
   }
   /// Zeroes the padding after `count` entries were written.
@@ -43,19 +45,17 @@ struct Candidate_sites;
 
 /// Fills `sites` with the candidates in their support of x (u = (c − x)·inv_s,
 /// d: a constraint value, or with `normals` the plane distance (x − c)·n and
-/// dd = n), and writes their squared distances and radii (or with
-/// `reciprocal` the radii's reciprocals) to r2 and h (room for
-/// candidates.padded() + site_block each). Weights and padding are the
-/// caller's. A vector of candidates at a time, those in support moved to the
+/// dd = n; r2 and candidate), and writes their radii (or with `reciprocal`
+/// the radii's reciprocals) to h (room for candidates.padded() + site_block).
+/// Weights and padding are the caller's. A vector of candidates at a time, those in support moved to the
 /// front by a compress (AVX-512) or a permutation (AVX2), or one at a time
 /// without a branch.
 void select_in_support(const Candidate_sites& candidates, const double* x, double inv_s, bool normals, bool reciprocal,
-                       Support_sites& sites, double* r2, double* h);
+                       Support_sites& sites, double* h);
 
 /// The candidates of `from` nearer than √reach2 to `centre` into `to`, in
 /// their order: a cluster's candidates split among its parts.
-void select_candidates(const Candidate_sites& from, const double* centre, double reach2, bool normals,
-                       Candidate_sites& to);
+void select_candidates(const Candidate_sites& from, const double* centre, double reach2, Candidate_sites& to);
 
 /// \brief The moments Σ w·m over the sites, for the monomials m = uˣᵃ uʸᵇ uᶻᶜ
 /// of degree ≤ 2·`degree` (the normal matrix Σ w b bᵀ of a fit of that
@@ -76,6 +76,13 @@ void wendland_weights(const double* r2, const double* inv_h, std::size_t n, doub
 /// The site nearest to the evaluation point (of those with d = 0 when
 /// `zero_only`) and its ‖u‖² into r2 (infinity, and index 0, when there is none).
 std::size_t nearest_site(const Support_sites& sites, bool zero_only, double& r2);
+
+/// The `k` sites nearest to the evaluation point (of those with d = 0 when
+/// `zero_only`), nearest first, an earlier site ahead of an equally near
+/// later one: their positions into `at` and ‖c − x‖² (the r2 field) into
+/// `r2`; returns how many there are (up to k). A vector of sites at a time,
+/// the lanes nearer than the k-th so far inserted one by one.
+std::size_t nearest_sites(const Support_sites& sites, bool zero_only, std::size_t k, std::size_t* at, double* r2);
 
 /// Σ w over the sites: the same bits as accumulate_moments' moment of 1.
 double weight_sum(const Support_sites& sites);
