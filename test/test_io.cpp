@@ -197,6 +197,17 @@ TEST(Io, UnreadableFile) {
   }
 }
 
+TEST(Io, ADirectoryNamedLikeAFileIsAClearError) {
+  const std::string dir = temp_dir() + "/folder.off";
+  std::filesystem::create_directories(dir);
+  try {
+    read_points(dir);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Io, MeshFaceIndexOutOfRange) {
   EXPECT_THROW(read_mesh(write_temp("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")), Error);
 }

@@ -65,7 +65,9 @@ const Cube_tables& tables() {
 }
 
 // What one run of bricks yields: vertices with the grid edge each lies on
-// (no_edge for a loop's centre vertex), and triangles over those vertices.
+// when that edge lies on a face between bricks (no_edge for the others, and
+// for a loop's centre vertex: no other run has them), and triangles over
+// those vertices.
 struct Piece {
   static constexpr std::uint64_t no_edge = ~std::uint64_t(0);
   Triangle_mesh mesh;
@@ -82,14 +84,30 @@ class Extractor {
     for (std::size_t s = first; s < last; ++s) {
       const auto b = values_.brick_coordinates(s);
       brick_ = values_.brick_values(s);
+      for (int a = 0; a < 3; ++a) origin_[a] = b[a] * B;
+      ++brick_stamp_;
+      // Where the brick's own nodes share one sign, only its cells on the
+      // +1 faces, which read the next bricks' nodes, can hold the surface.
+      const bool uniform = one_sign(brick_);
       for (int lk = 0; lk < B; ++lk)
         for (int lj = 0; lj < B; ++lj)
-          for (int li = 0; li < B; ++li) cell(b[0] * B + li, b[1] * B + lj, b[2] * B + lk, li, lj, lk);
+          for (int li = uniform && lk < B - 1 && lj < B - 1 ? B - 1 : 0; li < B; ++li)
+            cell(b[0] * B + li, b[1] * B + lj, b[2] * B + lk, li, lj, lk);
     }
     return std::move(piece_);
   }
 
  private:
+  // All of a brick's values on one side of iso (as cell() tells them), none NaN.
+  bool one_sign(const float* values) const {
+    int below = 0, above = 0;
+    for (int q = 0; q < Grid_values::brick_nodes; ++q) {
+      const double v = double(values[q]) - iso_;
+      below += v < 0, above += v >= 0;
+    }
+    return below == Grid_values::brick_nodes || above == Grid_values::brick_nodes;
+  }
+
   // The value at corner c of cell (i,j,k), read from the current brick when
   // the cell lies inside it (7 of 8 cells along each axis), else looked up.
   bool corner_value(int i, int j, int k, int li, int lj, int lk, int c, float& x) const {
@@ -192,22 +210,40 @@ class Extractor {
     piece_.mesh.triangles.push_back({a, c, b});
   }
 
+  // The vertex on edge e of cell (i, j, k), made the first time a cell asks.
+  // An edge off the faces between bricks has all its cells in this brick:
+  // a table of the brick's edges finds it. The others go through the map
+  // (they are a quarter: a hash map for every vertex was most of the time).
   std::uint32_t edge_vertex(int i, int j, int k, const double* v, int e) {
     const Cube_tables& t = tables();
-    const int c0 = t.edge_corner[e][0], c1 = t.edge_corner[e][1];
-    const long gi = i + (c0 & 1), gj = j + (c0 >> 1 & 1), gk = k + (c0 >> 2 & 1);
-    const std::uint64_t key =
-        ((std::uint64_t(gk) * std::uint64_t(grid_.cells[1] + 1) + std::uint64_t(gj)) *
-             std::uint64_t(grid_.cells[0] + 1) + std::uint64_t(gi)) * 3 + std::uint64_t(t.edge_axis[e]);
-    auto [it, fresh] = vertex_of_edge_.try_emplace(key, std::uint32_t(piece_.mesh.vertices.size()));
-    if (fresh) {
-      const double s = std::clamp(v[c0] / (v[c0] - v[c1]), 1e-3, 1 - 1e-3);
-      const Point_3 a = grid_.node(gi, gj, gk);
-      const Vector_3 step = grid_.cell_size[t.edge_axis[e]] * grid_.axes[t.edge_axis[e]];
-      piece_.mesh.vertices.push_back(a + s * step);
-      piece_.edges.push_back(key);
+    constexpr int B = Grid_values::brick;
+    const int c0 = t.edge_corner[e][0], c1 = t.edge_corner[e][1], axis = t.edge_axis[e];
+    const long g[3] = {i + (c0 & 1), j + (c0 >> 1 & 1), k + (c0 >> 2 & 1)};
+    bool on_brick_face = false;
+    for (int a = 0; a < 3; ++a) on_brick_face |= a != axis && g[a] % B == 0;
+    std::uint32_t* id = nullptr;
+    std::uint64_t key = Piece::no_edge;
+    if (on_brick_face) {
+      key = ((std::uint64_t(g[2]) * std::uint64_t(grid_.cells[1] + 1) + std::uint64_t(g[1])) *
+                 std::uint64_t(grid_.cells[0] + 1) + std::uint64_t(g[0])) * 3 + std::uint64_t(axis);
+      auto [it, fresh] = vertex_of_edge_.try_emplace(key, std::uint32_t(piece_.mesh.vertices.size()));
+      if (!fresh) return it->second;
+      id = &it->second;
+    } else {
+      const std::size_t slot =
+          ((std::size_t(g[2] - origin_[2]) * (B + 1) + std::size_t(g[1] - origin_[1])) * (B + 1) +
+           std::size_t(g[0] - origin_[0])) * 3 + std::size_t(axis);
+      if (edge_stamp_[slot] == brick_stamp_) return edge_id_[slot];
+      edge_stamp_[slot] = brick_stamp_;
+      id = &edge_id_[slot];
     }
-    return it->second;
+    *id = std::uint32_t(piece_.mesh.vertices.size());
+    const double s = std::clamp(v[c0] / (v[c0] - v[c1]), 1e-3, 1 - 1e-3);
+    const Point_3 a = grid_.node(g[0], g[1], g[2]);
+    const Vector_3 step = grid_.cell_size[axis] * grid_.axes[axis];
+    piece_.mesh.vertices.push_back(a + s * step);
+    piece_.edges.push_back(key);
+    return *id;
   }
 
   const Grid_values& values_;
@@ -215,7 +251,15 @@ class Extractor {
   double iso_;
   const float* brick_ = nullptr;
   Piece piece_;
-  std::unordered_map<std::uint64_t, std::uint32_t> vertex_of_edge_;
+  std::unordered_map<std::uint64_t, std::uint32_t> vertex_of_edge_;  // edges on faces between bricks
+  // The current brick's other edges: (B + 1)³ nodes × 3 axes, valid where
+  // their stamp is the brick's.
+  static constexpr std::size_t brick_edges = std::size_t(Grid_values::brick + 1) * (Grid_values::brick + 1) *
+                                             (Grid_values::brick + 1) * 3;
+  int origin_[3] = {0, 0, 0};
+  std::uint32_t brick_stamp_ = 0;
+  std::vector<std::uint32_t> edge_stamp_ = std::vector<std::uint32_t>(brick_edges, 0);
+  std::vector<std::uint32_t> edge_id_ = std::vector<std::uint32_t>(brick_edges, 0);
 };
 
 }  // namespace
@@ -234,7 +278,11 @@ Triangle_mesh marching_cubes(const Grid_values& values, double iso, int threads)
     piece[std::size_t(p)] = Extractor(values, iso).run(first, std::min(bricks, first + bricks_per_piece));
   }
   Triangle_mesh mesh;
+  std::size_t shared = 0;
+  for (const Piece& part : piece)
+    for (std::uint64_t edge : part.edges) shared += edge != Piece::no_edge;
   std::unordered_map<std::uint64_t, std::uint32_t> vertex_of_edge;
+  vertex_of_edge.reserve(shared);
   std::vector<std::uint32_t> id;
   for (Piece& part : piece) {
     id.resize(part.mesh.vertices.size());

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -13,13 +14,26 @@ namespace mlsurf {
 
 namespace {
 
+// A regular file in one read into a string of its size: streaming it into
+// an ostringstream reallocated and copied it as it grew (hound.off's 1.1 MB:
+// 17 → 14 ms to load). Pipes and other streams are still streamed.
 std::string read_whole_file(const std::string& path) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (std::filesystem::is_directory(status)) throw Error(path + ": is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open the file (does it exist, and is it readable?)");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw Error(path + ": read error");
-  return buffer.str();
+  if (!std::filesystem::is_regular_file(status)) {
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    if (in.bad()) throw Error(path + ": read error");
+    return buffer.str();
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) throw Error(path + ": cannot tell the file's size: " + error.message());
+  std::string text(std::size_t(size), '\0');
+  if (!in.read(text.data(), std::streamsize(size))) throw Error(path + ": read error (did the file shrink?)");
+  return text;
 }
 
 internal::Raw_geometry read_raw(const std::string& path) {
