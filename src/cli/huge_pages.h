@@ -5,7 +5,8 @@ namespace mlsurf::cli {
 
 /// \brief Re-executes the program once with glibc's malloc told to back its
 /// large blocks with transparent huge pages (GLIBC_TUNABLES
-/// glibc.malloc.hugetlb=1, glibc 2.35 and later), unless GLIBC_TUNABLES is
+/// glibc.malloc.hugetlb=1, glibc 2.35 and later, and a 64 MiB top pad so
+/// the main heap's growth is huge-page aligned), unless GLIBC_TUNABLES is
 /// already set: then it leaves it alone, and setting it (even empty) is how
 /// to opt out.
 ///
@@ -13,8 +14,10 @@ namespace mlsurf::cli {
 /// point reconstruction touches a few GB of fresh memory (the sites, the
 /// band, the mesh); with huge pages the 1M bunny sample at resolution 512
 /// went from 15.6 to 12.6 s (fit 3.8 → 2.5 s, marching cubes 1.2 → 0.8 s;
-/// doc/performance.md). glibc reads its tunables at start-up only, hence the
-/// re-execution (about a millisecond); where it fails the run goes on as it is.
+/// doc/performance.md); the top pad took hound.off at resolution 200 from
+/// about 5000 faults to 600 and 0.61 to 0.53 s. glibc reads its tunables at
+/// start-up only, hence the re-execution (a process start: about 12 ms);
+/// where it fails the run goes on as it is.
 void use_huge_pages(char** argv);
 
 }  // namespace mlsurf::cli
