@@ -33,6 +33,7 @@ struct Mesh_topology {
   std::string to_json() const;
 };
 
-Mesh_topology analyze_topology(const Triangle_mesh& mesh);
+/// `threads`: worker threads (0: all cores); the result does not depend on them.
+Mesh_topology analyze_topology(const Triangle_mesh& mesh, int threads = 0);
 
 }  // namespace mlsurf

@@ -227,7 +227,7 @@ Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_
     compute_grid_normals(mesh, values, options.threads);
   }
   watch.lap("normals");
-  report.topology = analyze_topology(mesh);
+  report.topology = analyze_topology(mesh, options.threads);
   return mesh;
 }
 
