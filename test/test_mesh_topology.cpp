@@ -102,3 +102,31 @@ TEST(MeshTopology, ComponentsAndTheirGenus) {
   EXPECT_EQ(t.component_genus, (std::vector<int>{1, 0}));
   EXPECT_EQ(t.genus(), 1);
 }
+
+// Thousands of vertices, so the parallel runs over vertices each hold some,
+// with defects in several of them: every count is the same at any thread
+// count, and the known ones are right.
+TEST(MeshTopology, ThreadCountDoesNotChangeTheAnswer) {
+  Triangle_mesh mesh;
+  for (int copy = 0; copy < 6; ++copy) {
+    const Triangle_mesh t = torus(40, 20);
+    const auto offset = std::uint32_t(mesh.vertices.size());
+    for (const Point_3& p : t.vertices) mesh.vertices.push_back(p + Vector_3(10.0 * copy, 0, 0));
+    for (auto tri : t.triangles) mesh.triangles.push_back({tri[0] + offset, tri[1] + offset, tri[2] + offset});
+  }
+  std::swap(mesh.triangles[5][1], mesh.triangles[5][2]);  // misoriented, in the first torus
+  mesh.triangles.erase(mesh.triangles.begin() + 4000);     // a hole in the third
+  const Mesh_topology one = analyze_topology(mesh, 1);
+  EXPECT_EQ(one.components, 6u);
+  EXPECT_EQ(one.misoriented_edges, 3u);
+  EXPECT_EQ(one.boundary_edges, 3u);
+  EXPECT_EQ(one.component_genus, (std::vector<int>{1, 1, -1, 1, 1, 1}));
+  for (int threads : {2, 3, 7}) {
+    const Mesh_topology many = analyze_topology(mesh, threads);
+    EXPECT_EQ(many.to_json(), one.to_json()) << threads << " threads";
+    EXPECT_EQ(many.boundary_edges, one.boundary_edges);
+    EXPECT_EQ(many.misoriented_edges, one.misoriented_edges);
+    EXPECT_EQ(many.non_manifold_vertices, one.non_manifold_vertices);
+    EXPECT_EQ(many.component_genus, one.component_genus);
+  }
+}
