@@ -9,6 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 using namespace mlsurf;
 
@@ -96,6 +99,28 @@ TEST(Reconstruct, SameMeshWithOneAndTwoThreads) {
   ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size());
   for (std::size_t i = 0; i < a.mesh.vertices.size(); ++i) EXPECT_EQ(a.mesh.vertices[i], b.mesh.vertices[i]);
 }
+
+#ifdef _OPENMP
+// `threads` limits every stage, also the function's construction, whose
+// parallel regions take the default team: the progress callback, called in
+// each stage on the caller's thread, sees that team; the caller's own
+// setting is back afterwards.
+TEST(Reconstruct, ThreadsOptionLimitsEveryStageAndIsRestored) {
+  const Point_cloud cloud = sample_shape(*make_torus(), {3000, 33});
+  omp_set_num_threads(2);
+  Reconstruction_options options;
+  options.threads = 1;
+  std::vector<int> teams;
+  options.progress = [&](const std::string&, double) {
+    teams.push_back(omp_get_max_threads());
+    return true;
+  };
+  reconstruct_surface(cloud, options);
+  ASSERT_FALSE(teams.empty());
+  for (std::size_t q = 0; q + 1 < teams.size(); ++q) EXPECT_EQ(teams[q], 1) << "call " << q;  // the last: "done"
+  EXPECT_EQ(omp_get_max_threads(), 2);
+}
+#endif
 
 TEST(Reconstruct, DenseReferenceModeAgreesWithTheBand) {
   const Point_cloud cloud = sample_shape(*make_sphere(), {5000, 33});

@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "threads.h"
+
 namespace mlsurf {
 
 void Reconstruction_options::validate() const {
@@ -141,6 +143,7 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
                                                          const Reconstruction_options& options,
                                                          Reconstruction_report& report) {
   options.validate();
+  const Scoped_team_size team(options.threads);
   Stopwatch watch(report);
   report_progress(options, "fit", 0);
   auto function = std::make_shared<const Mls_implicit_function_3>(cloud, options.mls);
@@ -160,6 +163,7 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
 std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_implicit_function_3& function,
                                           const Reconstruction_options& options, Reconstruction_report& report) {
   options.validate();
+  const Scoped_team_size team(options.threads);
   Stopwatch watch(report);
   // The band: every node within the support of an input point gets the full
   // fit; the margin keeps that band, and so the zero set, inside the grid.
@@ -204,6 +208,7 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
 Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_3& function,
                          const Reconstruction_options& options, Reconstruction_report& report) {
   options.validate();
+  const Scoped_team_size team(options.threads);
   Stopwatch watch(report);
   report_progress(options, "mesh", 0);
   Triangle_mesh mesh = marching_cubes(values, 0.0, options.threads);
