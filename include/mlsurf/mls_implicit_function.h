@@ -154,6 +154,8 @@ class Mls_implicit_function_3 {
   using FT = Kernel::FT;
   using Point = Point_3;
 
+  /// Built in parallel on OpenMP's default team (omp_set_num_threads limits
+  /// it; reconstruct_surface() does so for its `threads` option).
   /// \throws Error when the cloud lacks valid normals or the options are invalid.
   explicit Mls_implicit_function_3(const Point_cloud& cloud, const Mls_options& options = {});
 

@@ -45,7 +45,7 @@ struct Reconstruction_options {
   /// Checked before anything is allocated; a grid that needs more fails with
   /// an Error that names the resolution that fits.
   std::size_t memory_limit = 0;
-  int threads = 0;     ///< 0: all cores
+  int threads = 0;     ///< worker threads of every stage, the function's construction too (0: all cores); the result does not depend on them
   bool dense = false;  ///< evaluate every grid node exactly (reference mode; memory ∝ R³)
   Progress progress;
 
