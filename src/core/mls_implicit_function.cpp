@@ -308,8 +308,9 @@ struct Mls_implicit_function_3::State {
   // nearest point; otherwise the kd-tree says.
   double nearest_point(const Point_3& x, const Support_sites& nb, Vector_3& offset) const {
     double best = std::numeric_limits<double>::infinity();
-    const std::size_t at = zero_sites_are_points ? internal::nearest_site(nb, !point_sites(), best) : 0;
-    const double d = std::sqrt(best) * support;
+    std::size_t at = 0;
+    if (zero_sites_are_points) internal::nearest_sites(nb, !point_sites(), 1, &at, &best);
+    const double d = std::sqrt(best);
     if (d < smallest_support) {
       offset = -support * Vector_3(nb.u[0][at], nb.u[1][at], nb.u[2][at]);
       return d;

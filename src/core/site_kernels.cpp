@@ -282,31 +282,6 @@ double weight_sum(const Support_sites& s) {
   return sum;
 }
 
-std::size_t nearest_site(const Support_sites& s, bool zero_only, double& r2) {
-  typedef std::int64_t Indices __attribute__((vector_size(width * sizeof(std::int64_t))));
-  Indices lane, best_index;
-  for (int k = 0; k < width; ++k) lane[k] = k, best_index[k] = 0;
-  const Lanes inf = broadcast(HUGE_VAL);
-  Lanes best = inf;
-  const std::int64_t count = std::int64_t(s.count);
-  for (std::size_t q = 0; q < s.padded(); q += width) {
-    const Lanes x = load(s.u[0], q), y = load(s.u[1], q), z = load(s.u[2], q);
-    const Indices index = lane + std::int64_t(q);
-    Lanes d2 = x * x + y * y + z * z;
-    d2 = index < count ? d2 : inf;  // the padding is at u = 0
-    if (zero_only) d2 = load(s.d, q) == 0 ? d2 : inf;
-    const auto nearer = d2 < best;
-    best = nearer ? d2 : best;
-    best_index = nearer ? index : best_index;
-  }
-  std::size_t at = std::size_t(best_index[0]);
-  r2 = best[0];
-  for (int k = 1; k < width; ++k)  // ties to the lowest index, as a scan would
-    if (best[k] < r2 || (best[k] == r2 && std::size_t(best_index[k]) < at))
-      r2 = best[k], at = std::size_t(best_index[k]);
-  return at;
-}
-
 std::size_t nearest_sites(const Support_sites& s, bool zero_only, std::size_t k, std::size_t* at, double* r2) {
   if (k == 0) return 0;
   std::size_t found = 0;

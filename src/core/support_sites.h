@@ -73,10 +73,6 @@ constexpr int moment_slots = 125;
 /// at squared distances r2 with radii 1 / inv_h.
 void wendland_weights(const double* r2, const double* inv_h, std::size_t n, double* w, double* g);
 
-/// The site nearest to the evaluation point (of those with d = 0 when
-/// `zero_only`) and its ‖u‖² into r2 (infinity, and index 0, when there is none).
-std::size_t nearest_site(const Support_sites& sites, bool zero_only, double& r2);
-
 /// The `k` sites nearest to the evaluation point (of those with d = 0 when
 /// `zero_only`), nearest first, an earlier site ahead of an equally near
 /// later one: their positions into `at` and ‖c − x‖² (the r2 field) into
