@@ -1,6 +1,7 @@
 // The winding number against brute force and its own derivative, and the hole
 // cap it gives the MLS function: open ends closed near their rim, outliers'
 // phantom shells gone, closed samples unchanged.
+#include "../src/core/threads.h"
 #include "../src/core/winding_number.h"
 
 #include <mlsurf/mls_implicit_function.h>
@@ -64,13 +65,18 @@ double max_abs_z(const Triangle_mesh& mesh) {
   return z;
 }
 
+internal::Winding_number winding_number(const Point_cloud& cloud) {
+  const Point_index index(cloud.points);
+  return internal::Winding_number(cloud.points, cloud.normals,
+                                  kth_neighbour_distances(index, internal::Winding_number::area_neighbours));
+}
+
 }  // namespace
 
 TEST(WindingNumber, InsideOneOutsideZeroAndNearBruteForce) {
   const auto sphere = make_sphere();
   const Point_cloud cloud = sample_shape(*sphere, {4000, 3});
-  const Point_index index(cloud.points);
-  const internal::Winding_number w(index, cloud.normals);
+  const internal::Winding_number w = winding_number(cloud);
   EXPECT_NEAR(w(Point_3(0, 0, 0)), 1.0, 0.25);
   EXPECT_NEAR(w(Point_3(0.3, -0.2, 0.4)), 1.0, 0.25);
   EXPECT_NEAR(w(Point_3(2, 1, 0)), 0.0, 0.02);
@@ -83,11 +89,30 @@ TEST(WindingNumber, InsideOneOutsideZeroAndNearBruteForce) {
   }
 }
 
+// The tree is built in parallel subtrees into a layout fixed by the counts,
+// so w(x) is the same bits whatever the team.
+TEST(WindingNumber, SameBitsAtAnyThreadCount) {
+  const auto torus = make_torus();
+  const Point_cloud cloud = sample_shape(*torus, {20000, 7});
+  std::vector<Point_3> probes;
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-1.8, 1.8);
+  for (int q = 0; q < 200; ++q) probes.emplace_back(u(rng), u(rng), u(rng) / 3);
+  std::vector<double> first;
+  for (int threads : {1, 2, 3, 7}) {
+    const Scoped_team_size team(threads);
+    const internal::Winding_number w = winding_number(cloud);
+    std::vector<double> values;
+    for (const Point_3& x : probes) values.push_back(w(x));
+    if (first.empty()) first = values;
+    for (std::size_t q = 0; q < probes.size(); ++q) ASSERT_EQ(values[q], first[q]) << threads << " threads, " << probes[q];
+  }
+}
+
 TEST(WindingNumber, GradientMatchesCentralDifferences) {
   const auto torus = make_torus();
   const Point_cloud cloud = sample_shape(*torus, {3000, 4});
-  const Point_index index(cloud.points);
-  const internal::Winding_number w(index, cloud.normals);
+  const internal::Winding_number w = winding_number(cloud);
   std::mt19937 rng(6);
   std::uniform_real_distribution<double> u(-1.8, 1.8);
   for (int q = 0; q < 40; ++q) {

@@ -48,11 +48,27 @@ class Point_index {
   std::shared_ptr<const Tree> tree_;  // null for Search::brute_force
 };
 
+/// \brief Per indexed point, in index order, from one k-nearest search: the
+/// distance to its nearest other point at a nonzero distance (among its 7
+/// nearest others, searched again where the k nearest are all duplicates;
+/// 0 if those 7 are too) and to its k-th nearest other point (as
+/// kth_neighbour_distances). The MLS function needs both, the spacing and the
+/// winding number's areas, and one search per point costs about two thirds
+/// of two.
+struct Neighbour_distances {
+  std::vector<double> nearest;
+  std::vector<double> kth;
+};
+Neighbour_distances neighbour_distances(const Point_index& index, std::size_t k);
+
 /// \brief Mean distance from each point to its nearest other point: the
 /// scale every data-relative default in mlsurf is measured in.
 /// Duplicate points count with their nonzero nearest distance, so the value
 /// stays positive as long as the points are not all identical.
 double mean_spacing(const Point_index& index);
+/// The same mean from distances already found: the mean of the nonzero
+/// `nearest` distances, summed in index order (0 if there are none).
+double mean_spacing(const Neighbour_distances& distances);
 
 /// \brief Distance from each indexed point to its k-th nearest other point
 /// (the farthest there is, when the index holds k points or fewer), in index

@@ -35,7 +35,11 @@ struct Cloud_statistics {
 /// Number of points at exactly the position of another, earlier point.
 std::size_t count_duplicates(const std::vector<Point_3>& points);
 
+/// Every statistic; `index` holds cloud.points.
 Cloud_statistics compute_statistics(const Point_cloud& cloud, const Point_index& index);
+/// Every statistic but the mean spacing, left 0: those that need no
+/// neighbour search, so they can be found while the index is being built.
+Cloud_statistics compute_shape_statistics(const Point_cloud& cloud);
 
 /// \brief Refuses a cloud no closed surface can come from, with a message
 /// that says why and what to do: fewer than `minimum_points` distinct points,

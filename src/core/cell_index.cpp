@@ -31,27 +31,37 @@ Cell_index::Cell_index(const std::vector<Point_3>& points, double cell, bool sca
   inverse_cell_ = 1 / cell;
 
   // Counting sort by row, then each row by x cell (ties by position, so the
-  // order is deterministic).
+  // order is deterministic). The cells and the sorts of the rows run in parallel, the counts
+  // and the scatter serially, and the result is the same at any team size.
   const std::size_t rows = std::size_t(cells_[1]) * std::size_t(cells_[2]);
+  const std::ptrdiff_t count = std::ptrdiff_t(n);
   std::vector<std::uint32_t> row_of(n);
   std::vector<std::int32_t> x_of(n);
-  row_start_.assign(rows + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point_3& p = points[i];
-    row_of[i] = std::uint32_t(std::size_t(cell_of(p.z(), 2)) * std::size_t(cells_[1]) + std::size_t(cell_of(p.y(), 1)));
-    x_of[i] = cell_of(p.x(), 0);
-    ++row_start_[row_of[i] + 1];
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t s = 0; s < count; ++s) {
+    const Point_3& p = points[std::size_t(s)];
+    row_of[std::size_t(s)] =
+        std::uint32_t(std::size_t(cell_of(p.z(), 2)) * std::size_t(cells_[1]) + std::size_t(cell_of(p.y(), 1)));
+    x_of[std::size_t(s)] = cell_of(p.x(), 0);
   }
+  row_start_.assign(rows + 1, 0);
+  for (std::uint32_t r : row_of) ++row_start_[r + 1];
   for (std::size_t r = 0; r < rows; ++r) row_start_[r + 1] += row_start_[r];
   order_.resize(n);
   std::vector<std::uint32_t> fill(row_start_.begin(), row_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) order_[fill[row_of[i]]++] = std::uint32_t(i);
-  for (std::size_t r = 0; r < rows; ++r)
-    std::sort(order_.begin() + row_start_[r], order_.begin() + row_start_[r + 1],
+  const std::ptrdiff_t row_count = std::ptrdiff_t(rows);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t r = 0; r < row_count; ++r)
+    std::sort(order_.begin() + row_start_[std::size_t(r)], order_.begin() + row_start_[std::size_t(r) + 1],
               [&](std::uint32_t a, std::uint32_t b) { return x_of[a] != x_of[b] ? x_of[a] < x_of[b] : a < b; });
-  points_.reserve(n);
-  cell_x_.reserve(n);
-  for (std::uint32_t i : order_) points_.push_back(points[i]), cell_x_.push_back(x_of[i]);
+  points_.resize(n);
+  cell_x_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t q = 0; q < count; ++q) {
+    const std::uint32_t i = order_[std::size_t(q)];
+    points_[std::size_t(q)] = points[i], cell_x_[std::size_t(q)] = x_of[i];
+  }
 }
 
 int Cell_index::cell_of(double x, int axis) const {

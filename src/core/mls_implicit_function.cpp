@@ -459,13 +459,19 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, Const
 namespace {
 
 // The indices of `points` along a Hilbert curve (CGAL's median policy:
-// deterministic, no random shuffle).
+// deterministic, no random shuffle). It sorts (point, index) pairs, not
+// indices into `points`: the same comparisons on the same sequence give the
+// same order, and each comparison reads its own element instead of chasing
+// an index (1M points: 0.37 → 0.31 s).
 std::vector<std::uint32_t> hilbert_order(const std::vector<Point_3>& points) {
-  std::vector<std::size_t> order(points.size());  // size_t: CGAL's dispatch wants the property map's key type
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  using Traits = CGAL::Spatial_sort_traits_adapter_3<Kernel, CGAL::Pointer_property_map<Point_3>::const_type>;
-  CGAL::hilbert_sort(order.begin(), order.end(), Traits(CGAL::make_property_map(points)));
-  return std::vector<std::uint32_t>(order.begin(), order.end());
+  using Item = std::pair<Point_3, std::uint32_t>;
+  std::vector<Item> items(points.size());
+  for (std::size_t i = 0; i < items.size(); ++i) items[i] = {points[i], std::uint32_t(i)};
+  using Traits = CGAL::Spatial_sort_traits_adapter_3<Kernel, CGAL::First_of_pair_property_map<Item>>;
+  CGAL::hilbert_sort(items.begin(), items.end(), Traits());
+  std::vector<std::uint32_t> order(items.size());
+  for (std::size_t q = 0; q < order.size(); ++q) order[q] = items[q].second;
+  return order;
 }
 
 // `cloud` with its points (and normals) in the given order.
@@ -500,13 +506,23 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   if (caller_cloud.size() > std::numeric_limits<std::uint32_t>::max())
     throw Error("MLS takes at most 2^32 - 1 points");
   const bool given_constraints = given != nullptr;  // `given` is moved from below
-  const std::vector<std::uint32_t> order = hilbert_order(caller_cloud.points);  // sorted position -> caller's index
+  // The shape's statistics (bounds, principal axes, duplicates) do not
+  // depend on the order: found while the order is (1M points: 0.13 s of 0.4).
+  std::vector<std::uint32_t> order;  // sorted position -> caller's index
+  Cloud_statistics stats;
+  run_both([&] { order = hilbert_order(caller_cloud.points); },
+           [&] { stats = compute_shape_statistics(caller_cloud); });
+  require_reconstructible(caller_cloud, stats, true, 4);
   const Point_cloud cloud = reordered(caller_cloud, order);
   std::vector<std::uint32_t> position(order.size());  // caller's index -> sorted position
   for (std::uint32_t q = 0; q < order.size(); ++q) position[order[q]] = q;
   auto state = std::make_shared<State>(cloud, options);
-  state->stats = compute_statistics(cloud, state->input);
-  require_reconstructible(cloud, state->stats, true, 4);
+  // One search per point gives the spacing and, for the hole cap, the
+  // winding number's areas.
+  const std::size_t k = options.cap_holes ? internal::Winding_number::area_neighbours : 1;
+  const Neighbour_distances distances = neighbour_distances(state->input, k);
+  state->stats = stats;
+  state->stats.mean_spacing = mlsurf::mean_spacing(distances);
   state->h = options.radius.resolve(state->stats.mean_spacing, state->stats.diagonal);
   const std::vector<double> point_radius = state->point_radii(cloud);
   const double factor = options.weight.support_factor();
@@ -561,7 +577,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   state->typical_weight = state->typical_weight_sum();
   state->prior_weight = options.far_field_weight * state->typical_weight;
   if (options.cap_holes) {
-    state->winding = std::make_unique<internal::Winding_number>(state->input, state->normals);
+    state->winding = std::make_unique<internal::Winding_number>(cloud.points, state->normals, distances.kth);
     state->hole_margin = options.hole_margin.resolve(state->stats.mean_spacing, state->stats.diagonal);
   }
   state_ = std::move(state);

@@ -97,52 +97,54 @@ void Point_index::within_radius(const Point_3& q, double r, std::vector<std::siz
   std::sort(out.begin(), out.end());
 }
 
-double mean_spacing(const Point_index& index) {
-  if (index.size() < 2) return 0;
+Neighbour_distances neighbour_distances(const Point_index& index, std::size_t k) {
   const std::ptrdiff_t n = std::ptrdiff_t(index.size());
-  std::vector<double> nearest_distance(index.size(), 0.0);
+  Neighbour_distances d{std::vector<double>(index.size(), 0.0), std::vector<double>(index.size(), 0.0)};
+  // The nearest nonzero distance looks at the point and its 7 nearest others:
+  // two first, as most points have no duplicate (an 8-neighbour search for
+  // every point was a fifth of the fit), or the first 8 of a larger search.
+  constexpr std::size_t duplicate_reach = 8;
+  const std::size_t searched = std::max<std::size_t>(k + 1, 2);
 #pragma omp parallel
   {
     std::vector<std::size_t> nn;
 #pragma omp for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      // The point itself and its nearest other; a few more where that one is
-      // a duplicate (distance 0), so it does not hide the real spacing. (Two
-      // first: an 8-neighbour search for every point was a fifth of the fit.)
-      index.k_nearest(index.point(std::size_t(i)), 2, nn);
-      if (nn.size() == 2 && index.point(nn[0]) == index.point(nn[1]))
-        index.k_nearest(index.point(std::size_t(i)), 8, nn);
-      for (std::size_t j : nn) {
-        double d = std::sqrt(CGAL::squared_distance(index.point(std::size_t(i)), index.point(j)));
-        if (d > 0) {
-          nearest_distance[std::size_t(i)] = d;
+    for (std::ptrdiff_t s = 0; s < n; ++s) {
+      const std::size_t i = std::size_t(s);
+      const Point_3& p = index.point(i);
+      auto distance_to = [&](std::size_t j) { return std::sqrt(CGAL::squared_distance(p, index.point(j))); };
+      index.k_nearest(p, searched, nn);  // the point itself first, or one of its duplicates
+      d.kth[i] = distance_to(nn.back());
+      if (searched < duplicate_reach && nn.size() == searched && distance_to(nn.back()) == 0)
+        index.k_nearest(p, duplicate_reach, nn);
+      for (std::size_t m = 0; m < std::min(nn.size(), duplicate_reach); ++m) {
+        const double distance = distance_to(nn[m]);
+        if (distance > 0) {
+          d.nearest[i] = distance;
           break;
         }
       }
     }
   }
+  return d;
+}
+
+double mean_spacing(const Neighbour_distances& distances) {
   // Summed serially, in index order, so the result does not depend on threads.
   double sum = 0;
   std::size_t counted = 0;
-  for (double d : nearest_distance)
+  for (double d : distances.nearest)
     if (d > 0) sum += d, ++counted;
   return counted ? sum / double(counted) : 0;
 }
 
+double mean_spacing(const Point_index& index) {
+  if (index.size() < 2) return 0;
+  return mean_spacing(neighbour_distances(index, 1));
+}
+
 std::vector<double> kth_neighbour_distances(const Point_index& index, std::size_t k) {
-  const std::ptrdiff_t n = std::ptrdiff_t(index.size());
-  std::vector<double> distance(index.size(), 0.0);
-#pragma omp parallel
-  {
-    std::vector<std::size_t> nn;
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      const Point_3& p = index.point(std::size_t(i));
-      index.k_nearest(p, k + 1, nn);  // the point itself first
-      distance[std::size_t(i)] = std::sqrt(CGAL::squared_distance(p, index.point(nn.back())));
-    }
-  }
-  return distance;
+  return neighbour_distances(index, k).kth;
 }
 
 }  // namespace mlsurf

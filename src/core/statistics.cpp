@@ -40,12 +40,17 @@ std::size_t count_duplicates(const std::vector<Point_3>& points) {
 }
 
 Cloud_statistics compute_statistics(const Point_cloud& cloud, const Point_index& index) {
+  Cloud_statistics s = compute_shape_statistics(cloud);
+  s.mean_spacing = mean_spacing(index);
+  return s;
+}
+
+Cloud_statistics compute_shape_statistics(const Point_cloud& cloud) {
   Cloud_statistics s;
   s.points = cloud.size();
   s.bbox = CGAL::bbox_3(cloud.points.begin(), cloud.points.end());
   s.diagonal = std::sqrt(CGAL::square(s.bbox.xmax() - s.bbox.xmin()) + CGAL::square(s.bbox.ymax() - s.bbox.ymin()) +
                          CGAL::square(s.bbox.zmax() - s.bbox.zmin()));
-  s.mean_spacing = mean_spacing(index);
   s.has_normals = cloud.has_normals();
   s.invalid_normals = cloud.invalid_normals;
   s.principal = principal_axes(cloud.points);

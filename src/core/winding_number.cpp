@@ -8,7 +8,6 @@
 namespace mlsurf::internal {
 
 namespace {
-constexpr std::size_t area_neighbours = 8;
 constexpr std::uint32_t leaf_size = 16;
 // A node is far beyond β × its radius: on hound.off |error| 0.016 median and
 // 0.07 at the 99th percentile against the plain sum, 1 µs a query.
@@ -17,17 +16,20 @@ constexpr double pi = 3.14159265358979323846;
 constexpr double inv_4pi = 0.25 / pi;
 }  // namespace
 
-Winding_number::Winding_number(const Point_index& index, const std::vector<Vector_3>& normals) {
-  const std::vector<Point_3>& points = index.points();
+Winding_number::Winding_number(const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
+                               const std::vector<double>& kth_distances) {
   const std::size_t n = points.size();
   // a_i = π r²/k, r the distance to the k-th neighbour (fewer in a tiny cloud).
-  std::vector<double> areas = kth_neighbour_distances(index, area_neighbours);
+  std::vector<double> areas = kth_distances;
   const double neighbours = double(std::max<std::size_t>(1, std::min(area_neighbours, n - 1)));
   for (double& a : areas) a = pi * a * a / neighbours;
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
-  nodes_.reserve(2 * n / leaf_size + 2);
-  build(0, std::uint32_t(n), order, {points, normals, areas});
+  nodes_.resize(subtree_nodes(std::uint32_t(n)));
+  const Oriented_areas in{points, normals, areas};
+#pragma omp parallel
+#pragma omp single
+  build(0, 0, std::uint32_t(n), order, in, 0);
   px_.resize(n), py_.resize(n), pz_.resize(n), anx_.resize(n), any_.resize(n), anz_.resize(n), soft2_.resize(n);
   for (std::size_t q = 0; q < n; ++q) {
     const std::uint32_t i = order[q];
@@ -38,10 +40,15 @@ Winding_number::Winding_number(const Point_index& index, const std::vector<Vecto
   }
 }
 
-std::int32_t Winding_number::build(std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& order,
-                                   const Oriented_areas& in) {
-  const std::int32_t id = std::int32_t(nodes_.size());
-  nodes_.emplace_back();
+// The tree's shape depends on the count alone (median splits), so each
+// subtree's place in nodes_ is known before it is built and the subtrees can
+// be built in parallel into the same layout as a serial depth-first build.
+std::uint32_t Winding_number::subtree_nodes(std::uint32_t count) {
+  return count <= leaf_size ? 1 : 1 + subtree_nodes(count / 2) + subtree_nodes(count - count / 2);
+}
+
+void Winding_number::build(std::int32_t id, std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& order,
+                           const Oriented_areas& in, int depth) {
   Node node;
   double area = 0, centre[3] = {0, 0, 0}, lo[3], hi[3];
   for (int k = 0; k < 3; ++k) lo[k] = hi[k] = in.points[order[begin]][k], node.dipole[k] = 0;
@@ -76,11 +83,16 @@ std::int32_t Winding_number::build(std::uint32_t begin, std::uint32_t end, std::
     const std::uint32_t mid = begin + (end - begin) / 2;
     std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
                      [&](std::uint32_t a, std::uint32_t b) { return in.points[a][axis] < in.points[b][axis]; });
-    node.left = build(begin, mid, order, in);
-    node.right = build(mid, end, order, in);
+    node.left = id + 1;
+    node.right = id + 1 + std::int32_t(subtree_nodes(mid - begin));
+    // Tasks down to 2^6 subtrees: enough to keep a few cores busy, few
+    // enough that a task's work dwarfs its cost.
+#pragma omp task if (depth < 6) default(shared)
+    build(node.left, begin, mid, order, in, depth + 1);
+    build(node.right, mid, end, order, in, depth + 1);
+#pragma omp taskwait
   }
   nodes_[std::size_t(id)] = node;
-  return id;
 }
 
 double Winding_number::operator()(const Point_3& x, Vector_3* gradient) const {

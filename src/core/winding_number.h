@@ -1,8 +1,8 @@
 // The generalised winding number of an oriented point cloud.
 #pragma once
-#include <mlsurf/point_index.h>
 #include <mlsurf/types.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -28,8 +28,13 @@ namespace mlsurf::internal {
 /// however it is called.
 class Winding_number {
  public:
-  /// `index` holds `points` in the same order; `normals` are unit.
-  Winding_number(const Point_index& index, const std::vector<Vector_3>& normals);
+  /// The k of a_i.
+  static constexpr std::size_t area_neighbours = 8;
+
+  /// `normals` are unit; `kth_distances[i]` is the distance from points[i]
+  /// to its area_neighbours-th nearest other point (neighbour_distances()).
+  Winding_number(const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
+                 const std::vector<double>& kth_distances);
 
   /// w(x); ∇w(x) into *gradient when it is not null.
   double operator()(const Point_3& x, Vector_3* gradient = nullptr) const;
@@ -48,8 +53,9 @@ class Winding_number {
     const std::vector<Vector_3>& normals;
     const std::vector<double>& areas;  // a_i
   };
-  std::int32_t build(std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& order,
-                     const Oriented_areas& in);
+  static std::uint32_t subtree_nodes(std::uint32_t count);
+  void build(std::int32_t id, std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& order,
+             const Oriented_areas& in, int depth);
 
   std::vector<Node> nodes_;
   // The points in tree order: position, a_i n_i, softening² (a_i / π).
