@@ -163,7 +163,12 @@ expect_text("${out}" "unknown mesh format")
 expect_text("${out}" "^mlsurf reconstruct: error")  # failed before any work
 run(FAIL out reconstruct "${WORK}/missing.off" -o "${WORK}/x.ply")
 expect_text("${out}" "cannot open")
-foreach(file nan.ply plain.ply x.ply x.stl bad.ply poisson_crash.ply)
+# Options that cannot go together fail before any work, and write no mesh.
+run(FAIL out reconstruct builtin:sphere:500 -o "${WORK}/mixed.ply" --method normal --save-constraints "${WORK}/mixed-constraints.ply")
+expect_text("${out}" "^mlsurf reconstruct: error: --save-constraints needs --method constraint \\(normal MLS")
+run(FAIL out reconstruct builtin:sphere:500 -o "${WORK}/mixed.ply" --method poisson --save-grid "${WORK}/mixed-grid")
+expect_text("${out}" "^mlsurf reconstruct: error: --save-constraints and --save-grid belong to the MLS methods")
+foreach(file nan.ply plain.ply x.ply x.stl bad.ply poisson_crash.ply mixed.ply mixed-constraints.ply mixed-grid.ply mixed-grid.vtk)
   if(EXISTS "${WORK}/${file}")
     message(FATAL_ERROR "a failed run left ${file} behind")
   endif()

@@ -128,6 +128,12 @@ int reconstruct_command(int argc, char** argv) {
   if (!is_mesh_path(output)) throw Error(output + ": unknown mesh format; use .ply, .off or .obj");
   const bool poisson = args.get("--method") == "poisson";
   Reconstruction_options options = parse_reconstruction_options(args);  // validated for poisson too: no silent typos
+  // Impossible combinations fail before any work, and before a mesh is written.
+  if (poisson && (args.has("--save-constraints") || args.has("--save-grid")))
+    throw Error("--save-constraints and --save-grid belong to the MLS methods, not to poisson");
+  if (args.has("--save-constraints") && options.mls.method != Mls_options::Method::constraint)
+    throw Error("--save-constraints needs --method constraint (" +
+                std::string(Mls_options::method_name(options.mls.method)) + " MLS has no offset constraints)");
   Input input = load_input(args.positional(0, "INPUT"));
   if (args.has("--estimate-normals")) {
     const Normal_estimation_report report = estimate_normals(input.cloud, parse_normal_options(args, "--normal-method"));
@@ -141,13 +147,7 @@ int reconstruct_command(int argc, char** argv) {
   bar.finish();
 
   write_mesh(output, result.mesh, args.has("--ascii"));
-  if (poisson && (args.has("--save-constraints") || args.has("--save-grid")))
-    throw Error("--save-constraints and --save-grid belong to the MLS methods, not to poisson");
-  if (args.has("--save-constraints")) {
-    if (!result.function->constraints())
-      throw Error("--save-constraints needs --method constraint (normal MLS has no offset constraints)");
-    write_constraints(args.get("--save-constraints"), *result.function->constraints());
-  }
+  if (args.has("--save-constraints")) write_constraints(args.get("--save-constraints"), *result.function->constraints());
   if (args.has("--save-grid")) {
     std::string base = args.get("--save-grid");
     if (base.size() > 4 && (base.substr(base.size() - 4) == ".ply" || base.substr(base.size() - 4) == ".vtk"))
