@@ -27,6 +27,7 @@ add_executable(mlsurf_cli cli/main.cpp cli/arguments.cpp cli/input.cpp cli/info.
   cli/normals.cpp cli/sample.cpp cli/reconstruction_options.cpp cli/metrics.cpp cli/compare.cpp cli/view.cpp cli/huge_pages.cpp)
 set_target_properties(mlsurf_cli PROPERTIES OUTPUT_NAME mlsurf)
 target_link_libraries(mlsurf_cli PRIVATE mlsurf)
+target_compile_definitions(mlsurf_cli PRIVATE MLSURF_VERSION="${PROJECT_VERSION}")
 target_compile_options(mlsurf_cli PRIVATE -Wall -Wextra)
 if(MLSURF_BUILD_VIEWER)
   add_library(mlsurf_viewer STATIC viewer/pipeline.cpp viewer/background_worker.cpp viewer/scene.cpp

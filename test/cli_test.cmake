@@ -161,6 +161,8 @@ expect_text("${out}" "-o FILE")
 run(FAIL out reconstruct builtin:sphere -o "${WORK}/x.stl")
 expect_text("${out}" "unknown mesh format")
 expect_text("${out}" "^mlsurf reconstruct: error")  # failed before any work
+run(0 out --version)
+expect_text("${out}" "^mlsurf [0-9]+\\.[0-9]+\\.[0-9]+ \\(CGAL [0-9]")
 run(FAIL out reconstruct "${WORK}/missing.off" -o "${WORK}/x.ply")
 expect_text("${out}" "cannot open")
 # Options that cannot go together fail before any work, and write no mesh.

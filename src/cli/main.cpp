@@ -4,6 +4,10 @@
 #include "commands.h"
 #include "huge_pages.h"
 
+#include <CGAL/version.h>
+#include <Eigen/Core>
+#include <boost/version.hpp>
+
 #include <cstdio>
 #include <cstring>
 #include <new>
@@ -26,7 +30,8 @@ commands:
 
 INPUT may also be builtin:sphere, builtin:torus or builtin:box (optionally
 builtin:NAME:COUNT), a sample of an analytic shape with a known surface.
-Run 'mlsurf <command> --help' for a command's options.
+Run 'mlsurf <command> --help' for a command's options; 'mlsurf --version'
+prints the version and the CGAL, Eigen and Boost it was built with.
 
 mlsurf restarts itself once with GLIBC_TUNABLES=glibc.malloc.hugetlb=1, so
 that its large allocations get transparent huge pages (a fifth faster on
@@ -40,6 +45,12 @@ int main(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
     std::fputs(usage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version") || !std::strcmp(argv[1], "version")) {
+    std::printf("mlsurf %s (CGAL %s, Eigen %d.%d.%d, Boost %d.%d.%d)\n", MLSURF_VERSION, CGAL_VERSION_STR,
+                EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, BOOST_VERSION / 100000,
+                BOOST_VERSION / 100 % 1000, BOOST_VERSION % 100);
+    return 0;
   }
   const std::string command = argv[1];
   try {
