@@ -2,6 +2,7 @@
 #include <mlsurf/narrow_band.h>
 #include <mlsurf/shapes.h>
 
+#include "../src/core/threads.h"
 #include "test_support.h"
 
 #include <cmath>
@@ -58,4 +59,28 @@ TEST(NarrowBand, HollowCavityIsOutside) {
     }
   }
   EXPECT_GT(cavity, 0u);
+}
+
+// The flags and the votes run in parallel; the band, the shell and its signs
+// may not depend on the team.
+TEST(NarrowBand, SameAtAnyThreadCount) {
+  const Grid_3 grid = cube_grid(1.5, 128);
+  const Point_cloud cloud = sample_shape(*make_torus(), {30000, 64});
+  const auto sdf = [](const Point_3& x) {
+    const double ring = std::sqrt(x.x() * x.x() + x.y() * x.y()) - 1.0;
+    return std::sqrt(ring * ring + x.z() * x.z()) - 0.4;
+  };
+  Narrow_band first;
+  for (int threads : {1, 2, 3}) {
+    const Scoped_team_size team(threads);
+    const Narrow_band band = build_narrow_band(grid, cloud.points, 0.06, sdf);
+    ASSERT_FALSE(band.shell.empty());
+    if (threads == 1) {
+      first = band;
+      continue;
+    }
+    EXPECT_EQ(band.band, first.band) << threads << " threads";
+    EXPECT_EQ(band.shell, first.shell) << threads << " threads";
+    EXPECT_EQ(band.shell_sign, first.shell_sign) << threads << " threads";
+  }
 }

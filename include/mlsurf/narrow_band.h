@@ -28,7 +28,8 @@ struct Narrow_band {
 };
 
 /// \param radius bricks with a node possibly within `radius` of a point are band
-/// \param far_field sign source for enclosed regions (evaluated at few points)
+/// \param far_field sign source for enclosed regions, at the centres of their
+/// shell bricks; called from several threads at once
 Narrow_band build_narrow_band(const Grid_3& grid, const std::vector<Point_3>& points, double radius,
                               const std::function<double(const Point_3&)>& far_field);
 

@@ -17,7 +17,12 @@ std::vector<std::uint64_t> bricks_near_points(const Grid_3& grid, const std::arr
                                               const std::vector<Point_3>& points, double radius) {
   auto linear = [&](int i, int j, int k) { return (std::size_t(i) * counts[1] + j) * counts[2] + k; };
   std::vector<char> near(std::size_t(counts[0]) * counts[1] * counts[2], 0);
-  for (const Point_3& p : points) {
+  const std::ptrdiff_t n = std::ptrdiff_t(points.size());
+  // In parallel: threads may set the same flag, to the same value, so the
+  // stores are atomic (relaxed) and the flags the same at any team size.
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t q = 0; q < n; ++q) {
+    const Point_3& p = points[std::size_t(q)];
     const auto g = grid.to_grid(p);
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
@@ -27,7 +32,7 @@ std::vector<std::uint64_t> bricks_near_points(const Grid_3& grid, const std::arr
     }
     for (int i = lo[0]; i <= hi[0]; ++i)
       for (int j = lo[1]; j <= hi[1]; ++j)
-        for (int k = lo[2]; k <= hi[2]; ++k) near[linear(i, j, k)] = 1;
+        for (int k = lo[2]; k <= hi[2]; ++k) __atomic_store_n(&near[linear(i, j, k)], char(1), __ATOMIC_RELAXED);
   }
   std::vector<std::uint64_t> keys;  // i, then j, then k: increasing key
   for (int i = 0; i < counts[0]; ++i)
@@ -98,14 +103,21 @@ Narrow_band build_narrow_band(const Grid_3& grid, const std::vector<Point_3>& po
   std::sort(shell.begin(), shell.end());
   shell.erase(std::unique(shell.begin(), shell.end()), shell.end());
 
-  // Enclosed regions vote with the far field at their shell bricks' centres.
-  std::vector<long> votes(std::size_t(regions) + 1, 0);
-  for (std::uint64_t key : shell) {
-    const auto b = Grid_values::decode(key);
-    const int l = label[linear(b[0], b[1], b[2])];
-    if (l <= outer_regions) continue;
+  // Enclosed regions vote with the far field at their shell bricks' centres
+  // (the far fields in parallel, the votes counted in order).
+  std::vector<signed char> vote(shell.size(), 0);
+  const std::ptrdiff_t shell_count = std::ptrdiff_t(shell.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t q = 0; q < shell_count; ++q) {
+    const auto b = Grid_values::decode(shell[std::size_t(q)]);
+    if (label[linear(b[0], b[1], b[2])] <= outer_regions) continue;
     const Point_3 centre = grid.node(long(b[0]) * B + B / 2, long(b[1]) * B + B / 2, long(b[2]) * B + B / 2);
-    votes[std::size_t(l)] += far_field(centre) >= 0 ? 1 : -1;
+    vote[std::size_t(q)] = far_field(centre) >= 0 ? 1 : -1;
+  }
+  std::vector<long> votes(std::size_t(regions) + 1, 0);
+  for (std::size_t q = 0; q < shell.size(); ++q) {
+    const auto b = Grid_values::decode(shell[q]);
+    votes[std::size_t(label[linear(b[0], b[1], b[2])])] += vote[q];
   }
   result.shell = std::move(shell);
   result.shell_sign.reserve(result.shell.size());
