@@ -31,8 +31,8 @@ Cell_index::Cell_index(const std::vector<Point_3>& points, double cell, bool sca
   inverse_cell_ = 1 / cell;
 
   // Counting sort by row, then each row by x cell (ties by position, so the
-  // order is deterministic). The cells and the sorts of the rows run in parallel, the counts
-  // and the scatter serially, and the result is the same at any team size.
+  // order is deterministic). The cells and the rows' sorts run in parallel,
+  // the counts and the scatter serially: the same order at any team size.
   const std::size_t rows = std::size_t(cells_[1]) * std::size_t(cells_[2]);
   const std::ptrdiff_t count = std::ptrdiff_t(n);
   std::vector<std::uint32_t> row_of(n);

@@ -521,8 +521,8 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   // winding number's areas.
   const std::size_t k = options.cap_holes ? internal::Winding_number::area_neighbours : 1;
   const Neighbour_distances distances = neighbour_distances(state->input, k);
-  state->stats = stats;
-  state->stats.mean_spacing = mlsurf::mean_spacing(distances);
+  stats.mean_spacing = mlsurf::mean_spacing(distances);
+  state->stats = std::move(stats);
   state->h = options.radius.resolve(state->stats.mean_spacing, state->stats.diagonal);
   const std::vector<double> point_radius = state->point_radii(cloud);
   const double factor = options.weight.support_factor();

@@ -115,7 +115,7 @@ Neighbour_distances neighbour_distances(const Point_index& index, std::size_t k)
       auto distance_to = [&](std::size_t j) { return std::sqrt(CGAL::squared_distance(p, index.point(j))); };
       index.k_nearest(p, searched, nn);  // the point itself first, or one of its duplicates
       d.kth[i] = distance_to(nn.back());
-      if (searched < duplicate_reach && nn.size() == searched && distance_to(nn.back()) == 0)
+      if (searched < duplicate_reach && nn.size() == searched && d.kth[i] == 0)
         index.k_nearest(p, duplicate_reach, nn);
       for (std::size_t m = 0; m < std::min(nn.size(), duplicate_reach); ++m) {
         const double distance = distance_to(nn[m]);
