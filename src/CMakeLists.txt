@@ -23,18 +23,29 @@ set_target_properties(mlsurf PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS mlsurf EXPORT mlsurfTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
-add_executable(mlsurf_cli cli/main.cpp cli/arguments.cpp cli/input.cpp cli/info.cpp cli/reconstruct.cpp
-  cli/normals.cpp cli/sample.cpp cli/reconstruction_options.cpp cli/metrics.cpp cli/compare.cpp cli/view.cpp cli/huge_pages.cpp)
+# What mlsurf and mlsurf-view share: argument parsing, inputs, options.
+add_library(mlsurf_cli_common STATIC cli/arguments.cpp cli/input.cpp cli/reconstruction_options.cpp cli/normals.cpp)
+target_link_libraries(mlsurf_cli_common PUBLIC mlsurf)
+target_compile_options(mlsurf_cli_common PRIVATE -Wall -Wextra)
+
+add_executable(mlsurf_cli cli/main.cpp cli/info.cpp cli/reconstruct.cpp cli/sample.cpp cli/metrics.cpp
+  cli/compare.cpp cli/huge_pages.cpp cli/viewer_process.cpp)
 set_target_properties(mlsurf_cli PROPERTIES OUTPUT_NAME mlsurf)
-target_link_libraries(mlsurf_cli PRIVATE mlsurf)
+target_link_libraries(mlsurf_cli PRIVATE mlsurf_cli_common)
 target_compile_definitions(mlsurf_cli PRIVATE MLSURF_VERSION="${PROJECT_VERSION}")
 target_compile_options(mlsurf_cli PRIVATE -Wall -Wextra)
+install(TARGETS mlsurf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The viewer is its own program beside mlsurf (cli/viewer_process.h says why);
+# `mlsurf view` and compare's pictures start it, so building mlsurf builds it.
 if(MLSURF_BUILD_VIEWER)
   add_library(mlsurf_viewer STATIC viewer/pipeline.cpp viewer/background_worker.cpp viewer/scene.cpp
     viewer/camera.cpp viewer/renderer.cpp viewer/gl_context.cpp viewer/picture.cpp viewer/viewer_app.cpp)
   target_link_libraries(mlsurf_viewer PUBLIC mlsurf PkgConfig::MLSURF_VIEWER_DEPS Threads::Threads)
   target_compile_options(mlsurf_viewer PRIVATE -Wall -Wextra)
-  target_compile_definitions(mlsurf_cli PRIVATE MLSURF_HAVE_VIEWER)
-  target_link_libraries(mlsurf_cli PRIVATE mlsurf_viewer)
+  add_executable(mlsurf_view_cli cli/view_main.cpp cli/view.cpp)
+  set_target_properties(mlsurf_view_cli PROPERTIES OUTPUT_NAME mlsurf-view)
+  target_link_libraries(mlsurf_view_cli PRIVATE mlsurf_cli_common mlsurf_viewer)
+  target_compile_options(mlsurf_view_cli PRIVATE -Wall -Wextra)
+  add_dependencies(mlsurf_cli mlsurf_view_cli)
+  install(TARGETS mlsurf_view_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
-install(TARGETS mlsurf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -24,6 +24,17 @@ run(0 out view builtin:torus:4000 --second poisson --wireframe --resolution 48 -
     --screenshot "${WORK}/pair.png")
 expect_png("${WORK}/pair.png")
 
+# A mesh file as it is, framed on a given box (how compare draws).
+run(0 out reconstruct builtin:torus:3000 -o "${WORK}/torus.off" --resolution 40)
+run(0 out view --mesh "${WORK}/torus.off" --frame -2,-2,-1,2,2,1 --size 200x150 --screenshot "${WORK}/mesh.png")
+expect_png("${WORK}/mesh.png")
+run(FAIL out view --mesh "${WORK}/torus.off")
+expect_text("${out}" "^mlsurf view: error: --mesh draws a picture: give --screenshot PNG too")
+run(FAIL out view --mesh "${WORK}/torus.off" --frame 1,2,3 --screenshot "${WORK}/bad.png")
+expect_text("${out}" "bad --frame '1,2,3'")
+run(FAIL out view builtin:torus:3000 --frame 0,0,0,1,1,1 --screenshot "${WORK}/bad.png")
+expect_text("${out}" "--frame belongs to --mesh")
+
 # Impossible requests fail and write nothing.
 run(FAIL out view builtin:torus:3000 --size 10x10 --screenshot "${WORK}/bad.png")
 expect_text("${out}" "16..8192")

@@ -81,6 +81,36 @@ TEST(Io, PointRoundTripThroughPly) {
   }
 }
 
+TEST(Io, PointsRoundTripEveryFormat) {
+  const Point_cloud c = random_cloud(200, true);
+  for (std::string ext : {"ply", "xyz", "pts", "txt", "off", "XYZ"}) {
+    const std::string path = temp_dir() + "/points." + ext;
+    write_points(path, c.points, c.normals);
+    const Point_cloud back = read_points(path);
+    ASSERT_EQ(back.size(), c.size()) << path;
+    ASSERT_TRUE(back.has_valid_normals()) << path;
+    const double tolerance = ext == "ply" ? 1e-5 : 1e-12;  // float in binary PLY, 17 digits in text
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      EXPECT_NEAR(std::sqrt(CGAL::squared_distance(back.points[i], c.points[i])), 0, tolerance) << path;
+      EXPECT_NEAR(back.normals[i] * c.normals[i], 1, 1e-6) << path;
+    }
+  }
+  const std::string without_normals = temp_dir() + "/bare.xyz";
+  write_points(without_normals, c.points);
+  EXPECT_FALSE(read_points(without_normals).has_normals());
+}
+
+TEST(Io, PointWriterRejectsWhatItCannotWrite) {
+  const Point_cloud c = random_cloud(10, true);
+  const std::string unknown = temp_dir() + "/points.las";
+  EXPECT_FALSE(is_point_path(unknown));
+  EXPECT_THROW(write_points(unknown, c.points, c.normals), Error);
+  EXPECT_FALSE(std::filesystem::exists(unknown));
+  const std::string coloured = temp_dir() + "/coloured.xyz";  // an xyz reader would take the colours for normals
+  EXPECT_THROW(write_points(coloured, c.points, {}, std::vector<Rgb>(c.size(), Rgb{1, 2, 3})), Error);
+  EXPECT_FALSE(std::filesystem::exists(coloured));
+}
+
 TEST(Io, MeshRoundTripEveryFormat) {
   Triangle_mesh m = tetrahedron();
   for (const Point_3& p : m.vertices) m.normals.push_back((p - CGAL::ORIGIN) + Vector_3(1, 1, 1));

@@ -46,12 +46,18 @@ bool is_mesh_path(const std::string& path);
 /// \throws Error as read_points(), plus face indices out of range.
 Triangle_mesh read_mesh(const std::string& path);
 
-/// \brief Writes points as binary PLY, with optional normals and colours
-/// (each either empty or one per point). Written whole or not at all.
-/// \throws Error on size mismatches or I/O failure.
+/// \brief Writes points in the format of the extension: binary PLY (.ply,
+/// with optional normals and colours, each either empty or one per point),
+/// "x y z [nx ny nz]" lines (.xyz, .pts, .txt) or an OFF without faces
+/// (.off, NOFF with normals); colours need .ply. Written whole or not at all.
+/// \throws Error on an unknown extension, size mismatches or I/O failure.
 void write_points(const std::string& path, const std::vector<Point_3>& points,
                   const std::vector<Vector_3>& normals = {},
                   const std::vector<Rgb>& colors = {});
+
+/// True when write_points() knows the extension of `path`: check it before
+/// long work, so a typo fails at once.
+bool is_point_path(const std::string& path);
 
 /// \brief Writes `content` to `path` through a temporary file and a rename.
 /// \throws Error on I/O failure; the target is then left untouched.

@@ -17,7 +17,7 @@ int normals_command(int argc, char** argv);
 int sample_command(int argc, char** argv);
 int metrics_command(int argc, char** argv);
 int compare_command(int argc, char** argv);
-int view_command(int argc, char** argv);
+int view_command(int argc, char** argv);  ///< in mlsurf-view, not in mlsurf
 
 class Arguments;
 /// The options of `mlsurf reconstruct` that shape the MLS function, the grid

@@ -8,10 +8,7 @@
 
 #include "arguments.h"
 #include "commands.h"
-
-#ifdef MLSURF_HAVE_VIEWER
-#include "../viewer/picture.h"
-#endif
+#include "viewer_process.h"
 
 #include <cmath>
 #include <cstdio>
@@ -30,8 +27,9 @@ Runs each method on the same oriented points and writes, into DIR:
                  the metrics of 'mlsurf metrics' and the sampling floor
   report.json    the same, with each method's full reconstruction report
   METHOD.png     a picture of each mesh, all from one camera, shown in
-                 report.md (when mlsurf is built with its viewer and a
-                 display, or xvfb-run, is there; --no-pictures skips them)
+                 report.md (drawn by mlsurf-view, the viewer, when it is
+                 installed beside mlsurf and a display, or xvfb-run, is
+                 there; --no-pictures skips them)
 A method that fails (CGAL's Poisson crashes on small or flat clouds) gets
 its error in its row; the others still run. The exit code is 0 when every
 method ran, 1 when some failed (the report is written either way).
@@ -84,19 +82,15 @@ std::string general(double x) {
   return buffer;
 }
 
-// Draws the mesh into `path`; returns why it could not, or "".
-std::string draw_picture(const std::string& path, const Triangle_mesh& mesh, const Point_cloud& input) {
-#ifdef MLSURF_HAVE_VIEWER
-  try {
-    viewer::write_mesh_picture(path, mesh, viewer::bounding_box(input.points));
-    return "";
-  } catch (const Error& e) {
-    return e.what();
-  }
-#else
-  (void)path, (void)mesh, (void)input;
-  return "mlsurf was built without its viewer";
-#endif
+// Draws the mesh file into `png` with mlsurf-view, the camera framed on the
+// input; returns why it could not, or "".
+std::string draw_picture(const std::string& png, const std::string& mesh_file, const Point_cloud& input) {
+  CGAL::Bbox_3 box;
+  for (const Point_3& p : input.points) box += p.bbox();
+  char frame[256];
+  std::snprintf(frame, sizeof frame, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", box.xmin(), box.ymin(), box.zmin(),
+                box.xmax(), box.ymax(), box.zmax());
+  return run_viewer({"--mesh", mesh_file, "--frame", frame, "--size", "480x360", "--screenshot", png});
 }
 
 std::string markdown(const std::string& input, std::size_t points, const std::string& reference,
@@ -256,7 +250,7 @@ int compare_command(int argc, char** argv) {
       run.self_intersections = count_self_intersections(result.mesh);
       if (reference) run.metrics = compare_meshes(result.mesh, *reference, metric_options);
       if (no_pictures.empty()) {
-        no_pictures = draw_picture((folder / (method + ".png")).string(), result.mesh, input.cloud);
+        no_pictures = draw_picture((folder / (method + ".png")).string(), (folder / run.mesh_file).string(), input.cloud);
         if (no_pictures.empty()) run.picture_file = method + ".png";
       }
       std::printf("%.2f s, %zu vertices, %s", run.report.total_seconds(), run.report.topology.vertices,

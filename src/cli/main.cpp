@@ -3,6 +3,7 @@
 
 #include "commands.h"
 #include "huge_pages.h"
+#include "viewer_process.h"
 
 #include <CGAL/version.h>
 #include <Eigen/Core>
@@ -41,6 +42,14 @@ large inputs); it leaves a GLIBC_TUNABLES you set alone (set it empty to opt out
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && !std::strcmp(argv[1], "view")) {  // the viewer's own program, before the huge-page restart
+    try {
+      mlsurf::cli::exec_viewer(argc - 2, argv + 2);
+    } catch (const mlsurf::Error& e) {
+      std::fprintf(stderr, "mlsurf view: error: %s\n", e.what());
+      return 1;
+    }
+  }
   mlsurf::cli::use_huge_pages(argv);
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
     std::fputs(usage, argc < 2 ? stderr : stdout);
@@ -60,7 +69,6 @@ int main(int argc, char** argv) {
     if (command == "sample") return mlsurf::cli::sample_command(argc - 2, argv + 2);
     if (command == "metrics") return mlsurf::cli::metrics_command(argc - 2, argv + 2);
     if (command == "compare") return mlsurf::cli::compare_command(argc - 2, argv + 2);
-    if (command == "view") return mlsurf::cli::view_command(argc - 2, argv + 2);
     std::fprintf(stderr, "mlsurf: unknown command '%s'\n\n%s", command.c_str(), usage);
     return 2;
   } catch (const mlsurf::Error& e) {

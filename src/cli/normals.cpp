@@ -13,7 +13,8 @@ namespace mlsurf::cli {
 static const char* normals_help = R"(usage: mlsurf normals INPUT -o OUTPUT.ply [options]
 
 Estimates an oriented unit normal per point and writes the points with their
-new normals as binary PLY.
+new normals in OUTPUT's format: binary PLY, "x y z nx ny nz" lines (.xyz,
+.pts, .txt) or NOFF (.off).
 
   --method M         pca (default) or jet (local quadric fit)
   --k K              neighbours per point (default 12)
@@ -53,6 +54,7 @@ int normals_command(int argc, char** argv) {
   }
   const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
   if (output.empty()) throw Error("give the output point cloud with -o FILE.ply (see --help)");
+  if (!is_point_path(output)) throw Error(output + ": unknown point format; use .ply, .xyz or .off");
   const Normal_estimation_options options = parse_normal_options(args, "--method");
   Input input = load_input(args.positional(0, "INPUT"));
   const std::vector<Vector_3> original = input.cloud.normals;

@@ -12,7 +12,8 @@ namespace mlsurf::cli {
 static const char* sample_help = R"(usage: mlsurf sample MESH -n N -o OUTPUT.ply [options]
 
 Draws N oriented points area-uniformly from a triangle mesh (.off, .obj,
-.ply), with a fixed seed, and writes them as binary PLY. Lengths are
+.ply), with a fixed seed, and writes them in OUTPUT's format: binary PLY,
+"x y z nx ny nz" lines (.xyz, .pts, .txt) or NOFF (.off). Lengths are
 fractions of the mesh's bounding-box diagonal.
 
   -n N               number of points (default 100000)
@@ -37,6 +38,7 @@ int sample_command(int argc, char** argv) {
   }
   const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
   if (output.empty()) throw Error("give the output point cloud with -o FILE.ply (see --help)");
+  if (!is_point_path(output)) throw Error(output + ": unknown point format; use .ply, .xyz or .off");
   Mesh_sample_options o;
   const int count = args.get_int("-n", 100000);
   if (count < 1) throw Error("-n must be positive");

@@ -1,14 +1,14 @@
-// `mlsurf view`: the interactive viewer, or one offscreen frame as PNG.
+// `mlsurf view` (the program mlsurf-view, which mlsurf starts): the
+// interactive viewer, or one offscreen frame as PNG.
 #include <mlsurf/error.h>
+#include <mlsurf/io.h>
 
+#include "../viewer/picture.h"
+#include "../viewer/viewer_app.h"
 #include "arguments.h"
 #include "commands.h"
 
-#ifdef MLSURF_HAVE_VIEWER
-#include "../viewer/picture.h"
-#include "../viewer/viewer_app.h"
-#endif
-
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -39,11 +39,15 @@ options:
   --size WxH         window or picture size (default 1280x800)
   --screenshot PNG   render one frame offscreen and exit (works under
                      xvfb-run); the pipeline runs to the end first
+  --mesh MESH        with --screenshot: a picture of the mesh file as it is,
+                     no INPUT, no reconstruction (mlsurf compare draws its
+                     pictures this way)
+  --frame X0,Y0,Z0,X1,Y1,Z1   the box --mesh's camera frames (default the
+                     mesh's bounding box), to show several meshes alike
 plus the options of 'mlsurf reconstruct' (--resolution, --radius, --degree,
 --estimate-normals, --k, --normal-method, ...).
 )";
 
-#ifdef MLSURF_HAVE_VIEWER
 namespace {
 
 std::array<int, 2> parse_size(const std::string& text) {
@@ -55,22 +59,47 @@ std::array<int, 2> parse_size(const std::string& text) {
   return {width, height};
 }
 
+viewer::Box parse_frame(const std::string& text) {
+  viewer::Box box;
+  char commas[5] = {}, extra = 0;
+  const int read = std::sscanf(text.c_str(), "%lf%c%lf%c%lf%c%lf%c%lf%c%lf%c", &box.min[0], &commas[0], &box.min[1],
+                               &commas[1], &box.min[2], &commas[2], &box.max[0], &commas[3], &box.max[1], &commas[4],
+                               &box.max[2], &extra);
+  bool valid = read == 11;
+  for (char c : commas) valid = valid && c == ',';
+  for (int a = 0; a < 3; ++a) valid = valid && std::isfinite(box.min[a]) && std::isfinite(box.max[a]);
+  if (!valid) throw Error("bad --frame '" + text + "'; give X0,Y0,Z0,X1,Y1,Z1");
+  if (!(box.diagonal() > 0)) throw Error("--frame '" + text + "' is a single point; give a box with extent");
+  return box;
+}
+
+// --mesh: one picture of a mesh file, framed on --frame or its own box.
+int write_mesh_file_picture(const Arguments& args) {
+  if (!args.has("--screenshot")) throw Error("--mesh draws a picture: give --screenshot PNG too");
+  if (!args.positionals().empty()) throw Error("--mesh takes no INPUT: the mesh is shown as it is");
+  const std::string mesh_file = args.get("--mesh"), png = args.get("--screenshot");
+  const Triangle_mesh mesh = read_mesh(mesh_file);
+  if (mesh.triangles.empty()) throw Error(mesh_file + ": no triangles to draw");
+  const viewer::Box frame = args.has("--frame") ? parse_frame(args.get("--frame")) : viewer::bounding_box(mesh.vertices);
+  const auto size = args.has("--size") ? parse_size(args.get("--size")) : std::array<int, 2>{480, 360};
+  viewer::write_mesh_picture(png, mesh, frame, size[0], size[1]);
+  std::printf("%s -> %s (%dx%d)\n", mesh_file.c_str(), png.c_str(), size[0], size[1]);
+  return 0;
+}
+
 }  // namespace
-#endif
 
 int view_command(int argc, char** argv) {
   std::set<std::string> values = reconstruction_value_options(), flags = reconstruction_flags();
-  values.insert({"--method", "--second", "--view", "--slice", "--size", "--screenshot"});
+  values.insert({"--method", "--second", "--view", "--slice", "--size", "--screenshot", "--mesh", "--frame"});
   flags.insert({"--normals", "--wireframe", "--no-slice"});
   Arguments args("view", argc, argv, values, flags);
   if (args.help()) {
     std::fputs(view_help, stdout);
     return 0;
   }
-#ifndef MLSURF_HAVE_VIEWER
-  throw Error("this mlsurf was built without the viewer; install libglfw3-dev libimgui-dev libepoxy-dev libstb-dev "
-              "(scripts/setup does) and reconfigure with -DMLSURF_BUILD_VIEWER=ON");
-#else
+  if (args.has("--mesh")) return write_mesh_file_picture(args);
+  if (args.has("--frame")) throw Error("--frame belongs to --mesh");
   viewer::Viewer_options options;
   if (args.positionals().size() > 1) throw Error("give at most one INPUT (see --help)");
   if (!args.positionals().empty()) options.input = args.positionals()[0];
@@ -118,7 +147,6 @@ int view_command(int argc, char** argv) {
   }
   viewer::run_viewer(options);
   return 0;
-#endif
 }
 
 }  // namespace mlsurf::cli

@@ -98,6 +98,31 @@ std::string mesh_as_ply(const Triangle_mesh& m, bool ascii) {
   return out;
 }
 
+// The binary PLY of a point cloud: float coordinates, then normals and
+// colours where given.
+std::string points_as_ply(const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
+                          const std::vector<Rgb>& colors) {
+  std::string out = ply_header("binary_little_endian", points.size(), !normals.empty(), !colors.empty(), 0, false,
+                               "float");
+  out.reserve(out.size() + points.size() * (normals.empty() ? 12 : 24) + colors.size() * 3);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (int c = 0; c < 3; ++c) put(out, float(points[i][c]));
+    if (!normals.empty())
+      for (int c = 0; c < 3; ++c) put(out, float(normals[i][c]));
+    if (!colors.empty())
+      for (std::uint8_t c : colors[i]) put(out, c);
+  }
+  return out;
+}
+
+// "x y z [nx ny nz]" per line, as read_points() reads .xyz, .pts and .txt.
+std::string points_as_xyz(const Triangle_mesh& cloud) {
+  std::ostringstream s;
+  s.precision(17);
+  put_text_body(s, cloud);
+  return s.str();
+}
+
 }  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& content) {
@@ -135,20 +160,27 @@ void write_mesh(const std::string& path, const Triangle_mesh& mesh, bool ascii) 
   else throw Error(path + ": unknown mesh format '." + ext + "'; use .off, .obj or .ply");
 }
 
+bool is_point_path(const std::string& path) {
+  const std::string ext = internal::lower_extension(path);
+  return ext == "ply" || ext == "off" || ext == "xyz" || ext == "pts" || ext == "txt";
+}
+
 void write_points(const std::string& path, const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
                   const std::vector<Rgb>& colors) {
   if ((!normals.empty() && normals.size() != points.size()) || (!colors.empty() && colors.size() != points.size()))
     throw Error(path + ": normals and colours must be empty or one per point");
-  std::string out = ply_header("binary_little_endian", points.size(), !normals.empty(), !colors.empty(), 0, false,
-                               "float");
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    for (int c = 0; c < 3; ++c) put(out, float(points[i][c]));
-    if (!normals.empty())
-      for (int c = 0; c < 3; ++c) put(out, float(normals[i][c]));
-    if (!colors.empty())
-      for (std::uint8_t c : colors[i]) put(out, c);
+  const std::string ext = internal::lower_extension(path);
+  if (ext == "ply") {
+    write_file_atomically(path, points_as_ply(points, normals, colors));
+    return;
   }
-  write_file_atomically(path, out);
+  if (!is_point_path(path))
+    throw Error(path + ": unknown point format '." + ext + "'; use .ply, .xyz (or .pts, .txt) or .off");
+  if (!colors.empty()) throw Error(path + ": coloured points need .ply");
+  Triangle_mesh cloud;  // no triangles: the OFF and xyz text bodies are its vertex lines
+  cloud.vertices = points;
+  cloud.normals = normals;
+  write_file_atomically(path, ext == "off" ? mesh_as_off(cloud) : points_as_xyz(cloud));
 }
 
 }  // namespace mlsurf
