@@ -81,6 +81,11 @@ struct Scratch {
   std::vector<double> out;
   std::vector<int> pending;  // lattice indices of xs
   std::vector<std::array<int, 6>> cubes, next;  // lo[3], hi[3] (Cube)
+  // Values of the brick's own nodes donated by its neighbours (Finished_bricks).
+  float gift[Grid_values::brick_nodes];
+  bool has_gift[Grid_values::brick_nodes] = {};
+  std::vector<std::uint16_t> gifted;                // the nodes whose has_gift is set
+  std::vector<std::pair<std::uint16_t, float>> received, giving[8];  // giving[d]: for the +1 neighbour d
   std::size_t evaluated = 0;
 };
 
@@ -88,15 +93,43 @@ int lattice_index(int x, int y, int z) { return (z * lattice + y) * lattice + x;
 
 // A brick's +1 faces are nodes of up to seven neighbour bricks, which would
 // evaluate most of them again (hound.off at 200: a third of all evaluations
-// fell on those faces). A finished brick publishes which of its own nodes it
-// evaluated exactly; a brick reaching such a node reads the value instead.
+// fell on those faces). A brick publishes each of its own nodes as it
+// evaluates it exactly (the value, then its bit with release); a brick
+// reaching such a node reads the value instead.
 // Bricks run in decreasing key order, so the +1 neighbours are usually done.
 // The values do not depend on which brick evaluates a node (every evaluation
 // is rounded to float, as it is stored), so neither does any decision.
+//
+// With two threads the owner is often not done: the other thread holds it in
+// its chunk, or is filling it (hound.off at 200: 3.3% more evaluations than
+// with one). The brick that evaluated the owner's nodes then donates them,
+// and the owner, before it evaluates what it requested, takes the donated
+// values instead. A donation is only a cache of values: which nodes the
+// owner requests, and so every decision, stays its own.
 struct Finished_bricks {
-  explicit Finished_bricks(std::size_t bricks) : finished(bricks), exact(bricks) {}
+  using Donation = std::vector<std::pair<std::uint16_t, float>>;  // (own node, value)
+  explicit Finished_bricks(std::size_t bricks) : finished(bricks), exact(bricks), busy(bricks), donated(bricks) {}
   std::vector<std::atomic<bool>> finished;
-  std::vector<std::array<std::uint64_t, Grid_values::brick_nodes / 64>> exact;  // bit per own node
+  std::vector<std::array<std::atomic<std::uint64_t>, Grid_values::brick_nodes / 64>> exact;  // bit per own node
+  std::vector<std::atomic<bool>> busy;  // a spin lock per brick's donations: held for a few stores
+  std::vector<Donation> donated;
+
+  // Hands `nodes` to brick `owner`, unless it is finished.
+  void donate(std::size_t owner, const Donation& nodes) {
+    if (finished[owner].load(std::memory_order_acquire)) return;
+    while (busy[owner].exchange(true, std::memory_order_acquire)) {
+    }
+    donated[owner].insert(donated[owner].end(), nodes.begin(), nodes.end());
+    busy[owner].store(false, std::memory_order_release);
+  }
+  // Moves what brick `slot` was given since the last call into `into`.
+  void collect(std::size_t slot, Donation& into) {
+    into.clear();
+    while (busy[slot].exchange(true, std::memory_order_acquire)) {
+    }
+    std::swap(into, donated[slot]);
+    busy[slot].store(false, std::memory_order_release);
+  }
 };
 
 // A cube of the brick's lattice: lo[3] then hi[3]. Corner k takes hi on axis
@@ -228,23 +261,73 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
   for (int a = 0; a < 3; ++a) first[a] = b[a] * B, extent[a] = std::min(B, grid.cells[a] - first[a]);
   long neighbour[8];  // slot of brick b + (bit 0, bit 1, bit 2) of the index, or -1
   for (int d = 1; d < 8; ++d) neighbour[d] = values.slot(b[0] + (d & 1), b[1] + (d >> 1 & 1), b[2] + (d >> 2 & 1));
-  // The value of a +1 face node from the finished neighbour that owns it.
+  // The value of a +1 face node from the neighbour that owns it, once published.
   auto published = [&](int x, int y, int z, double& value) {
     const int d = (x == B) | (y == B) << 1 | (z == B) << 2;
     const long owner = neighbour[d];
-    if (owner < 0 || !finished.finished[std::size_t(owner)].load(std::memory_order_acquire)) return false;
+    if (owner < 0) return false;
     const int local = Grid_values::local_index(x % B, y % B, z % B);
-    if (!(finished.exact[std::size_t(owner)][std::size_t(local / 64)] >> (local % 64) & 1)) return false;
+    const std::uint64_t word = finished.exact[std::size_t(owner)][std::size_t(local / 64)].load(std::memory_order_acquire);
+    if (!(word >> (local % 64) & 1)) return false;
     value = values.brick_values(std::size_t(owner))[local];
     return true;
   };
+  std::array<std::uint64_t, Grid_values::brick_nodes / 64> publishing{};
+  auto publish = [&] {  // the bits of the own nodes just stored into v
+    for (std::size_t w = 0; w < publishing.size(); ++w)
+      if (publishing[w]) finished.exact[slot][w].fetch_or(publishing[w], std::memory_order_release), publishing[w] = 0;
+  };
   std::fill(std::begin(s.state), std::end(s.state), char(unknown));
-  auto flush = [&] {  // evaluates the pending nodes as one cluster
+  // Drops the pending nodes whose values arrived since they were requested:
+  // own nodes donated, face nodes their owner published meanwhile.
+  auto drop_known = [&] {
+    finished.collect(slot, s.received);
+    for (const auto& [local, value] : s.received)
+      if (!s.has_gift[local]) s.gift[local] = value, s.has_gift[local] = true, s.gifted.push_back(local);
+    std::size_t kept = 0;
+    for (std::size_t m = 0; m < s.pending.size(); ++m) {
+      const int q = s.pending[m];
+      const int x = q % lattice, y = q / lattice % lattice, z = q / (lattice * lattice);
+      if (x < B && y < B && z < B) {
+        if (s.has_gift[Grid_values::local_index(x, y, z)]) {
+          s.value[q] = double(s.gift[Grid_values::local_index(x, y, z)]);
+          continue;
+        }
+      } else if (published(x, y, z, s.value[q])) {
+        continue;
+      }
+      s.xs[kept] = s.xs[m], s.pending[kept] = q, ++kept;
+    }
+    s.xs.resize(kept), s.pending.resize(kept);
+  };
+  auto flush = [&] {  // evaluates the pending nodes as one cluster; donates those of unfinished neighbours
+    drop_known();
     s.evaluated += s.xs.size();
     s.out.resize(s.xs.size());
     evaluate(s.xs.data(), s.xs.size(), s.out.data());
-    for (std::size_t m = 0; m < s.xs.size(); ++m)
-      s.value[s.pending[m]] = double(float(s.out[m])), s.state[s.pending[m]] = exact;
+    bool giving = false;
+    for (std::size_t m = 0; m < s.xs.size(); ++m) {
+      const int q = s.pending[m];
+      const float value = float(s.out[m]);
+      s.value[q] = double(value), s.state[q] = exact;
+      const int x = q % lattice, y = q / lattice % lattice, z = q / (lattice * lattice);
+      const int d = (x == B) | (y == B) << 1 | (z == B) << 2;
+      if (d == 0) {
+        const int local = Grid_values::local_index(x, y, z);
+        v[local] = value;
+        publishing[std::size_t(local / 64)] |= std::uint64_t(1) << (local % 64);
+      } else if (neighbour[d] >= 0) {  // a +1 face node whose owner had not published it
+        s.giving[d].emplace_back(std::uint16_t(Grid_values::local_index(x % B, y % B, z % B)), value);
+        giving = true;
+      }
+    }
+    publish();
+    if (giving)
+      for (int d = 1; d < 8; ++d)
+        if (!s.giving[d].empty()) {
+          finished.donate(std::size_t(neighbour[d]), s.giving[d]);
+          s.giving[d].clear();
+        }
     s.xs.clear();
     s.pending.clear();
   };
@@ -253,6 +336,13 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
     if (s.state[q] == exact) return;
     s.state[q] = exact;  // claimed; the value arrives with flush()
     if ((x == B || y == B || z == B) && published(x, y, z, s.value[q])) return;
+    if (x < B && y < B && z < B) {
+      const int local = Grid_values::local_index(x, y, z);
+      if (s.has_gift[local]) {
+        s.value[q] = double(s.gift[local]);
+        return;
+      }
+    }
     s.xs.push_back(grid.node(first[0] + x, first[1] + y, first[2] + z));
     s.pending.push_back(q);
   };
@@ -290,15 +380,20 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
     }
     flush();  // what the last cubes requested
   }
-  auto& exact_nodes = finished.exact[slot];
-  exact_nodes.fill(0);
+  // The rest: interpolated nodes, and exact ones that came as gifts.
+  std::array<std::uint64_t, Grid_values::brick_nodes / 64> stored;
+  for (std::size_t w = 0; w < stored.size(); ++w) stored[w] = finished.exact[slot][w].load(std::memory_order_relaxed);
   for (int z = 0; z <= std::min(extent[2], B - 1); ++z)
     for (int y = 0; y <= std::min(extent[1], B - 1); ++y)
       for (int x = 0; x <= std::min(extent[0], B - 1); ++x) {
         const int q = lattice_index(x, y, z), local = Grid_values::local_index(x, y, z);
-        if (s.state[q] != unknown) v[local] = float(s.value[q]);
-        if (s.state[q] == exact) exact_nodes[std::size_t(local / 64)] |= std::uint64_t(1) << (local % 64);
+        if (s.state[q] == unknown || stored[std::size_t(local / 64)] >> (local % 64) & 1) continue;
+        v[local] = float(s.value[q]);
+        if (s.state[q] == exact) publishing[std::size_t(local / 64)] |= std::uint64_t(1) << (local % 64);
       }
+  publish();
+  for (std::uint16_t local : s.gifted) s.has_gift[local] = false;
+  s.gifted.clear();
   finished.finished[slot].store(true, std::memory_order_release);
 }
 
@@ -323,7 +418,9 @@ void find_unsafe_nodes(const Grid_values& values, std::size_t slot, const Finish
     for (int y = 0; y < B; ++y)
       for (int x = 0; x < B; ++x) {
         const int local = Grid_values::local_index(x, y, z);
-        if (exact_nodes[std::size_t(local / 64)] >> (local % 64) & 1 || std::isnan(v[local])) continue;
+        if (exact_nodes[std::size_t(local / 64)].load(std::memory_order_relaxed) >> (local % 64) & 1 ||
+            std::isnan(v[local]))
+          continue;
         const bool negative = v[local] < 0;
         bool unsafe_here = false;
         for (int a = 0; a < 3 && !unsafe_here; ++a)
@@ -401,7 +498,8 @@ std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::si
         float* v = values.brick_values(slot);
         for (std::size_t m = 0; m < nodes.size(); ++m) {
           v[nodes[m]] = float(out[m]);
-          finished.exact[slot][std::size_t(nodes[m] / 64)] |= std::uint64_t(1) << (nodes[m] % 64);
+          finished.exact[slot][std::size_t(nodes[m] / 64)].fetch_or(std::uint64_t(1) << (nodes[m] % 64),
+                                                                     std::memory_order_relaxed);
         }
       }
     }
