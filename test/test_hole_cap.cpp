@@ -1,6 +1,7 @@
 // The winding number against brute force and its own derivative, and the hole
 // cap it gives the MLS function: open ends closed near their rim, outliers'
-// phantom shells gone, closed samples unchanged.
+// phantom shells gone, outside pockets inside the solid filled on request,
+// closed samples unchanged.
 #include "../src/core/threads.h"
 #include "../src/core/winding_number.h"
 
@@ -48,6 +49,21 @@ Point_cloud open_tube(std::size_t count) {
       tube.normals.push_back(all.normals[i]);
     }
   return tube;
+}
+
+// A unit sphere with a small disc of points inside it, normals along +x:
+// the fragment of an inner shell, as where hound.off's shells overlap. On
+// the disc's +x side the fit says outside as far as the disc's sites reach.
+Point_cloud sphere_with_inner_disc() {
+  Point_cloud cloud = sample_shape(*make_sphere(), {4000, 3});
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int i = 0; i < 400; ++i) {
+    const double r = 0.1 * std::sqrt(unit(random)), angle = 2 * M_PI * unit(random);
+    cloud.points.emplace_back(0, r * std::cos(angle), r * std::sin(angle));
+    cloud.normals.emplace_back(1, 0, 0);
+  }
+  return cloud;
 }
 
 // The vertices with |z| below `z`, sorted.
@@ -214,4 +230,59 @@ TEST(HoleCap, GradientMatchesCentralDifferencesWhereItCaps) {
     }
   }
   EXPECT_GT(capped, 3);
+}
+
+TEST(HoleCap, FillsOutsidePocketsInsideTheSolid) {
+  // On the disc's axis, inside the sphere and farther than the margin δ from
+  // the disc, the plain fit is positive (a pocket of outside in the solid);
+  // the winding number there is about 1 (the sphere's, less the small disc's
+  // solid angle), so the capped function is negative.
+  const Point_cloud cloud = sphere_with_inner_disc();
+  Mls_options filling;
+  filling.fill_pockets = true;
+  const Mls_implicit_function_3 f(cloud, filling);
+  Mls_options plain;
+  plain.cap_holes = false;
+  const Mls_implicit_function_3 fit(cloud, plain);
+  const double margin = f.hole_margin();
+  ASSERT_GT(margin, 0);
+  int pocket = 0;
+  for (double x = 1.5 * margin; x < 0.5; x += 0.02) {
+    const Point_3 p(x, 0.01, -0.01);
+    pocket += fit(p) > 0;
+    EXPECT_LT(f(p), 0) << p;
+  }
+  EXPECT_GT(pocket, 3);  // the fit did grow the pocket
+  const Mls_implicit_function_3 by_default(cloud);  // the hole cap alone leaves it
+  EXPECT_EQ(by_default(Point_3(0.3, 0.01, -0.01)), fit(Point_3(0.3, 0.01, -0.01)));
+  // Near the data nothing changes: the disc's own zero set stays.
+  for (double x = -0.3 * margin; x <= 0.3 * margin; x += 0.1 * margin) {
+    const Point_3 p(x, 0.02, 0.01);
+    EXPECT_EQ(f(p), fit(p)) << p;
+  }
+}
+
+TEST(HoleCap, GradientMatchesCentralDifferencesWhereItFills) {
+  const Point_cloud cloud = sphere_with_inner_disc();
+  Mls_options filling;
+  filling.fill_pockets = true;
+  const Mls_implicit_function_3 f(cloud, filling);
+  Mls_options plain;
+  plain.cap_holes = false;
+  const Mls_implicit_function_3 fit(cloud, plain);
+  int filled = 0;
+  for (double x = 0.15; x < 0.5; x += 0.03) {
+    const Point_3 p(x, 0.013, -0.007);
+    if (f(p) == fit(p)) continue;
+    ++filled;
+    EXPECT_LT(f(p), fit(p));
+    Vector_3 g;
+    f.value_and_gradient(p, &g);
+    const double e = 1e-6;
+    for (int a = 0; a < 3; ++a) {
+      const Vector_3 step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
+      EXPECT_NEAR(g[a], (f(p + step) - f(p - step)) / (2 * e), 0.02 + 0.02 * std::abs(g[a])) << p << " axis " << a;
+    }
+  }
+  EXPECT_GT(filled, 3);
 }

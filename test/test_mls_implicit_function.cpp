@@ -69,7 +69,8 @@ TEST(MlsImplicitFunction, ConstraintMlsReproducesPolynomialsOfItsDegree) {
     set.sources.assign(set.size(), 0);
     set.kinds.assign(set.size(), Constraint_set::Kind::surface);
     Mls_options o = options(Method::constraint, degree);
-    o.far_field_weight = 0;  // the textbook fit
+    o.far_field_weight = 0;  // the textbook fit,
+    o.cap_holes = false;     // with no winding-number cap: these values are not the sphere's
     o.radius = Relative_length{Relative_length::Unit::absolute, 0.4};
     const Mls_implicit_function_3 f(cloud, set, o);
     for (const Point_3& x : random_points(200, 0.6, 3)) {

@@ -87,6 +87,16 @@ struct Mls_options {
   /// points (about two supports) stay open as a hollow: the band's outer
   /// region reaches in (doc/method.md, section 2c).
   bool cap_holes = true;
+  /// With cap_holes, also its mirror image: where f > 0 (the fit says
+  /// outside) farther than δ from the data but w > ¾, g = min(f,
+  /// −min(d − δ, d(w − ¾)/¼)) turns it negative. It fills the outside pockets
+  /// that overlapping shells grow inside the solid, about a support from the
+  /// data (hound.off, whose head and jaw shells overlap: F@1% at 256 0.9728
+  /// → 0.9768, Open3D's screened Poisson 0.9742), for a winding-number query
+  /// at most nodes outside (hound.off at 200: evaluate stage +14% at one
+  /// thread, +22% at two), hence off by default. Meshes of the other
+  /// assignment files are unchanged (horse.off: one inner pocket less).
+  bool fill_pockets = false;
   /// δ of cap_holes: no point nearer than this to an input point is capped
   /// unless f puts it deeper inside than δ − d.
   Relative_length hole_margin{Relative_length::Unit::spacing, 2.0};

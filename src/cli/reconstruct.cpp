@@ -51,6 +51,11 @@ function:
                      (by default f is cut where the points' winding number
                      falls below 1/4, farther than --hole-margin from them)
   --hole-margin L    no point nearer than L to the data is capped (default 2s)
+  --fill-pockets     also fill the fit's outside pockets inside the solid
+                     (where the winding number exceeds 3/4, farther than
+                     --hole-margin from the data), as overlapping shells
+                     grow them; costs a winding-number query at most nodes
+                     outside (hound.off: a sixth more evaluation time)
 grid:
   --resolution N     N cells along the longest side of the data and its band
                      (plus a padding cell each side), or NX,NY,NZ per axis

@@ -186,6 +186,7 @@ struct Mls_implicit_function_3::State {
   double prior_weight = 0;    // λ₀ = far_field_weight × W_ref
   std::unique_ptr<internal::Winding_number> winding;  // with cap_holes only
   double hole_margin = 0;     // δ: nothing nearer than this to an input point is capped
+  bool fill_pockets = false;  // Mls_options::fill_pockets
   double smallest_support = 0;  // of any site
   // τ: the cap's winding number. At ½ (where a Poisson indicator would close
   // a hole) it cut into hound.off's sparse stretches, where the fit is right
@@ -319,28 +320,38 @@ struct Mls_implicit_function_3::State {
     return std::sqrt(offset.squared_length());
   }
 
-  // The hole cap (Mls_options::cap_holes): where f < 0,
-  // g = max(f, min(d − δ, d(1 − w/τ))), d the distance to the nearest input
-  // point and w the winding number; elsewhere g = f. g is continuous except
-  // on f = 0 where the cap is positive, a removed sheet, and there it is ≥ 0
-  // on both sides, so no zero crossing and no sign proof of the grid changes
-  // (a positive g still bounds a positive region; a negative g is a negative
-  // f and a negative cap, each bounding its own).
+  // The winding-number cap (Mls_options::cap_holes), d the distance to the
+  // nearest input point, w the winding number, τ its level:
+  // - where f < 0, g = max(f, min(d − δ, d(1 − w/τ))): positive only farther
+  //   than δ from the data where w < τ, across holes in the sample;
+  // - with fill_pockets, where f > 0, g = min(f, −min(d − δ, d(w − (1 − τ))/τ)):
+  //   negative only farther than δ from the data where w > 1 − τ, the fit's
+  //   outside pockets inside the solid (overlapping shells grow them).
+  // Elsewhere g = f. g is continuous except on f = 0 where the cap is
+  // positive (the fill negative), a removed sheet, and there it keeps that
+  // sign on both sides, so no zero crossing and no sign proof of the grid
+  // changes (a g of f's sign bounds f's region; one of the cap's sign, the
+  // cap's).
   double capped(const Point_3& x, double f, const Support_sites& nb, Vector_3* gradient) const {
-    if (!(f < 0)) return f;
+    if (!(f < 0) && !(fill_pockets && f > 0)) return f;
+    const bool fill = f > 0;  // the mirror image: work on −f and −g
+    const double h = fill ? -f : f;
     Vector_3 offset;
     const double d = nearest_point(x, nb, offset);
-    if (d - hole_margin <= f) return f;  // within δ of the data
+    if (d - hole_margin <= h) return f;  // within δ of the data
     Vector_3 grad_w;
     const double w = (*winding)(x, gradient ? &grad_w : nullptr);
-    const double solid = d * (1 - w / hole_level);  // negative where w > τ, |·| = d at w = 0
+    const double outside = fill ? 1 - w : w;  // the winding number of the other side
+    const double solid = d * (1 - outside / hole_level);  // of h's sign where outside > τ, |·| = d at outside = 0
     const double cap = std::min(d - hole_margin, solid);
-    if (cap <= f) return f;
+    if (cap <= h) return f;
     if (gradient) {
       const Vector_3 unit = d > 0 ? offset / d : CGAL::NULL_VECTOR;
-      *gradient = d - hole_margin <= solid ? unit : (1 - w / hole_level) * unit - (d / hole_level) * grad_w;
+      const Vector_3 grad_outside = fill ? -grad_w : grad_w;
+      const Vector_3 g = d - hole_margin <= solid ? unit : (1 - outside / hole_level) * unit - (d / hole_level) * grad_outside;
+      *gradient = fill ? -g : g;
     }
-    return cap;
+    return fill ? -cap : cap;
   }
 
   // The weighted fit at x (or the far field where it is ill-posed).
@@ -579,6 +590,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   if (options.cap_holes) {
     state->winding = std::make_unique<internal::Winding_number>(cloud.points, state->normals, distances.kth);
     state->hole_margin = options.hole_margin.resolve(state->stats.mean_spacing, state->stats.diagonal);
+    state->fill_pockets = options.fill_pockets;
   }
   state_ = std::move(state);
 }

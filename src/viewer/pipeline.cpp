@@ -50,7 +50,7 @@ bool same_fit(const Pipeline_parameters& a, const Pipeline_parameters& b) {
          x.rimls_sigma_r == y.rimls_sigma_r && x.rimls_sigma_n == y.rimls_sigma_n &&
          x.rimls_iterations == y.rimls_iterations && x.max_halvings == y.max_halvings &&
          x.far_field_weight == y.far_field_weight && x.neighbour_search == y.neighbour_search &&
-         x.cap_holes == y.cap_holes && same_length(x.hole_margin, y.hole_margin);
+         x.cap_holes == y.cap_holes && x.fill_pockets == y.fill_pockets && same_length(x.hole_margin, y.hole_margin);
 }
 
 bool same_sample(const Pipeline_parameters& a, const Pipeline_parameters& b) {

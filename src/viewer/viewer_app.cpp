@@ -312,6 +312,12 @@ class Viewer_app {
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("cut the fit off across holes in the sample, where the points' winding\n"
                         "number falls below 1/4 (--no-hole-cap turns it off)");
+    if (mls.cap_holes) {
+      ImGui::Checkbox("fill pockets", &mls.fill_pockets);
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("fill the fit's outside pockets inside the solid, where the winding\n"
+                          "number exceeds 3/4 (--fill-pockets)");
+    }
     int search = int(mls.neighbour_search);
     if (ImGui::Combo("neighbours", &search, "kd-tree\0brute force\0"))
       mls.neighbour_search = Point_index::Search(search);
