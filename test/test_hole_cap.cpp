@@ -66,6 +66,29 @@ Point_cloud sphere_with_inner_disc() {
   return cloud;
 }
 
+Mls_options pocket_filling() {
+  Mls_options o;
+  o.fill_pockets = true;
+  return o;
+}
+
+Mls_options no_cap() {
+  Mls_options o;
+  o.cap_holes = false;
+  return o;
+}
+
+// ∇f(x) against central differences of f, step 1e-6.
+void expect_gradient_near_central_differences(const Mls_implicit_function_3& f, const Point_3& x) {
+  Vector_3 g;
+  f.value_and_gradient(x, &g);
+  const double e = 1e-6;
+  for (int a = 0; a < 3; ++a) {
+    const Vector_3 step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
+    EXPECT_NEAR(g[a], (f(x + step) - f(x - step)) / (2 * e), 0.02 + 0.02 * std::abs(g[a])) << x << " axis " << a;
+  }
+}
+
 // The vertices with |z| below `z`, sorted.
 std::vector<Point_3> vertices_below(const Triangle_mesh& mesh, double z) {
   std::vector<Point_3> out;
@@ -221,13 +244,7 @@ TEST(HoleCap, GradientMatchesCentralDifferencesWhereItCaps) {
     if (f(x) == fit(x)) continue;
     ++capped;
     EXPECT_GT(f(x), fit(x));
-    Vector_3 g;
-    f.value_and_gradient(x, &g);
-    const double e = 1e-6;
-    for (int a = 0; a < 3; ++a) {
-      const Vector_3 step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
-      EXPECT_NEAR(g[a], (f(x + step) - f(x - step)) / (2 * e), 0.02 + 0.02 * std::abs(g[a])) << x << " axis " << a;
-    }
+    expect_gradient_near_central_differences(f, x);
   }
   EXPECT_GT(capped, 3);
 }
@@ -238,12 +255,7 @@ TEST(HoleCap, FillsOutsidePocketsInsideTheSolid) {
   // the winding number there is about 1 (the sphere's, less the small disc's
   // solid angle), so the capped function is negative.
   const Point_cloud cloud = sphere_with_inner_disc();
-  Mls_options filling;
-  filling.fill_pockets = true;
-  const Mls_implicit_function_3 f(cloud, filling);
-  Mls_options plain;
-  plain.cap_holes = false;
-  const Mls_implicit_function_3 fit(cloud, plain);
+  const Mls_implicit_function_3 f(cloud, pocket_filling()), fit(cloud, no_cap());
   const double margin = f.hole_margin();
   ASSERT_GT(margin, 0);
   int pocket = 0;
@@ -264,25 +276,14 @@ TEST(HoleCap, FillsOutsidePocketsInsideTheSolid) {
 
 TEST(HoleCap, GradientMatchesCentralDifferencesWhereItFills) {
   const Point_cloud cloud = sphere_with_inner_disc();
-  Mls_options filling;
-  filling.fill_pockets = true;
-  const Mls_implicit_function_3 f(cloud, filling);
-  Mls_options plain;
-  plain.cap_holes = false;
-  const Mls_implicit_function_3 fit(cloud, plain);
+  const Mls_implicit_function_3 f(cloud, pocket_filling()), fit(cloud, no_cap());
   int filled = 0;
   for (double x = 0.15; x < 0.5; x += 0.03) {
     const Point_3 p(x, 0.013, -0.007);
     if (f(p) == fit(p)) continue;
     ++filled;
     EXPECT_LT(f(p), fit(p));
-    Vector_3 g;
-    f.value_and_gradient(p, &g);
-    const double e = 1e-6;
-    for (int a = 0; a < 3; ++a) {
-      const Vector_3 step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
-      EXPECT_NEAR(g[a], (f(p + step) - f(p - step)) / (2 * e), 0.02 + 0.02 * std::abs(g[a])) << p << " axis " << a;
-    }
+    expect_gradient_near_central_differences(f, p);
   }
   EXPECT_GT(filled, 3);
 }
