@@ -67,8 +67,9 @@ viewer::Box parse_frame(const std::string& text) {
                                &box.max[2], &extra);
   bool valid = read == 11;
   for (char c : commas) valid = valid && c == ',';
-  for (int a = 0; a < 3; ++a) valid = valid && std::isfinite(box.min[a]) && std::isfinite(box.max[a]);
-  if (!valid) throw Error("bad --frame '" + text + "'; give X0,Y0,Z0,X1,Y1,Z1");
+  for (int a = 0; a < 3; ++a)
+    valid = valid && std::isfinite(box.min[a]) && std::isfinite(box.max[a]) && box.min[a] <= box.max[a];
+  if (!valid) throw Error("bad --frame '" + text + "'; give X0,Y0,Z0,X1,Y1,Z1 with X0 <= X1, Y0 <= Y1, Z0 <= Z1");
   if (!(box.diagonal() > 0)) throw Error("--frame '" + text + "' is a single point; give a box with extent");
   return box;
 }
