@@ -332,26 +332,41 @@ struct Mls_implicit_function_3::State {
   // sign on both sides, so no zero crossing and no sign proof of the grid
   // changes (a g of f's sign bounds f's region; one of the cap's sign, the
   // cap's).
-  double capped(const Point_3& x, double f, const Support_sites& nb, Vector_3* gradient) const {
-    if (!(f < 0) && !(fill_pockets && f > 0)) return f;
-    const bool fill = f > 0;  // the mirror image: work on −f and −g
-    const double h = fill ? -f : f;
-    Vector_3 offset;
-    const double d = nearest_point(x, nb, offset);
-    if (d - hole_margin <= h) return f;  // within δ of the data
-    Vector_3 grad_w;
-    const double w = (*winding)(x, gradient ? &grad_w : nullptr);
+  //
+  // In two steps, so that a cluster's winding numbers can be summed in one
+  // traversal: cap_query() says whether g needs w at x (else g = f), and
+  // cap() gives g from it.
+  struct Cap_query {
+    double f = 0, d = 0;
+    Vector_3 offset;  // x minus the nearest input point
+  };
+  bool cap_query(const Point_3& x, double f, const Support_sites& nb, Cap_query& q) const {
+    if (!(f < 0) && !(fill_pockets && f > 0)) return false;
+    q.f = f;
+    q.d = nearest_point(x, nb, q.offset);
+    return q.d - hole_margin > (f > 0 ? -f : f);  // else within δ of the data: g = f
+  }
+  double cap(const Cap_query& q, double w, const Vector_3& grad_w, Vector_3* gradient) const {
+    const bool fill = q.f > 0;  // the mirror image: work on −f and −g
+    const double h = fill ? -q.f : q.f, d = q.d;
     const double outside = fill ? 1 - w : w;  // the winding number of the other side
     const double solid = d * (1 - outside / hole_level);  // of h's sign where outside > τ, |·| = d at outside = 0
-    const double cap = std::min(d - hole_margin, solid);
-    if (cap <= h) return f;
+    const double capped = std::min(d - hole_margin, solid);
+    if (capped <= h) return q.f;
     if (gradient) {
-      const Vector_3 unit = d > 0 ? offset / d : CGAL::NULL_VECTOR;
+      const Vector_3 unit = d > 0 ? q.offset / d : CGAL::NULL_VECTOR;
       const Vector_3 grad_outside = fill ? -grad_w : grad_w;
       const Vector_3 g = d - hole_margin <= solid ? unit : (1 - outside / hole_level) * unit - (d / hole_level) * grad_outside;
       *gradient = fill ? -g : g;
     }
-    return fill ? -cap : cap;
+    return fill ? -capped : capped;
+  }
+  double capped(const Point_3& x, double f, const Support_sites& nb, Vector_3* gradient) const {
+    Cap_query q;
+    if (!cap_query(x, f, nb, q)) return f;
+    Vector_3 grad_w;
+    const double w = (*winding)(x, gradient ? &grad_w : nullptr);
+    return cap(q, w, grad_w, gradient);
   }
 
   // The weighted fit at x (or the far field where it is ill-posed).
@@ -646,9 +661,21 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
   Point_3 centre;
   const double radius = reach(0, n, centre);
   state_->sites_index().within_radius(centre, radius, candidates);
+  // The nodes whose cap needs the winding number wait for it, so that one
+  // traversal of its tree serves them all (Winding_number::evaluate).
+  thread_local std::vector<State::Cap_query> waiting;
+  thread_local std::vector<std::uint32_t> waiting_nodes;
+  waiting.clear(), waiting_nodes.clear();
   auto evaluate_one = [&](std::size_t i, const Candidate_sites& list) {
-    const double v = state_->evaluate(xs[i], list, nb, gradients ? gradients + i : nullptr);
-    if (values) values[i] = v;
+    Vector_3* gradient = gradients ? gradients + i : nullptr;
+    const double v = state_->fitted(xs[i], list, nb, gradient);
+    State::Cap_query q;
+    if (state_->winding && state_->cap_query(xs[i], v, nb, q)) {
+      waiting.push_back(q);
+      waiting_nodes.push_back(std::uint32_t(i));
+    } else if (values) {
+      values[i] = v;
+    }
   };
   constexpr int max_depth = 8;  // parts of equal nodes do not split
   thread_local std::vector<Candidate_sites> levels(max_depth + 1);
@@ -679,6 +706,19 @@ void Mls_implicit_function_3::evaluate_cluster(const Point_3* xs, std::size_t n,
   };
   octants.resize(n);
   split(split, 0, n, centre, 0);
+  if (waiting.empty()) return;
+  thread_local std::vector<Point_3> at;
+  thread_local std::vector<double> w;
+  thread_local std::vector<Vector_3> grad_w;
+  at.clear();
+  for (std::uint32_t i : waiting_nodes) at.push_back(xs[i]);
+  w.resize(at.size()), grad_w.resize(at.size());
+  state_->winding->evaluate(at.data(), at.size(), w.data(), gradients ? grad_w.data() : nullptr);
+  for (std::size_t k = 0; k < waiting.size(); ++k) {
+    const std::uint32_t i = waiting_nodes[k];
+    const double v = state_->cap(waiting[k], w[k], grad_w[k], gradients ? gradients + i : nullptr);
+    if (values) values[i] = v;
+  }
 }
 
 Mls_implicit_function_3::FT Mls_implicit_function_3::far_field(const Point_3& x) const noexcept {

@@ -95,6 +95,10 @@ void Winding_number::build(std::int32_t id, std::uint32_t begin, std::uint32_t e
   nodes_[std::size_t(id)] = node;
 }
 
+void Winding_number::evaluate(const Point_3* xs, std::size_t n, double* w, Vector_3* gradients) const {
+  for (std::size_t i = 0; i < n; ++i) w[i] = (*this)(xs[i], gradients ? gradients + i : nullptr);
+}
+
 double Winding_number::operator()(const Point_3& x, Vector_3* gradient) const {
   const double at[3] = {x.x(), x.y(), x.z()};
   double w = 0, g[3] = {0, 0, 0};

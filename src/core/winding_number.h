@@ -38,6 +38,8 @@ class Winding_number {
 
   /// w(x); ∇w(x) into *gradient when it is not null.
   double operator()(const Point_3& x, Vector_3* gradient = nullptr) const;
+  /// w at xs[0..n) into w[0..n) (and ∇w into gradients, unless null).
+  void evaluate(const Point_3* xs, std::size_t n, double* w, Vector_3* gradients) const;
 
  private:
   struct Node {
