@@ -130,6 +130,28 @@ TEST(WindingNumber, InsideOneOutsideZeroAndNearBruteForce) {
 
 // The tree is built in parallel subtrees into a layout fixed by the counts,
 // so w(x) is the same bits whatever the team.
+TEST(WindingNumber, ABatchHasTheBitsOfSingleQueries) {
+  // The cap sums a cluster's winding numbers in one traversal; a node's
+  // value must not depend on its cluster, or on its lane in it.
+  const Point_cloud cloud = sample_shape(*make_torus(), {3000, 4});
+  const internal::Winding_number w = winding_number(cloud);
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  std::vector<Point_3> xs;
+  for (int q = 0; q < 37; ++q) xs.emplace_back(u(rng), u(rng), 0.3 * u(rng));
+  std::vector<double> batch(xs.size());
+  std::vector<Vector_3> gradients(xs.size());
+  w.evaluate(xs.data(), xs.size(), batch.data(), gradients.data());
+  for (std::size_t q = 0; q < xs.size(); ++q) {
+    Vector_3 g;
+    EXPECT_EQ(batch[q], w(xs[q], &g)) << xs[q];
+    EXPECT_EQ(gradients[q], g) << xs[q];
+    std::vector<double> rest(xs.size() - q);  // the same query in another lane
+    w.evaluate(xs.data() + q, rest.size(), rest.data(), nullptr);
+    EXPECT_EQ(rest[0], batch[q]) << xs[q];
+  }
+}
+
 TEST(WindingNumber, SameBitsAtAnyThreadCount) {
   const auto torus = make_torus();
   const Point_cloud cloud = sample_shape(*torus, {20000, 7});

@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
+#include <utility>
+#include <vector>
 
 namespace mlsurf::internal {
 
@@ -14,6 +17,7 @@ constexpr std::uint32_t leaf_size = 16;
 constexpr double beta = 1.5;
 constexpr double pi = 3.14159265358979323846;
 constexpr double inv_4pi = 0.25 / pi;
+constexpr std::size_t max_depth = 64;  // median splits: depth ≈ log2(n / leaf_size)
 }  // namespace
 
 Winding_number::Winding_number(const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
@@ -95,60 +99,118 @@ void Winding_number::build(std::int32_t id, std::uint32_t begin, std::uint32_t e
   nodes_[std::size_t(id)] = node;
 }
 
-void Winding_number::evaluate(const Point_3* xs, std::size_t n, double* w, Vector_3* gradients) const {
-  for (std::size_t i = 0; i < n; ++i) w[i] = (*this)(xs[i], gradients ? gradients + i : nullptr);
+namespace {
+
+// Four queries side by side. Each lane does the same arithmetic in the same
+// order as a query alone, whichever lane it is and whatever its neighbours
+// do (they only choose which of its terms are added), so w(x) has the same
+// bits in any batch, and operator() is a batch of one.
+constexpr int lanes = 4;
+using Lanes = double __attribute__((vector_size(lanes * sizeof(double))));
+using Mask = std::int64_t __attribute__((vector_size(lanes * sizeof(std::int64_t))));
+
+bool any(const Mask& m) {
+  for (int l = 0; l < lanes; ++l)
+    if (m[l]) return true;
+  return false;
 }
 
-double Winding_number::operator()(const Point_3& x, Vector_3* gradient) const {
-  const double at[3] = {x.x(), x.y(), x.z()};
-  double w = 0, g[3] = {0, 0, 0};
-  std::int32_t stack[64];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = nodes_[std::size_t(stack[--top])];
-    const double r[3] = {node.centre[0] - at[0], node.centre[1] - at[1], node.centre[2] - at[2]};
-    const double r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-    if (r2 > node.radius2) {
+Lanes sqrt_lanes(const Lanes& v) {
+  Lanes r{};
+  for (int l = 0; l < lanes; ++l) r[l] = std::sqrt(v[l]);
+  return r;
+}
+
+}  // namespace
+
+struct Winding_number::Batch {
+  std::vector<Lanes> x[3], w, g[3];
+  std::vector<std::vector<std::pair<std::uint32_t, Mask>>> active;  // per depth: groups of lanes still near
+};
+
+void Winding_number::evaluate(const Point_3* xs, std::size_t n, double* out, Vector_3* gradients) const {
+  if (n == 0) return;
+  thread_local Batch b;
+  const std::size_t groups = (n + lanes - 1) / lanes;
+  for (int a = 0; a < 3; ++a) b.x[a].resize(groups), b.g[a].assign(groups, Lanes{});
+  b.w.assign(groups, Lanes{});
+  for (std::size_t i = 0; i < groups * lanes; ++i) {
+    const Point_3& p = xs[std::min(i, n - 1)];  // the last lanes repeat the last query
+    for (int a = 0; a < 3; ++a) b.x[a][i / lanes][i % lanes] = p[a];
+  }
+  b.active.resize(max_depth + 2);  // never again inside visit(): it holds references into it
+  b.active[0].clear();
+  for (std::uint32_t q = 0; q < groups; ++q) b.active[0].emplace_back(q, Mask{-1, -1, -1, -1});
+  visit(0, 0, b, gradients != nullptr);
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i] = b.w[i / lanes][i % lanes] * inv_4pi;
+    if (gradients)
+      *gradients++ = Vector_3(b.g[0][i / lanes][i % lanes] * inv_4pi, b.g[1][i / lanes][i % lanes] * inv_4pi,
+                              b.g[2][i / lanes][i % lanes] * inv_4pi);
+  }
+}
+
+// The groups active at `depth` meet node `id`: lanes far from it add its
+// expansion, the others go on to its children (or its points) in the order
+// a single query's depth-first traversal takes.
+void Winding_number::visit(std::int32_t id, std::size_t depth, Batch& b, bool gradient) const {
+  const Node& node = nodes_[std::size_t(id)];
+  auto& near = b.active[depth + 1];
+  near.clear();
+  const double* D = node.dipole;
+  const double* M = node.moment;
+  const double trace = M[0] + M[4] + M[8];
+  for (const auto& [group, mask] : b.active[depth]) {
+    const Lanes r[3] = {node.centre[0] - b.x[0][group], node.centre[1] - b.x[1][group], node.centre[2] - b.x[2][group]};
+    const Lanes r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+    const Mask far = (r2 > node.radius2) & mask;
+    if (any(far)) {
       // The expansion of Σ a_i n_i·G(p_i − x), G(r) = r / ‖r‖³, about r = c − x:
       // D·G(r) + Σ_jk M_jk ∂G_j/∂r_k, with ∂G/∂r = I/‖r‖³ − 3 r rᵀ/‖r‖⁵.
-      const double* D = node.dipole;
-      const double* M = node.moment;
-      const double inv2 = 1 / r2, inv3 = inv2 / std::sqrt(r2);
-      const double rd = r[0] * D[0] + r[1] * D[1] + r[2] * D[2];
-      const double trace = M[0] + M[4] + M[8];
-      double Mr[3], Mtr[3];  // M r and Mᵀ r
+      const Lanes inv2 = 1 / r2, inv3 = inv2 / sqrt_lanes(r2);
+      const Lanes rd = r[0] * D[0] + r[1] * D[1] + r[2] * D[2];
+      Lanes Mr[3], Mtr[3];  // M r and Mᵀ r
       for (int j = 0; j < 3; ++j) {
         Mr[j] = M[3 * j] * r[0] + M[3 * j + 1] * r[1] + M[3 * j + 2] * r[2];
         Mtr[j] = M[j] * r[0] + M[3 + j] * r[1] + M[6 + j] * r[2];
       }
-      const double rMr = r[0] * Mr[0] + r[1] * Mr[1] + r[2] * Mr[2];
-      w += (rd + trace - 3 * rMr * inv2) * inv3;
+      const Lanes rMr = r[0] * Mr[0] + r[1] * Mr[1] + r[2] * Mr[2];
+      const Lanes zero{};
+      b.w[group] += far ? (rd + trace - 3 * rMr * inv2) * inv3 : zero;
       if (gradient)  // ∇ₓ = −∂/∂r
         for (int k = 0; k < 3; ++k)
-          g[k] += (3 * rd * r[k] * inv2 - D[k] + 3 * (trace * r[k] + Mr[k] + Mtr[k]) * inv2 -
-                   15 * rMr * r[k] * inv2 * inv2) * inv3;
-      continue;
+          b.g[k][group] += far ? (3 * rd * r[k] * inv2 - D[k] + 3 * (trace * r[k] + Mr[k] + Mtr[k]) * inv2 -
+                                  15 * rMr * r[k] * inv2 * inv2) * inv3
+                               : zero;
     }
-    if (node.left >= 0) {
-      stack[top++] = node.right;
-      stack[top++] = node.left;
-      continue;
-    }
+    const Mask rest = mask & ~far;
+    if (any(rest)) near.emplace_back(group, rest);
+  }
+  if (near.empty()) return;
+  if (node.left >= 0) {
+    visit(node.left, depth + 1, b, gradient);
+    visit(node.right, depth + 1, b, gradient);
+    return;
+  }
+  const Lanes zero{};
+  for (const auto& [group, mask] : near)
     for (std::uint32_t q = node.begin; q < node.end; ++q) {
-      const double s[3] = {px_[q] - at[0], py_[q] - at[1], pz_[q] - at[2]};
-      const double rho = s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + soft2_[q];
-      const double inv = 1 / (rho * std::sqrt(rho));
-      const double sd = s[0] * anx_[q] + s[1] * any_[q] + s[2] * anz_[q];
-      w += sd * inv;
+      const Lanes s[3] = {px_[q] - b.x[0][group], py_[q] - b.x[1][group], pz_[q] - b.x[2][group]};
+      const Lanes rho = s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + soft2_[q];
+      const Lanes inv = 1 / (rho * sqrt_lanes(rho));
+      const Lanes sd = s[0] * anx_[q] + s[1] * any_[q] + s[2] * anz_[q];
+      b.w[group] += mask ? sd * inv : zero;
       if (gradient) {
         const double an[3] = {anx_[q], any_[q], anz_[q]};
-        for (int k = 0; k < 3; ++k) g[k] += (3 * sd * s[k] / rho - an[k]) * inv;
+        for (int k = 0; k < 3; ++k) b.g[k][group] += mask ? (3 * sd * s[k] / rho - an[k]) * inv : zero;
       }
     }
-  }
-  if (gradient) *gradient = Vector_3(g[0] * inv_4pi, g[1] * inv_4pi, g[2] * inv_4pi);
-  return w * inv_4pi;
+}
+
+double Winding_number::operator()(const Point_3& x, Vector_3* gradient) const {
+  double w = 0;
+  evaluate(&x, 1, &w, gradient);
+  return w;
 }
 
 }  // namespace mlsurf::internal

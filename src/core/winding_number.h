@@ -55,6 +55,8 @@ class Winding_number {
     const std::vector<Vector_3>& normals;
     const std::vector<double>& areas;  // a_i
   };
+  struct Batch;
+  void visit(std::int32_t id, std::size_t depth, Batch& batch, bool gradient) const;
   static std::uint32_t subtree_nodes(std::uint32_t count);
   void build(std::int32_t id, std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& order,
              const Oriented_areas& in, int depth);
