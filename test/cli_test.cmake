@@ -172,8 +172,6 @@ run(FAIL out reconstruct builtin:sphere:500 -o "${WORK}/mixed.ply" --method pois
 expect_text("${out}" "^mlsurf reconstruct: error: --save-constraints and --save-grid belong to the MLS methods")
 run(FAIL out reconstruct builtin:sphere:500 -o "${WORK}/mixed.ply" --save-constraints "${WORK}/mixed-constraints.xyz")
 expect_text("${out}" "^mlsurf reconstruct: error: .*mixed-constraints.xyz: the constraints are coloured points; give a .ply file")
-run(FAIL out reconstruct builtin:sphere:500 -o "${WORK}/mixed.ply" --fill-pockets --no-hole-cap)
-expect_text("${out}" "^mlsurf reconstruct: error: --fill-pockets is the hole cap's mirror image")
 # Point clouds are written in the output's format; an unknown one fails first.
 run(0 out sample "${WORK}/box.off" -n 300 -o "${WORK}/box_sample.xyz")
 run(0 out info "${WORK}/box_sample.xyz")

@@ -1,7 +1,7 @@
 // The winding number against brute force and its own derivative, and the hole
 // cap it gives the MLS function: open ends closed near their rim, outliers'
-// phantom shells gone, outside pockets inside the solid filled on request,
-// closed samples unchanged.
+// phantom shells gone, outside pockets inside the solid filled, closed
+// samples unchanged.
 #include "../src/core/threads.h"
 #include "../src/core/winding_number.h"
 
@@ -66,9 +66,9 @@ Point_cloud sphere_with_inner_disc() {
   return cloud;
 }
 
-Mls_options pocket_filling() {
+Mls_options cap_without_fill() {
   Mls_options o;
-  o.fill_pockets = true;
+  o.fill_pockets = false;
   return o;
 }
 
@@ -277,7 +277,7 @@ TEST(HoleCap, FillsOutsidePocketsInsideTheSolid) {
   // the winding number there is about 1 (the sphere's, less the small disc's
   // solid angle), so the capped function is negative.
   const Point_cloud cloud = sphere_with_inner_disc();
-  const Mls_implicit_function_3 f(cloud, pocket_filling()), fit(cloud, no_cap());
+  const Mls_implicit_function_3 f(cloud), fit(cloud, no_cap());
   const double margin = f.hole_margin();
   ASSERT_GT(margin, 0);
   int pocket = 0;
@@ -287,8 +287,8 @@ TEST(HoleCap, FillsOutsidePocketsInsideTheSolid) {
     EXPECT_LT(f(p), 0) << p;
   }
   EXPECT_GT(pocket, 3);  // the fit did grow the pocket
-  const Mls_implicit_function_3 by_default(cloud);  // the hole cap alone leaves it
-  EXPECT_EQ(by_default(Point_3(0.3, 0.01, -0.01)), fit(Point_3(0.3, 0.01, -0.01)));
+  const Mls_implicit_function_3 cap_only(cloud, cap_without_fill());  // the hole cap alone leaves it
+  EXPECT_EQ(cap_only(Point_3(0.3, 0.01, -0.01)), fit(Point_3(0.3, 0.01, -0.01)));
   // Near the data nothing changes: the disc's own zero set stays.
   for (double x = -0.3 * margin; x <= 0.3 * margin; x += 0.1 * margin) {
     const Point_3 p(x, 0.02, 0.01);
@@ -298,7 +298,7 @@ TEST(HoleCap, FillsOutsidePocketsInsideTheSolid) {
 
 TEST(HoleCap, GradientMatchesCentralDifferencesWhereItFills) {
   const Point_cloud cloud = sphere_with_inner_disc();
-  const Mls_implicit_function_3 f(cloud, pocket_filling()), fit(cloud, no_cap());
+  const Mls_implicit_function_3 f(cloud), fit(cloud, no_cap());
   int filled = 0;
   for (double x = 0.15; x < 0.5; x += 0.03) {
     const Point_3 p(x, 0.013, -0.007);

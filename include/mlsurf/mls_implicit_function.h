@@ -93,10 +93,10 @@ struct Mls_options {
   /// that overlapping shells grow inside the solid, about a support from the
   /// data (hound.off, whose head and jaw shells overlap: F@1% at 256 0.9728
   /// → 0.9768, Open3D's screened Poisson 0.9742), for a winding-number query
-  /// at most nodes outside (hound.off at 200: evaluate stage +14% at one
-  /// thread, +22% at two), hence off by default. Meshes of the other
-  /// assignment files are unchanged (horse.off: one inner pocket less).
-  bool fill_pockets = false;
+  /// at most nodes outside (hound.off at 200: evaluate stage +10% at two
+  /// threads). Meshes of cat, luigi, sphere and the small bunny samples are
+  /// unchanged; horse.off and the 1M bunny sample lose a small inner pocket.
+  bool fill_pockets = true;
   /// δ of cap_holes: no point nearer than this to an input point is capped
   /// unless f puts it deeper inside than δ − d.
   Relative_length hole_margin{Relative_length::Unit::spacing, 2.0};

@@ -50,12 +50,13 @@ function:
   --no-hole-cap      keep the fit's extension across holes in the sample
                      (by default f is cut where the points' winding number
                      falls below 1/4, farther than --hole-margin from them)
-  --hole-margin L    no point nearer than L to the data is capped (default 2s)
-  --fill-pockets     also fill the fit's outside pockets inside the solid
-                     (where the winding number exceeds 3/4, farther than
-                     --hole-margin from the data), as overlapping shells
-                     grow them; costs a winding-number query at most nodes
-                     outside (hound.off: a sixth more evaluation time)
+                     and the outside pockets it grows inside the solid
+  --no-pocket-fill   keep only those pockets (by default f turns negative
+                     where the winding number exceeds 3/4, farther than
+                     --hole-margin from the data, as overlapping shells
+                     grow them; a winding-number query at most nodes outside)
+  --hole-margin L    no point nearer than L to the data is capped or filled
+                     (default 2s)
 grid:
   --resolution N     N cells along the longest side of the data and its band
                      (plus a padding cell each side), or NX,NY,NZ per axis

@@ -15,7 +15,7 @@ std::set<std::string> reconstruction_value_options() {
           "--threads", "--memory-limit", "--k", "--orient", "--viewpoint", "--normal-method"};
 }
 
-std::set<std::string> reconstruction_flags() { return {"--estimate-normals", "--dense", "--adaptive-radius", "--no-hole-cap", "--fill-pockets", "--project",
+std::set<std::string> reconstruction_flags() { return {"--estimate-normals", "--dense", "--adaptive-radius", "--no-hole-cap", "--no-pocket-fill", "--project",
           "--exact-normals"}; }
 
 // "512M", "2G", "1.5G", "800000K" or plain bytes.
@@ -52,8 +52,7 @@ Reconstruction_options parse_reconstruction_options(const Arguments& args) {
   if (args.has("--radius")) o.mls.radius = Relative_length::parse(args.get("--radius"));
   o.mls.far_field_weight = args.get_double("--far-field-weight", o.mls.far_field_weight);
   o.mls.cap_holes = !args.has("--no-hole-cap");
-  o.mls.fill_pockets = args.has("--fill-pockets");
-  if (o.mls.fill_pockets && !o.mls.cap_holes) throw Error("--fill-pockets is the hole cap's mirror image; drop --no-hole-cap");
+  o.mls.fill_pockets = !args.has("--no-pocket-fill");
   if (args.has("--hole-margin")) o.mls.hole_margin = Relative_length::parse(args.get("--hole-margin"));
   if (args.has("--epsilon")) {  // a value asked for is used as given
     o.mls.epsilon = Relative_length::parse(args.get("--epsilon"));

@@ -186,7 +186,7 @@ struct Mls_implicit_function_3::State {
   double prior_weight = 0;    // λ₀ = far_field_weight × W_ref
   std::unique_ptr<internal::Winding_number> winding;  // with cap_holes only
   double hole_margin = 0;     // δ: nothing nearer than this to an input point is capped
-  bool fill_pockets = false;  // Mls_options::fill_pockets
+  bool fill_pockets = true;  // Mls_options::fill_pockets
   double smallest_support = 0;  // of any site
   // τ: the cap's winding number. At ½ (where a Poisson indicator would close
   // a hole) it cut into hound.off's sparse stretches, where the fit is right

@@ -316,7 +316,7 @@ class Viewer_app {
       ImGui::Checkbox("fill pockets", &mls.fill_pockets);
       if (ImGui::IsItemHovered())
         ImGui::SetTooltip("fill the fit's outside pockets inside the solid, where the winding\n"
-                          "number exceeds 3/4 (--fill-pockets)");
+                          "number exceeds 3/4 (--no-pocket-fill turns it off)");
     }
     int search = int(mls.neighbour_search);
     if (ImGui::Combo("neighbours", &search, "kd-tree\0brute force\0"))
