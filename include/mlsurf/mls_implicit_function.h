@@ -81,9 +81,9 @@ struct Mls_options {
   /// sample and 0 outside. Across a hole the fit carries the surface around
   /// it on by up to a support radius (cat.off, whose end is an unsampled cap:
   /// a tube 470 units long, a third of the diagonal); g closes it where w
-  /// falls to ¼, about 0.6 hole radii beyond the rim. g = f wherever f ≥ 0 or
-  /// f ≥ d − δ (inside, within about δ/2 of the surface); elsewhere g keeps
-  /// f's sign or turns it positive. Holes wider than the band around the
+  /// falls to ¼, about 0.6 hole radii beyond the rim. g = f wherever f ≥ 0
+  /// (but see fill_pockets) or f ≥ d − δ (inside, within about δ/2 of the
+  /// surface); elsewhere g keeps f's sign or turns it positive. Holes wider than the band around the
   /// points (about two supports) stay open as a hollow: the band's outer
   /// region reaches in (doc/method.md, section 2c).
   bool cap_holes = true;
