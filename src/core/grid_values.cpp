@@ -81,7 +81,7 @@ struct Scratch {
   std::vector<double> out;
   std::vector<int> pending;  // lattice indices of xs
   std::vector<std::array<int, 6>> cubes, next;  // lo[3], hi[3] (Cube)
-  // Values of the brick's own nodes donated by its neighbours (Finished_bricks).
+  // Values of the brick's own nodes donated by its neighbours (Shared_nodes).
   float gift[Grid_values::brick_nodes];
   bool has_gift[Grid_values::brick_nodes] = {};
   std::vector<std::uint16_t> gifted;                // the nodes whose has_gift is set
@@ -91,6 +91,9 @@ struct Scratch {
 
 int lattice_index(int x, int y, int z) { return (z * lattice + y) * lattice + x; }
 
+// What the bricks share while they fill: finished flags, the exact bits of
+// their own nodes, and donations.
+//
 // A brick's +1 faces are nodes of up to seven neighbour bricks, which would
 // evaluate most of them again (hound.off at 200: a third of all evaluations
 // fell on those faces). A brick publishes each of its own nodes as it
@@ -106,9 +109,9 @@ int lattice_index(int x, int y, int z) { return (z * lattice + y) * lattice + x;
 // and the owner, before it evaluates what it requested, takes the donated
 // values instead. A donation is only a cache of values: which nodes the
 // owner requests, and so every decision, stays its own.
-struct Finished_bricks {
+struct Shared_nodes {
   using Donation = std::vector<std::pair<std::uint16_t, float>>;  // (own node, value)
-  explicit Finished_bricks(std::size_t bricks) : finished(bricks), exact(bricks), busy(bricks), donated(bricks) {}
+  explicit Shared_nodes(std::size_t bricks) : finished(bricks), exact(bricks), busy(bricks), donated(bricks) {}
   std::vector<std::atomic<bool>> finished;
   std::vector<std::array<std::atomic<std::uint64_t>, Grid_values::brick_nodes / 64>> exact;  // bit per own node
   std::vector<std::atomic<bool>> busy;  // a spin lock per brick's donations: held for a few stores
@@ -252,7 +255,7 @@ void split(const Cube& c, std::vector<Cube>& out) {
 // cubes sees exact values wherever it places a vertex. lipschitz ≤ 0
 // evaluates every node.
 void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& evaluate, double lipschitz,
-                Finished_bricks& finished, Scratch& s) {
+                Shared_nodes& shared, Scratch& s) {
   constexpr int B = Grid_values::brick;
   const Grid_3& grid = values.grid();
   const std::array<int, 3> b = values.brick_coordinates(slot);
@@ -267,7 +270,7 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
     const long owner = neighbour[d];
     if (owner < 0) return false;
     const int local = Grid_values::local_index(x % B, y % B, z % B);
-    const std::uint64_t word = finished.exact[std::size_t(owner)][std::size_t(local / 64)].load(std::memory_order_acquire);
+    const std::uint64_t word = shared.exact[std::size_t(owner)][std::size_t(local / 64)].load(std::memory_order_acquire);
     if (!(word >> (local % 64) & 1)) return false;
     value = values.brick_values(std::size_t(owner))[local];
     return true;
@@ -275,13 +278,13 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
   std::array<std::uint64_t, Grid_values::brick_nodes / 64> publishing{};
   auto publish = [&] {  // the bits of the own nodes just stored into v
     for (std::size_t w = 0; w < publishing.size(); ++w)
-      if (publishing[w]) finished.exact[slot][w].fetch_or(publishing[w], std::memory_order_release), publishing[w] = 0;
+      if (publishing[w]) shared.exact[slot][w].fetch_or(publishing[w], std::memory_order_release), publishing[w] = 0;
   };
   std::fill(std::begin(s.state), std::end(s.state), char(unknown));
   // Drops the pending nodes whose values arrived since they were requested:
   // own nodes donated, face nodes their owner published meanwhile.
   auto drop_known = [&] {
-    finished.collect(slot, s.received);
+    shared.collect(slot, s.received);
     for (const auto& [local, value] : s.received)
       if (!s.has_gift[local]) s.gift[local] = value, s.has_gift[local] = true, s.gifted.push_back(local);
     std::size_t kept = 0;
@@ -325,7 +328,7 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
     if (giving)
       for (int d = 1; d < 8; ++d)
         if (!s.giving[d].empty()) {
-          finished.donate(std::size_t(neighbour[d]), s.giving[d]);
+          shared.donate(std::size_t(neighbour[d]), s.giving[d]);
           s.giving[d].clear();
         }
     s.xs.clear();
@@ -382,7 +385,7 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
   }
   // The rest: interpolated nodes, and exact ones that came as gifts.
   std::array<std::uint64_t, Grid_values::brick_nodes / 64> stored;
-  for (std::size_t w = 0; w < stored.size(); ++w) stored[w] = finished.exact[slot][w].load(std::memory_order_relaxed);
+  for (std::size_t w = 0; w < stored.size(); ++w) stored[w] = shared.exact[slot][w].load(std::memory_order_relaxed);
   for (int z = 0; z <= std::min(extent[2], B - 1); ++z)
     for (int y = 0; y <= std::min(extent[1], B - 1); ++y)
       for (int x = 0; x <= std::min(extent[0], B - 1); ++x) {
@@ -394,19 +397,19 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
   publish();
   for (std::uint16_t local : s.gifted) s.has_gift[local] = false;
   s.gifted.clear();
-  finished.finished[slot].store(true, std::memory_order_release);
+  shared.finished[slot].store(true, std::memory_order_release);
 }
 
 // The own nodes of brick `slot` that were interpolated although an axis
 // neighbour has the other sign: the zero set passes between them (a proof
 // covers its node's sign only), or the Lipschitz bound did not hold there.
-void find_unsafe_nodes(const Grid_values& values, std::size_t slot, const Finished_bricks& finished,
+void find_unsafe_nodes(const Grid_values& values, std::size_t slot, const Shared_nodes& shared,
                        std::vector<int>& unsafe) {
   constexpr int B = Grid_values::brick;
   unsafe.clear();
   const std::array<int, 3> b = values.brick_coordinates(slot);
   const float* v = values.brick_values(slot);
-  const auto& exact_nodes = finished.exact[slot];
+  const auto& exact_nodes = shared.exact[slot];
   long face[3][2];  // slot of the brick across each face (axis, side), or -1
   for (int a = 0; a < 3; ++a)
     for (int side = 0; side < 2; ++side) {
@@ -446,7 +449,7 @@ void find_unsafe_nodes(const Grid_values& values, std::size_t slot, const Finish
 // |∇f| did. Two phases per round, find then evaluate, so no brick reads a
 // value another is rewriting and the result does not depend on the threads.
 std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::size_t>& slots,
-                                  Finished_bricks& finished, const Cluster_evaluator& evaluate, int threads) {
+                                  Shared_nodes& shared, const Cluster_evaluator& evaluate, int threads) {
   constexpr int B = Grid_values::brick;
   const std::ptrdiff_t n = std::ptrdiff_t(slots.size());
   std::vector<std::vector<int>> unsafe(slots.size());
@@ -473,7 +476,7 @@ std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::si
     for (std::ptrdiff_t q = 0; q < n; ++q) {
       const std::size_t slot = slots[std::size_t(q)];
       unsafe[std::size_t(q)].clear();
-      if (near_a_change(slot)) find_unsafe_nodes(values, slot, finished, unsafe[std::size_t(q)]);
+      if (near_a_change(slot)) find_unsafe_nodes(values, slot, shared, unsafe[std::size_t(q)]);
       found += unsafe[std::size_t(q)].size();
     }
     if (found == 0) break;
@@ -498,7 +501,7 @@ std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::si
         float* v = values.brick_values(slot);
         for (std::size_t m = 0; m < nodes.size(); ++m) {
           v[nodes[m]] = float(out[m]);
-          finished.exact[slot][std::size_t(nodes[m] / 64)].fetch_or(std::uint64_t(1) << (nodes[m] % 64),
+          shared.exact[slot][std::size_t(nodes[m] / 64)].fetch_or(std::uint64_t(1) << (nodes[m] % 64),
                                                                      std::memory_order_relaxed);
         }
       }
@@ -521,9 +524,9 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
       if (s >= 0) slots.push_back(std::size_t(s));
     }
   }
-  std::reverse(slots.begin(), slots.end());  // +1 neighbours first: see Finished_bricks
+  std::reverse(slots.begin(), slots.end());  // +1 neighbours first: see Shared_nodes
   const std::ptrdiff_t n = std::ptrdiff_t(slots.size());
-  Finished_bricks finished(values.brick_count());
+  Shared_nodes shared(values.brick_count());
   std::atomic<std::size_t> done{0};
   std::atomic<bool> cancelled{false};
   std::atomic<std::size_t> evaluated{0};
@@ -534,7 +537,7 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
     for (std::ptrdiff_t q = 0; q < n; ++q) {
       if (cancelled.load(std::memory_order_relaxed)) continue;
       const std::size_t s = slots[std::size_t(q)];
-      fill_brick(values, s, evaluate, lipschitz, finished, scratch);
+      fill_brick(values, s, evaluate, lipschitz, shared, scratch);
       const std::size_t bricks_done = ++done;
 #ifdef _OPENMP
       const bool reporter = omp_get_thread_num() == 0;
@@ -546,7 +549,7 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
     evaluated += scratch.evaluated;
   }
   if (cancelled) throw Cancelled();
-  if (lipschitz > 0) evaluated += evaluate_unsafe_nodes(values, slots, finished, evaluate, threads);
+  if (lipschitz > 0) evaluated += evaluate_unsafe_nodes(values, slots, shared, evaluate, threads);
   return evaluated;
 }
 
