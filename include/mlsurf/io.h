@@ -55,9 +55,9 @@ void write_points(const std::string& path, const std::vector<Point_3>& points,
                   const std::vector<Vector_3>& normals = {},
                   const std::vector<Rgb>& colors = {});
 
-/// True when write_points() knows the extension of `path`: check it before
-/// long work, so a typo fails at once.
-bool is_point_path(const std::string& path);
+/// True when write_points() can write `path` (with colours: .ply only);
+/// check it before long work, so a typo fails at once.
+bool is_point_path(const std::string& path, bool with_colours = false);
 
 /// \brief Writes `content` to `path` through a temporary file and a rename.
 /// \throws Error on I/O failure; the target is then left untouched.

@@ -83,9 +83,9 @@ struct Mls_options {
   /// a tube 470 units long, a third of the diagonal); g closes it where w
   /// falls to ¼, about 0.6 hole radii beyond the rim. g = f wherever f ≥ 0
   /// (but see fill_pockets) or f ≥ d − δ (inside, within about δ/2 of the
-  /// surface); elsewhere g keeps f's sign or turns it positive. Holes wider than the band around the
-  /// points (about two supports) stay open as a hollow: the band's outer
-  /// region reaches in (doc/method.md, section 2c).
+  /// surface); elsewhere g keeps f's sign or turns it positive. Holes wider
+  /// than the band around the points (about two supports) stay open as a
+  /// hollow: the band's outer region reaches in (doc/method.md, section 2c).
   bool cap_holes = true;
   /// With cap_holes, also its mirror image: where f > 0 (the fit says
   /// outside) farther than δ from the data but w > ¾, g = min(f,
@@ -97,8 +97,9 @@ struct Mls_options {
   /// threads). Meshes of cat, luigi, sphere and the small bunny samples are
   /// unchanged; horse.off and the 1M bunny sample lose a small inner pocket.
   bool fill_pockets = true;
-  /// δ of cap_holes: no point nearer than this to an input point is capped
-  /// unless f puts it deeper inside than δ − d.
+  /// δ of cap_holes and fill_pockets: no point nearer than this to an input
+  /// point is capped (filled) unless f puts it deeper inside (farther
+  /// outside) than δ − d.
   Relative_length hole_margin{Relative_length::Unit::spacing, 2.0};
   /// How neighbours are found: kd_tree, CGAL's kd-tree for the nearest
   /// input points (far field, spacing, offsets) and a grid of cells of half

@@ -7,10 +7,8 @@
 #include "arguments.h"
 #include "commands.h"
 
-#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 namespace mlsurf::cli {
 
@@ -92,12 +90,6 @@ output:
 
 namespace {
 
-bool is_ply_path(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".ply";
-}
-
 void print_summary(const Reconstruction_report& r, const std::string& output) {
   std::printf("input:       %zu points, mean spacing %g, diagonal %g\n", r.points, r.mean_spacing, r.diagonal);
   if (r.grid_nodes == 0) {  // CGAL's Poisson: no MLS function, no grid
@@ -148,7 +140,7 @@ int reconstruct_command(int argc, char** argv) {
   if (args.has("--save-constraints") && options.mls.method != Mls_options::Method::constraint)
     throw Error("--save-constraints needs --method constraint (" +
                 std::string(Mls_options::method_name(options.mls.method)) + " MLS has no offset constraints)");
-  if (args.has("--save-constraints") && !is_ply_path(args.get("--save-constraints")))
+  if (args.has("--save-constraints") && !is_point_path(args.get("--save-constraints"), true))
     throw Error(args.get("--save-constraints") + ": the constraints are coloured points; give a .ply file");
   Input input = load_input(args.positional(0, "INPUT"));
   if (args.has("--estimate-normals")) {

@@ -90,6 +90,7 @@ struct Scratch {
 };
 
 int lattice_index(int x, int y, int z) { return (z * lattice + y) * lattice + x; }
+std::array<int, 3> lattice_coordinates(int q) { return {q % lattice, q / lattice % lattice, q / (lattice * lattice)}; }
 
 // What the bricks share while they fill: finished flags, the exact bits of
 // their own nodes, and donations.
@@ -290,7 +291,7 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
     std::size_t kept = 0;
     for (std::size_t m = 0; m < s.pending.size(); ++m) {
       const int q = s.pending[m];
-      const int x = q % lattice, y = q / lattice % lattice, z = q / (lattice * lattice);
+      const auto [x, y, z] = lattice_coordinates(q);
       if (x < B && y < B && z < B) {
         if (s.has_gift[Grid_values::local_index(x, y, z)]) {
           s.value[q] = double(s.gift[Grid_values::local_index(x, y, z)]);
@@ -308,12 +309,11 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
     s.evaluated += s.xs.size();
     s.out.resize(s.xs.size());
     evaluate(s.xs.data(), s.xs.size(), s.out.data());
-    bool giving = false;
     for (std::size_t m = 0; m < s.xs.size(); ++m) {
       const int q = s.pending[m];
       const float value = float(s.out[m]);
       s.value[q] = double(value), s.state[q] = exact;
-      const int x = q % lattice, y = q / lattice % lattice, z = q / (lattice * lattice);
+      const auto [x, y, z] = lattice_coordinates(q);
       const int d = (x == B) | (y == B) << 1 | (z == B) << 2;
       if (d == 0) {
         const int local = Grid_values::local_index(x, y, z);
@@ -321,16 +321,14 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
         publishing[std::size_t(local / 64)] |= std::uint64_t(1) << (local % 64);
       } else if (neighbour[d] >= 0) {  // a +1 face node whose owner had not published it
         s.giving[d].emplace_back(std::uint16_t(Grid_values::local_index(x % B, y % B, z % B)), value);
-        giving = true;
       }
     }
     publish();
-    if (giving)
-      for (int d = 1; d < 8; ++d)
-        if (!s.giving[d].empty()) {
-          shared.donate(std::size_t(neighbour[d]), s.giving[d]);
-          s.giving[d].clear();
-        }
+    for (int d = 1; d < 8; ++d)
+      if (!s.giving[d].empty()) {
+        shared.donate(std::size_t(neighbour[d]), s.giving[d]);
+        s.giving[d].clear();
+      }
     s.xs.clear();
     s.pending.clear();
   };
@@ -339,13 +337,6 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
     if (s.state[q] == exact) return;
     s.state[q] = exact;  // claimed; the value arrives with flush()
     if ((x == B || y == B || z == B) && published(x, y, z, s.value[q])) return;
-    if (x < B && y < B && z < B) {
-      const int local = Grid_values::local_index(x, y, z);
-      if (s.has_gift[local]) {
-        s.value[q] = double(s.gift[local]);
-        return;
-      }
-    }
     s.xs.push_back(grid.node(first[0] + x, first[1] + y, first[2] + z));
     s.pending.push_back(q);
   };

@@ -160,8 +160,9 @@ void write_mesh(const std::string& path, const Triangle_mesh& mesh, bool ascii) 
   else throw Error(path + ": unknown mesh format '." + ext + "'; use .off, .obj or .ply");
 }
 
-bool is_point_path(const std::string& path) {
+bool is_point_path(const std::string& path, bool with_colours) {
   const std::string ext = internal::lower_extension(path);
+  if (with_colours) return ext == "ply";
   return ext == "ply" || ext == "off" || ext == "xyz" || ext == "pts" || ext == "txt";
 }
 
