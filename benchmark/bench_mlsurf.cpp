@@ -60,6 +60,21 @@ void BM_kd_tree_nearest(benchmark::State& state) {
 }
 BENCHMARK(BM_kd_tree_nearest)->Arg(0)->Arg(1);
 
+// The far field's query: the 9 nearest input points, off the surface.
+void BM_kd_tree_k_nearest(benchmark::State& state) {
+  const Point_index index(input().points, Point_index::Search(state.range(0)));
+  const auto xs = near_surface(input(), 0.03, 1024);
+  std::vector<std::size_t> out;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    index.k_nearest(xs[i++ % xs.size()], 9, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(state.range(0) ? "brute force" : "kd-tree");
+}
+BENCHMARK(BM_kd_tree_k_nearest)->Arg(0)->Arg(1);
+
 // The options of a benchmark's args: method (0 constraint, 1 normal, 2 imls,
 // 3 rimls, 4 apss), degree; and its label.
 Mls_options benchmark_options(const benchmark::State& state) {

@@ -303,19 +303,23 @@ struct Mls_implicit_function_3::State {
   }
 
   // The distance from x to the nearest input point, and x minus that point
-  // into `offset`. A site of value 0 is an input point (see zero_sites_are_points), and
-  // every input point nearer than the smallest support is among the sites in
-  // support, so the nearest zero site there, if nearer than that, is the
-  // nearest point; otherwise the kd-tree says.
-  double nearest_point(const Point_3& x, const Support_sites& nb, Vector_3& offset) const {
+  // into `offset`, when the sites in support tell: a site of value 0 is an
+  // input point (see zero_sites_are_points), and every input point nearer
+  // than the smallest support is among the sites in support, so the nearest
+  // zero site there, if nearer than that, is the nearest point. Otherwise
+  // false, and the distance is at least the smallest support.
+  bool nearest_point_in_support(const Support_sites& nb, double& d, Vector_3& offset) const {
+    if (!zero_sites_are_points) return false;
     double best = std::numeric_limits<double>::infinity();
     std::size_t at = 0;
-    if (zero_sites_are_points) internal::nearest_sites(nb, !point_sites(), 1, &at, &best);
-    const double d = std::sqrt(best);
-    if (d < smallest_support) {
-      offset = -support * Vector_3(nb.u[0][at], nb.u[1][at], nb.u[2][at]);
-      return d;
-    }
+    internal::nearest_sites(nb, !point_sites(), 1, &at, &best);
+    d = std::sqrt(best);
+    if (!(d < smallest_support)) return false;
+    offset = -support * Vector_3(nb.u[0][at], nb.u[1][at], nb.u[2][at]);
+    return true;
+  }
+  // The same from the kd-tree, anywhere.
+  double nearest_point(const Point_3& x, Vector_3& offset) const {
     offset = x - input.point(input.nearest(x));
     return std::sqrt(offset.squared_length());
   }
@@ -336,27 +340,46 @@ struct Mls_implicit_function_3::State {
   // In two steps, so that a cluster's winding numbers can be summed in one
   // traversal: cap_query() says whether g needs w at x (else g = f), and
   // cap() gives g from it.
+  //
+  // The kd-tree's nearest point waits for cap(), and most nodes far from the
+  // data never need it: there the winding number is that of the side f
+  // says, and g = f for any distance beyond the lower bound the sites give
+  // (on the 1M-point sample, a million nearest-point searches).
   struct Cap_query {
-    double f = 0, d = 0;
-    Vector_3 offset;  // x minus the nearest input point
+    double f = 0;
+    double d = 0;        // the distance to the nearest input point, or a lower bound of it
+    bool exact = false;  // d is the distance, and `offset` x minus that point
+    Vector_3 offset;
+    Point_3 x;
   };
   bool cap_query(const Point_3& x, double f, const Support_sites& nb, Cap_query& q) const {
     if (!(f < 0) && !(fill_pockets && f > 0)) return false;
     q.f = f;
-    q.d = nearest_point(x, nb, q.offset);
-    return q.d - hole_margin > (f > 0 ? -f : f);  // else within δ of the data: g = f
+    q.x = x;
+    q.exact = nearest_point_in_support(nb, q.d, q.offset);
+    if (!q.exact) q.d = zero_sites_are_points ? smallest_support * (1 - 1e-9) : 0;  // a hair below: rounding
+    const double h = f > 0 ? -f : f;
+    if (!q.exact && !(q.d - hole_margin > h)) q.d = nearest_point(x, q.offset), q.exact = true;
+    return q.d - hole_margin > h;  // else within δ of the data: g = f
   }
-  double cap(const Cap_query& q, double w, const Vector_3& grad_w, Vector_3* gradient) const {
-    const bool fill = q.f > 0;  // the mirror image: work on −f and −g
-    const double h = fill ? -q.f : q.f, d = q.d;
+  double cap(const Cap_query& query, double w, const Vector_3& grad_w, Vector_3* gradient) const {
+    const bool fill = query.f > 0;  // the mirror image: work on −f and −g
+    const double h = fill ? -query.f : query.f;
     const double outside = fill ? 1 - w : w;  // the winding number of the other side
-    const double solid = d * (1 - outside / hole_level);  // of h's sign where outside > τ, |·| = d at outside = 0
+    const double slope = 1 - outside / hole_level;
+    // With slope < 0, min(d − δ, d·slope) ≤ d·slope only falls as d grows
+    // (rounding too is monotone), so a lower bound that keeps g = f is enough.
+    if (!query.exact && slope < 0 && query.d * slope <= h) return query.f;
+    Cap_query q = query;
+    if (!q.exact) q.d = nearest_point(q.x, q.offset);
+    const double d = q.d;
+    const double solid = d * slope;  // of h's sign where outside > τ, |·| = d at outside = 0
     const double capped = std::min(d - hole_margin, solid);
     if (capped <= h) return q.f;
     if (gradient) {
       const Vector_3 unit = d > 0 ? q.offset / d : CGAL::NULL_VECTOR;
       const Vector_3 grad_outside = fill ? -grad_w : grad_w;
-      const Vector_3 g = d - hole_margin <= solid ? unit : (1 - outside / hole_level) * unit - (d / hole_level) * grad_outside;
+      const Vector_3 g = d - hole_margin <= solid ? unit : slope * unit - (d / hole_level) * grad_outside;
       *gradient = fill ? -g : g;
     }
     return fill ? -capped : capped;
