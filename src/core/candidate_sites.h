@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "default_init_allocator.h"
 #include "support_sites.h"
 
 namespace mlsurf::internal {
@@ -18,6 +19,8 @@ struct Site {
   double h;         ///< weight radius
   double support2;  ///< squared support radius
 };
+/// Filled in parallel after a resize (see Default_init_allocator).
+using Site_array = std::vector<Site, Default_init_allocator<Site>>;
 
 /// \brief The candidate sites of one cluster of evaluation points (a brick,
 /// a part of one, or a single point), one array per field, in increasing
@@ -38,7 +41,7 @@ struct Candidate_sites {
   std::size_t padded() const { return padded_count(count); }
 
   /// The sites `indices` (increasing) of `sites`.
-  void assign(const std::vector<Site>& sites, const std::vector<std::size_t>& indices) {
+  void assign(const Site_array& sites, const std::vector<std::size_t>& indices) {
     count = indices.size();
     const std::size_t n = padded();
     for (std::vector<double>* a : {&x, &y, &z, &support2, &d, &h, &inv_h, &nx, &ny, &nz}) a->resize(n);

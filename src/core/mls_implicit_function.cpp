@@ -5,16 +5,15 @@
 
 #include "candidate_sites.h"
 #include "cell_index.h"
+#include "hilbert_order.h"
 #include "support_sites.h"
 #include "winding_number.h"
 
-#include <CGAL/Spatial_sort_traits_adapter_3.h>
-#include <CGAL/hilbert_sort.h>
-#include <CGAL/property_map.h>
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <type_traits>
 
@@ -179,7 +178,7 @@ struct Mls_implicit_function_3::State {
   std::vector<Vector_3> normals;
   std::unique_ptr<Constraint_set> constraints;  // constraint method only
   std::unique_ptr<internal::Cell_index> site_index;  // over `sites`, in its order
-  std::vector<Site> sites;
+  internal::Site_array sites;
   static constexpr std::size_t far_field_neighbours = 8;
   static constexpr double prior_fade = 0.5;  // τ: the prior is gone where W ≥ τ·W_ref
   double typical_weight = 0;  // W_ref: median total weight at the input points
@@ -507,22 +506,6 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, Const
 
 namespace {
 
-// The indices of `points` along a Hilbert curve (CGAL's median policy:
-// deterministic, no random shuffle). It sorts (point, index) pairs, not
-// indices into `points`: the same comparisons on the same sequence give the
-// same order, and each comparison reads its own element instead of chasing
-// an index (1M points: 0.37 → 0.31 s).
-std::vector<std::uint32_t> hilbert_order(const std::vector<Point_3>& points) {
-  using Item = std::pair<Point_3, std::uint32_t>;
-  std::vector<Item> items(points.size());
-  for (std::size_t i = 0; i < items.size(); ++i) items[i] = {points[i], std::uint32_t(i)};
-  using Traits = CGAL::Spatial_sort_traits_adapter_3<Kernel, CGAL::First_of_pair_property_map<Item>>;
-  CGAL::hilbert_sort(items.begin(), items.end(), Traits());
-  std::vector<std::uint32_t> order(items.size());
-  for (std::size_t q = 0; q < order.size(); ++q) order[q] = items[q].second;
-  return order;
-}
-
 // `cloud` with its points (and normals) in the given order.
 Point_cloud reordered(const Point_cloud& cloud, const std::vector<std::uint32_t>& order) {
   Point_cloud out;
@@ -559,8 +542,25 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   // depend on the order: found while the order is (1M points: 0.13 s of 0.4).
   std::vector<std::uint32_t> order;  // sorted position -> caller's index
   Cloud_statistics stats;
-  run_both([&] { order = hilbert_order(caller_cloud.points); },
-           [&] { stats = compute_shape_statistics(caller_cloud); });
+  std::exception_ptr failure[2];  // an exception may not leave an OpenMP block
+#pragma omp parallel
+#pragma omp single
+  {
+#pragma omp task default(shared)
+    try {
+      stats = compute_shape_statistics(caller_cloud);
+    } catch (...) {
+      failure[0] = std::current_exception();
+    }
+    try {
+      order = internal::hilbert_order(caller_cloud.points);  // its tasks share the team
+    } catch (...) {
+      failure[1] = std::current_exception();
+    }
+#pragma omp taskwait
+  }
+  for (const std::exception_ptr& e : failure)
+    if (e) std::rethrow_exception(e);
   require_reconstructible(caller_cloud, stats, true, 4);
   const Point_cloud cloud = reordered(caller_cloud, order);
   std::vector<std::uint32_t> position(order.size());  // caller's index -> sorted position

@@ -1,7 +1,5 @@
 // OpenMP team size for a `threads` option: 0 means all cores.
 #pragma once
-#include <exception>
-
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -43,29 +41,5 @@ class Scoped_team_size {
  private:
   int saved_ = 1;
 };
-
-/// Runs a() and b() at once on two threads when the team size allows, else
-/// one after the other. An exception from either is rethrown here once both
-/// are done (an exception may not leave an OpenMP block).
-template <class A, class B>
-void run_both(A&& a, B&& b) {
-  std::exception_ptr failure[2];
-  auto run = [&failure](auto& task, int slot) {
-    try {
-      task();
-    } catch (...) {
-      failure[slot] = std::current_exception();
-    }
-  };
-#pragma omp parallel sections num_threads(2) if (team_size(0) > 1)
-  {
-#pragma omp section
-    run(a, 0);
-#pragma omp section
-    run(b, 1);
-  }
-  for (const std::exception_ptr& e : failure)
-    if (e) std::rethrow_exception(e);
-}
 
 }  // namespace mlsurf
