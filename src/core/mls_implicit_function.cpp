@@ -6,6 +6,7 @@
 #include "candidate_sites.h"
 #include "cell_index.h"
 #include "hilbert_order.h"
+#include "small_ldlt.h"
 #include "support_sites.h"
 #include "winding_number.h"
 
@@ -133,12 +134,10 @@ bool fit(const Support_sites& nb, const Moments& sums, const Prior& prior, doubl
     M.diagonal().array() += prior.weight;
     r += prior.weight * target;
   }
-  Eigen::LDLT<Matrix> ldlt(M);
-  // Conditioning estimated from the pivots, min |D| / max |D|: Eigen's
-  // rcond() runs extra solves that cost a tenth of the whole evaluation.
-  if (ldlt.info() != Eigen::Success) return false;
-  const auto pivots = ldlt.vectorD().cwiseAbs();
-  if (!(pivots.minCoeff() > 1e-10 * pivots.maxCoeff())) return false;
+  // Conditioning estimated from the pivots, min D / max D: Eigen's rcond()
+  // runs extra solves that cost a tenth of the whole evaluation.
+  internal::Small_ldlt<N> ldlt;
+  if (!ldlt.factor(M, 1e-10)) return false;
   const Vector c = ldlt.solve(r);
   if (!std::isfinite(c(0))) return false;
   value = c(0);

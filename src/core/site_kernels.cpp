@@ -282,8 +282,38 @@ double weight_sum(const Support_sites& s) {
   return sum;
 }
 
+namespace {
+
+// nearest_sites() for k = 1 (the hole cap asks at nearly every node): a
+// running minimum per lane, strict so a lane keeps its earlier site, then
+// the lanes' minimum, the lower position among equals. The insertion loop
+// spent most of its time on lanes it then rejected.
+std::size_t nearest_site(const Support_sites& s, bool zero_only, std::size_t* at, double* r2) {
+  const Lanes inf = broadcast(HUGE_VAL), count = broadcast(double(s.count)), step = broadcast(width);
+  Lanes best = inf, best_at = broadcast(0), position;
+  for (int k = 0; k < width; ++k) position[k] = k;
+  for (std::size_t q = 0; q < s.count; q += width, position += step) {
+    Lanes key = load(s.r2, q);
+    if (zero_only) key = load(s.d, q) == 0 ? key : inf;
+    key = position < count ? key : inf;  // not the padding
+    const auto nearer = key < best;
+    best = nearer ? key : best;
+    best_at = nearer ? position : best_at;
+  }
+  int lane = -1;
+  for (int k = 0; k < width; ++k)
+    if (best[k] < HUGE_VAL && (lane < 0 || best[k] < best[lane] || (best[k] == best[lane] && best_at[k] < best_at[lane])))
+      lane = k;
+  if (lane < 0) return 0;
+  *at = std::size_t(best_at[lane]), *r2 = best[lane];
+  return 1;
+}
+
+}  // namespace
+
 std::size_t nearest_sites(const Support_sites& s, bool zero_only, std::size_t k, std::size_t* at, double* r2) {
   if (k == 0) return 0;
+  if (k == 1) return nearest_site(s, zero_only, at, r2);
   std::size_t found = 0;
   const Lanes inf = broadcast(HUGE_VAL);
   for (std::size_t q = 0; q < s.count; q += width) {
