@@ -4,7 +4,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <unordered_map>
 #include <vector>
 
 namespace mlsurf {
@@ -36,7 +35,7 @@ class Grid_values {
   std::size_t brick_count() const { return keys_.size(); }
   std::size_t node_count() const { return keys_.size() * brick_nodes; }
   std::size_t memory_bytes() const { return memory_bytes(keys_.size()); }
-  /// What `bricks` allocated bricks take: values, key and hash entry.
+  /// What `bricks` allocated bricks take: values, key and hash entries.
   static std::size_t memory_bytes(std::size_t bricks) { return bricks * (brick_nodes * sizeof(float) + 32); }
   std::uint64_t key(std::size_t slot) const { return keys_[slot]; }
   std::array<int, 3> brick_coordinates(std::size_t slot) const { return decode(keys_[slot]); }
@@ -62,9 +61,18 @@ class Grid_values {
   static int local_index(int li, int lj, int lk) { return (lk * brick + lj) * brick + li; }
 
  private:
+  // The slot of a key: open addressing with linear probing in a table of
+  // twice the bricks or more (a power of two). std::unordered_map's nodes
+  // cost a cache miss per lookup, and marching cubes, the normals and the
+  // fill look up a brick for every node they read across a brick face.
+  static constexpr std::uint64_t no_key = ~std::uint64_t(0);
+  std::size_t home(std::uint64_t key) const { return std::size_t((key * 0x9E3779B97F4A7C15ull) >> hash_shift_); }
+
   Grid_3 grid_;
   std::vector<std::uint64_t> keys_;
-  std::unordered_map<std::uint64_t, std::uint32_t> slots_;
+  std::vector<std::uint64_t> table_keys_;
+  std::vector<std::uint32_t> table_slots_;
+  int hash_shift_ = 64;
   std::vector<float> values_;
 };
 

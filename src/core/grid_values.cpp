@@ -15,9 +15,17 @@ void Grid_values::allocate(std::vector<std::uint64_t> keys) {
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   keys_ = std::move(keys);
-  slots_.clear();
-  slots_.reserve(keys_.size());
-  for (std::size_t s = 0; s < keys_.size(); ++s) slots_.emplace(keys_[s], std::uint32_t(s));
+  int bits = 1;
+  while ((std::size_t(1) << bits) < 2 * keys_.size()) ++bits;
+  hash_shift_ = 64 - bits;
+  table_keys_.assign(std::size_t(1) << bits, no_key);
+  table_slots_.assign(table_keys_.size(), 0);
+  const std::size_t mask = table_keys_.size() - 1;
+  for (std::size_t s = 0; s < keys_.size(); ++s) {
+    std::size_t h = home(keys_[s]);
+    while (table_keys_[h] != no_key) h = (h + 1) & mask;
+    table_keys_[h] = keys_[s], table_slots_[h] = std::uint32_t(s);
+  }
   values_.assign(keys_.size() * brick_nodes, std::numeric_limits<float>::quiet_NaN());
 }
 
@@ -33,8 +41,14 @@ void Grid_values::allocate_all() {
 
 long Grid_values::slot(int bi, int bj, int bk) const {
   if (bi < 0 || bj < 0 || bk < 0) return -1;
-  auto it = slots_.find(brick_key(bi, bj, bk));
-  return it == slots_.end() ? -1 : long(it->second);
+  if (keys_.empty()) return -1;
+  const std::uint64_t key = brick_key(bi, bj, bk);
+  const std::size_t mask = table_keys_.size() - 1;
+  for (std::size_t h = home(key);; h = (h + 1) & mask) {
+    const std::uint64_t k = table_keys_[h];
+    if (k == key) return long(table_slots_[h]);
+    if (k == no_key) return -1;
+  }
 }
 
 bool Grid_values::value(int i, int j, int k, float& v) const {
