@@ -67,3 +67,23 @@ TEST(SiteKernels, NearestSitesNeverReturnThePadding) {
   ASSERT_EQ(internal::nearest_sites(s, false, 9, at, r2), 3u);
   for (std::size_t j = 0; j < 3; ++j) EXPECT_LT(at[j], 3u);
 }
+
+TEST(SiteKernels, NearestSitesBelowABoundAreTheNearestBelowIt) {
+  for (std::size_t count : {9, 64, 301})
+    for (std::size_t k : {1, 9}) {
+      const Support_sites s = random_sites(count, 1000, unsigned(count + k));
+      std::size_t all_at[9], at[9];
+      double all_r2[9], r2[9];
+      const std::size_t all = internal::nearest_sites(s, true, k, all_at, all_r2);
+      ASSERT_GT(all, 0u);
+      for (std::size_t cut = 0; cut < all; ++cut) {  // below the cut-th: exactly the nearer ones (ties!)
+        const std::size_t found = internal::nearest_sites(s, true, k, at, r2, all_r2[cut]);
+        ASSERT_EQ(found, std::size_t(std::lower_bound(all_r2, all_r2 + all, all_r2[cut]) - all_r2))
+            << count << " sites, k " << k;
+        for (std::size_t j = 0; j < found; ++j) EXPECT_EQ(at[j], all_at[j]);
+      }
+      // A bound beyond the k-th changes nothing.
+      ASSERT_EQ(internal::nearest_sites(s, true, k, at, r2, all_r2[all - 1] * 1.01), all);
+      for (std::size_t j = 0; j < all; ++j) EXPECT_EQ(at[j], all_at[j]);
+    }
+}

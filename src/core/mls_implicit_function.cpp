@@ -278,13 +278,31 @@ struct Mls_implicit_function_3::State {
   // nearer than the smallest support is a site in support of x, so the
   // k + 1 nearest found there are the nearest overall when the last of them
   // is nearer than that.
+  //
+  // Only sites nearer than the smallest support count, and nearer still
+  // than the (k+1)-th of the thread's previous such search plus the step
+  // from it (the nodes of a cluster come in space order): the k + 1 nearest
+  // lie within that, so most sites are skipped without an insertion. A hint
+  // that turns out too tight (fewer than k + 1 found) is searched again
+  // without it, so the result never depends on it.
   double far_field(const Point_3& x, const Candidate_sites& candidates, const Support_sites& nb,
                    Vector_3* gradient) const {
     constexpr std::size_t k = far_field_neighbours;
+    thread_local Point_3 last_x;
+    thread_local double last_reach = -1;  // ‖p − last_x‖ of the last search's (k+1)-th, or < 0
     double best[k + 1];     // ‖c − x‖² of the nearest input points in support, ascending
     std::size_t at[k + 1];  // and their positions in nb
-    const std::size_t found = zero_sites_are_points ? internal::nearest_sites(nb, !point_sites(), k + 1, at, best) : 0;
-    if (found < k + 1 || !(best[k] < smallest_support * smallest_support)) return far_field(x, gradient);
+    const double all = smallest_support * smallest_support;
+    double below = all;
+    if (last_reach >= 0) below = std::min(all, CGAL::square((last_reach + std::sqrt(CGAL::squared_distance(x, last_x))) * (1 + 1e-9)));
+    std::size_t found = 0;
+    if (zero_sites_are_points) {
+      found = internal::nearest_sites(nb, !point_sites(), k + 1, at, best, below);
+      if (found < k + 1 && below < all) found = internal::nearest_sites(nb, !point_sites(), k + 1, at, best, all);
+    }
+    last_reach = found == k + 1 ? std::sqrt(best[k]) : -1;
+    last_x = x;
+    if (found < k + 1) return far_field(x, gradient);
     auto site = [&](std::size_t q) { return std::size_t(nb.candidate[at[q]]); };
     return blend_planes(
         x, k + 1, [&](std::size_t q) { return Point_3(candidates.x[site(q)], candidates.y[site(q)], candidates.z[site(q)]); },

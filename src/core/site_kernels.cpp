@@ -288,7 +288,7 @@ namespace {
 // running minimum per lane, strict so a lane keeps its earlier site, then
 // the lanes' minimum, the lower position among equals. The insertion loop
 // spent most of its time on lanes it then rejected.
-std::size_t nearest_site(const Support_sites& s, bool zero_only, std::size_t* at, double* r2) {
+std::size_t nearest_site(const Support_sites& s, bool zero_only, std::size_t* at, double* r2, double below) {
   const Lanes inf = broadcast(HUGE_VAL), count = broadcast(double(s.count)), step = broadcast(width);
   Lanes best = inf, best_at = broadcast(0), position;
   for (int k = 0; k < width; ++k) position[k] = k;
@@ -304,22 +304,23 @@ std::size_t nearest_site(const Support_sites& s, bool zero_only, std::size_t* at
   for (int k = 0; k < width; ++k)
     if (best[k] < HUGE_VAL && (lane < 0 || best[k] < best[lane] || (best[k] == best[lane] && best_at[k] < best_at[lane])))
       lane = k;
-  if (lane < 0) return 0;
+  if (lane < 0 || !(best[lane] < below)) return 0;
   *at = std::size_t(best_at[lane]), *r2 = best[lane];
   return 1;
 }
 
 }  // namespace
 
-std::size_t nearest_sites(const Support_sites& s, bool zero_only, std::size_t k, std::size_t* at, double* r2) {
+std::size_t nearest_sites(const Support_sites& s, bool zero_only, std::size_t k, std::size_t* at, double* r2,
+                          double below) {
   if (k == 0) return 0;
-  if (k == 1) return nearest_site(s, zero_only, at, r2);
+  if (k == 1) return nearest_site(s, zero_only, at, r2, below);
   std::size_t found = 0;
   const Lanes inf = broadcast(HUGE_VAL);
   for (std::size_t q = 0; q < s.count; q += width) {
     Lanes key = load(s.r2, q);
     if (zero_only) key = load(s.d, q) == 0 ? key : inf;
-    unsigned mask = lanes_below(key, broadcast(found == k ? r2[k - 1] : HUGE_VAL));
+    unsigned mask = lanes_below(key, broadcast(found == k ? r2[k - 1] : below));
     if (s.count - q < std::size_t(width)) mask &= (1u << (s.count - q)) - 1;  // not the padding
     if (mask == 0) continue;
     double keys[width];

@@ -1,5 +1,6 @@
 // The sites in the support of an evaluation point, as the local fits see them.
 #pragma once
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -74,11 +75,13 @@ constexpr int moment_slots = 125;
 void wendland_weights(const double* r2, const double* inv_h, std::size_t n, double* w, double* g);
 
 /// The `k` sites nearest to the evaluation point (of those with d = 0 when
-/// `zero_only`), nearest first, an earlier site ahead of an equally near
-/// later one: their positions into `at` and ‖c − x‖² (the r2 field) into
-/// `r2`; returns how many there are (up to k). A vector of sites at a time,
-/// the lanes nearer than the k-th so far inserted one by one.
-std::size_t nearest_sites(const Support_sites& sites, bool zero_only, std::size_t k, std::size_t* at, double* r2);
+/// `zero_only`, and r2 < `below`), nearest first, an earlier site ahead of an
+/// equally near later one: their positions into `at` and ‖c − x‖² (the r2
+/// field) into `r2`; returns how many there are (up to k). A vector of sites
+/// at a time, the lanes nearer than the k-th so far (or than `below`, until
+/// k are found) inserted one by one: a tight `below` skips most of them.
+std::size_t nearest_sites(const Support_sites& sites, bool zero_only, std::size_t k, std::size_t* at, double* r2,
+                          double below = HUGE_VAL);
 
 /// Σ w over the sites: the same bits as accumulate_moments' moment of 1.
 double weight_sum(const Support_sites& sites);
