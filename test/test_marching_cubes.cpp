@@ -1,6 +1,7 @@
 // Marching cubes: closed, manifold, oriented output on random fields and SDFs.
 #include <mlsurf/marching_cubes.h>
 #include <mlsurf/mesh_topology.h>
+#include <mlsurf/post_process.h>
 #include <mlsurf/shapes.h>
 
 #include <gtest/gtest.h>
@@ -134,4 +135,33 @@ TEST(MarchingCubes, SameMeshOnOneAndTwoThreads) {
   for (std::size_t q = 0; q < one.vertices.size(); ++q) EXPECT_EQ(one.vertices[q], two.vertices[q]) << q;
   EXPECT_GE(two.vertices.size(), crossing_edges(values));
   expect_watertight(two, "random field");
+}
+
+// Grid normals: the interpolated central differences of the values, and the
+// triangles' own normal only where those vanish.
+TEST(GridNormals, FollowTheFieldsGradientOnASphere) {
+  const int n = 32;
+  const double size = 2.0, r = 0.6;
+  const Grid_values values = dense_values(n, size, [&](int i, int j, int k) {
+    const double x = -size / 2 + i * size / n, y = -size / 2 + j * size / n, z = -size / 2 + k * size / n;
+    return std::sqrt(x * x + y * y + z * z) - r;
+  });
+  Triangle_mesh mesh = marching_cubes(values, 0.0, 1);
+  ASSERT_GT(mesh.vertices.size(), 100u);
+  compute_grid_normals(mesh, values, 2);
+  ASSERT_EQ(mesh.normals.size(), mesh.vertices.size());
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Vector_3 radial = (mesh.vertices[v] - CGAL::ORIGIN) / std::sqrt((mesh.vertices[v] - CGAL::ORIGIN).squared_length());
+    EXPECT_NEAR(std::sqrt(mesh.normals[v].squared_length()), 1.0, 1e-12);
+    EXPECT_GT(mesh.normals[v] * radial, std::cos(0.05)) << "vertex " << v;
+  }
+}
+
+TEST(GridNormals, FallBackToTheTrianglesWhereTheFieldIsFlat) {
+  const Grid_values values = dense_values(4, 1.0, [](int, int, int) { return 0.25; });
+  Triangle_mesh mesh;
+  mesh.vertices = {Point_3(0, 0, 0), Point_3(0.2, 0, 0), Point_3(0, 0.2, 0)};
+  mesh.triangles = {{0, 1, 2}};
+  compute_grid_normals(mesh, values, 2);
+  for (const Vector_3& normal : mesh.normals) EXPECT_EQ(normal, Vector_3(0, 0, 1));
 }

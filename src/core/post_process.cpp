@@ -169,10 +169,10 @@ void compute_vertex_normals(Triangle_mesh& mesh, const Cluster_gradient& gradien
 
 void compute_grid_normals(Triangle_mesh& mesh, const Grid_values& values, int threads) {
   const Grid_3& grid = values.grid();
-  const std::vector<Vector_3> area_normals = area_weighted_normals(mesh);
   mesh.normals.assign(mesh.vertices.size(), CGAL::NULL_VECTOR);
   const std::ptrdiff_t nv = std::ptrdiff_t(mesh.vertices.size());
-#pragma omp parallel for schedule(dynamic, 1024) num_threads(team_size(threads))
+  bool vanished = false;  // some gradient vanished: those vertices take their triangles' normal
+#pragma omp parallel for schedule(dynamic, 1024) num_threads(team_size(threads)) reduction(|| : vanished)
   for (std::ptrdiff_t v = 0; v < nv; ++v) {
     const std::array<double, 3> x = grid.to_grid(mesh.vertices[std::size_t(v)]);
     int base[3];
@@ -193,8 +193,16 @@ void compute_grid_normals(Triangle_mesh& mesh, const Grid_values& values, int th
     Vector_3 gradient = CGAL::NULL_VECTOR;  // back to world units: per cell → per length, along the frame
     if (weight > 0)
       for (int a = 0; a < 3; ++a) gradient = gradient + (sum[a] / grid.cell_size[a]) * grid.axes[a];
-    mesh.normals[std::size_t(v)] = unit_or_fallback(gradient, area_normals[std::size_t(v)]);
+    const double length = std::sqrt(gradient.squared_length());
+    if (length > 0 && std::isfinite(length)) mesh.normals[std::size_t(v)] = gradient / length;
+    else vanished = true;
   }
+  // The area-weighted normals only where needed: a serial pass over every
+  // triangle (1M-point sample: a tenth of this stage, and its array's pages).
+  if (!vanished) return;
+  const std::vector<Vector_3> area_normals = area_weighted_normals(mesh);
+  for (std::size_t v = 0; v < mesh.normals.size(); ++v)
+    if (mesh.normals[v] == CGAL::NULL_VECTOR) mesh.normals[v] = unit_or_fallback(CGAL::NULL_VECTOR, area_normals[v]);
 }
 
 }  // namespace mlsurf
