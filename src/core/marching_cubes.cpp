@@ -262,6 +262,36 @@ class Extractor {
   std::vector<std::uint32_t> edge_id_ = std::vector<std::uint32_t>(brick_edges, 0);
 };
 
+// The joined mesh's vertex of each edge on a face between runs, first come
+// first kept: open addressing with linear probing (std::unordered_map made
+// the serial join a third of the stage on the 1M-point sample at 512).
+class Edge_vertices {
+ public:
+  explicit Edge_vertices(std::size_t edges) {
+    int bits = 1;
+    while ((std::size_t(1) << bits) < 2 * edges) ++bits;
+    shift_ = 64 - bits;
+    keys_.assign(std::size_t(1) << bits, Piece::no_edge);
+    ids_.resize(keys_.size());
+  }
+  // The vertex of `edge`, made `id` when it has none yet.
+  std::uint32_t find_or_add(std::uint64_t edge, std::uint32_t id) {
+    const std::size_t mask = keys_.size() - 1;
+    for (std::size_t h = std::size_t((edge * 0x9E3779B97F4A7C15ull) >> shift_);; h = (h + 1) & mask) {
+      if (keys_[h] == edge) return ids_[h];
+      if (keys_[h] == Piece::no_edge) {
+        keys_[h] = edge, ids_[h] = id;
+        return id;
+      }
+    }
+  }
+
+ private:
+  int shift_ = 63;
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint32_t> ids_;
+};
+
 }  // namespace
 
 Triangle_mesh marching_cubes(const Grid_values& values, double iso, int threads) {
@@ -277,26 +307,40 @@ Triangle_mesh marching_cubes(const Grid_values& values, double iso, int threads)
     const std::size_t first = std::size_t(p) * bricks_per_piece;
     piece[std::size_t(p)] = Extractor(values, iso).run(first, std::min(bricks, first + bricks_per_piece));
   }
-  Triangle_mesh mesh;
+  // In slot order, each run's vertices numbered: a new number for a vertex
+  // first seen, an earlier run's for one on a shared edge. A run's own
+  // vertices are those numbered from its first new number on.
   std::size_t shared = 0;
   for (const Piece& part : piece)
     for (std::uint64_t edge : part.edges) shared += edge != Piece::no_edge;
-  std::unordered_map<std::uint64_t, std::uint32_t> vertex_of_edge;
-  vertex_of_edge.reserve(shared);
-  std::vector<std::uint32_t> id;
-  for (Piece& part : piece) {
-    id.resize(part.mesh.vertices.size());
-    for (std::size_t q = 0; q < id.size(); ++q) {
-      const std::uint32_t next = std::uint32_t(mesh.vertices.size());
-      bool fresh = true;
-      if (part.edges[q] != Piece::no_edge) {
-        const auto [it, inserted] = vertex_of_edge.try_emplace(part.edges[q], next);
-        fresh = inserted;
-        id[q] = it->second;
-      }
-      if (fresh) id[q] = next, mesh.vertices.push_back(part.mesh.vertices[q]);
+  Edge_vertices edge_vertices(shared);
+  std::vector<std::vector<std::uint32_t>> id(piece.size());
+  std::vector<std::uint32_t> first_new(piece.size());
+  std::vector<std::size_t> first_triangle(piece.size() + 1, 0);
+  std::uint32_t next = 0;
+  for (std::size_t p = 0; p < piece.size(); ++p) {
+    const Piece& part = piece[p];
+    first_new[p] = next;
+    id[p].resize(part.mesh.vertices.size());
+    for (std::size_t q = 0; q < id[p].size(); ++q) {
+      const std::uint64_t edge = part.edges[q];
+      id[p][q] = edge == Piece::no_edge ? next : edge_vertices.find_or_add(edge, next);
+      next += id[p][q] == next;
     }
-    for (const auto& t : part.mesh.triangles) mesh.triangles.push_back({id[t[0]], id[t[1]], id[t[2]]});
+    first_triangle[p + 1] = first_triangle[p] + part.mesh.triangles.size();
+  }
+  // Then every run copied into its place at once.
+  Triangle_mesh mesh;
+  mesh.vertices.resize(next);
+  mesh.triangles.resize(first_triangle.back());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team_size(threads))
+  for (std::ptrdiff_t p = 0; p < pieces; ++p) {
+    Piece& part = piece[std::size_t(p)];
+    const std::vector<std::uint32_t>& ids = id[std::size_t(p)];
+    for (std::size_t q = 0; q < ids.size(); ++q)
+      if (ids[q] >= first_new[std::size_t(p)]) mesh.vertices[ids[q]] = part.mesh.vertices[q];
+    std::size_t f = first_triangle[std::size_t(p)];
+    for (const auto& t : part.mesh.triangles) mesh.triangles[f++] = {ids[t[0]], ids[t[1]], ids[t[2]]};
     part = Piece();  // release as we go
   }
   return mesh;
