@@ -151,7 +151,7 @@ TEST(GridNormals, FollowTheFieldsGradientOnASphere) {
   compute_grid_normals(mesh, values, 2);
   ASSERT_EQ(mesh.normals.size(), mesh.vertices.size());
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-    const Vector_3 radial = (mesh.vertices[v] - CGAL::ORIGIN) / std::sqrt((mesh.vertices[v] - CGAL::ORIGIN).squared_length());
+    const Vector_3 out = mesh.vertices[v] - CGAL::ORIGIN, radial = out / std::sqrt(out.squared_length());
     EXPECT_NEAR(std::sqrt(mesh.normals[v].squared_length()), 1.0, 1e-12);
     EXPECT_GT(mesh.normals[v] * radial, std::cos(0.05)) << "vertex " << v;
   }

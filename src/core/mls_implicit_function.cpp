@@ -294,7 +294,10 @@ struct Mls_implicit_function_3::State {
     std::size_t at[k + 1];  // and their positions in nb
     const double all = smallest_support * smallest_support;
     double below = all;
-    if (last_reach >= 0) below = std::min(all, CGAL::square((last_reach + std::sqrt(CGAL::squared_distance(x, last_x))) * (1 + 1e-9)));
+    if (last_reach >= 0) {
+      const double reach = (last_reach + std::sqrt(CGAL::squared_distance(x, last_x))) * (1 + 1e-9);
+      below = std::min(all, reach * reach);
+    }
     std::size_t found = 0;
     if (zero_sites_are_points) {
       found = internal::nearest_sites(nb, !point_sites(), k + 1, at, best, below);

@@ -301,9 +301,10 @@ std::size_t nearest_site(const Support_sites& s, bool zero_only, std::size_t* at
     best_at = nearer ? position : best_at;
   }
   int lane = -1;
-  for (int k = 0; k < width; ++k)
-    if (best[k] < HUGE_VAL && (lane < 0 || best[k] < best[lane] || (best[k] == best[lane] && best_at[k] < best_at[lane])))
-      lane = k;
+  for (int k = 0; k < width; ++k) {
+    if (!(best[k] < HUGE_VAL)) continue;
+    if (lane < 0 || best[k] < best[lane] || (best[k] == best[lane] && best_at[k] < best_at[lane])) lane = k;
+  }
   if (lane < 0 || !(best[lane] < below)) return 0;
   *at = std::size_t(best_at[lane]), *r2 = best[lane];
   return 1;
