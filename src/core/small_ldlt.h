@@ -60,7 +60,6 @@ class Small_ldlt {
     return x;
   }
 
-  const Vector& pivots() const { return D_; }
 
  private:
   Matrix L_ = Matrix::Identity();
