@@ -37,8 +37,7 @@ double brute_force_winding(const Point_cloud& cloud, const Point_3& x) {
 }
 
 // The sides of a box 0.2 × 0.2 × 3 along z, its two ends left unsampled: an
-// open tube. (Its opening is narrower than the band around the points, as
-// any hole the cap can close must be; doc/method.md, section 2c.)
+// open tube, its opening narrower than the band around the points.
 Point_cloud open_tube(std::size_t count) {
   const auto box = make_box(0.1, 0.1, 1.5);
   const Point_cloud all = sample_shape(*box, {count, 7});
@@ -226,6 +225,33 @@ TEST(HoleCap, ClosesAnOpenTubeNearItsEnds) {
   std::vector<Point_3> moved;
   std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(moved));
   EXPECT_LT(moved.size(), a.size() / 1000);
+}
+
+TEST(HoleCap, ClosesHolesWiderThanTheBand) {
+  // A unit sphere with its cap z > 0.8 unsampled: an opening of radius 0.6,
+  // four supports wide. Before the hole front (build_narrow_band()) the
+  // outside reached in through it, and the mesh was a shell one band thick
+  // (volume 1.83 of the ball's 4.19, its inner wall 0.084 inside the
+  // sphere); now the hole closes and the solid is the ball's, its cap
+  // bulging a little beyond the sphere where the rim's tangent planes meet.
+  const Point_cloud all = sample_shape(*make_sphere(), {20000, 11});
+  Point_cloud open;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (all.points[i].z() <= 0.8) open.points.push_back(all.points[i]), open.normals.push_back(all.normals[i]);
+  const Reconstruction r = reconstruct_surface(open, {});
+  ASSERT_GT(0.6, 2 * r.report.support);
+  EXPECT_GT(r.report.hole_front_bricks, 0u);
+  EXPECT_TRUE(r.report.topology.watertight()) << r.report.topology.summary();
+  EXPECT_EQ(r.report.topology.components, 1u) << r.report.topology.summary();
+  EXPECT_EQ(r.report.topology.genus(), 0) << r.report.topology.summary();
+  const double ball = 4 * M_PI / 3;
+  EXPECT_GT(test::signed_volume(r.mesh), 0.95 * ball);
+  EXPECT_LT(test::signed_volume(r.mesh), 1.05 * ball);
+  for (const Point_3& p : r.mesh.vertices) {
+    const double radial = std::sqrt((p - CGAL::ORIGIN).squared_length());
+    if (p.z() < 0.7) ASSERT_LT(std::abs(radial - 1), 0.02) << p;  // where sampled: the sphere
+    ASSERT_LT(p.z(), 1.3) << p;
+  }
 }
 
 TEST(HoleCap, OutliersGrowNoPhantomShells) {

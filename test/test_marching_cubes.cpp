@@ -4,6 +4,8 @@
 #include <mlsurf/post_process.h>
 #include <mlsurf/shapes.h>
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +13,7 @@
 #include <set>
 
 using namespace mlsurf;
+using mlsurf::test::signed_volume;
 
 namespace {
 
@@ -25,14 +28,6 @@ Grid_values dense_values(int n, double size, const std::function<double(int, int
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i) values.set(i, j, k, float(value(i, j, k)));
   return values;
-}
-
-double signed_volume(const Triangle_mesh& m) {
-  double v = 0;
-  for (const auto& t : m.triangles)
-    v += CGAL::cross_product(m.vertices[t[1]] - CGAL::ORIGIN, m.vertices[t[2]] - CGAL::ORIGIN) *
-         (m.vertices[t[0]] - CGAL::ORIGIN);
-  return v / 6;
 }
 
 std::size_t crossing_edges(const Grid_values& values) {

@@ -5,6 +5,7 @@
 #include "../src/core/threads.h"
 #include "test_support.h"
 
+#include <algorithm>
 #include <cmath>
 
 using namespace mlsurf;
@@ -59,6 +60,50 @@ TEST(NarrowBand, HollowCavityIsOutside) {
     }
   }
   EXPECT_GT(cavity, 0u);
+}
+
+TEST(NarrowBand, HoleWiderThanTheBandKeepsTheInsideEnclosed) {
+  // A unit sphere with its cap z > 0.6 unsampled: the opening (radius 0.8)
+  // is far wider than the band, so the region outside the band reaches in
+  // through it, and the inside's shell would be "outside". With the solid's
+  // test the bricks on both sides of its surface across the hole join the
+  // band, and the inside is an enclosed region again.
+  const Grid_3 grid = cube_grid(1.5, 96);
+  const Point_cloud all = sample_shape(*make_sphere(1.0), {20000, 65});
+  std::vector<Point_3> open;
+  for (const Point_3& p : all.points)
+    if (p.z() <= 0.6) open.push_back(p);
+  const auto sdf = [](const Point_3& x) { return std::sqrt((x - CGAL::ORIGIN).squared_length()) - 1.0; };
+  const Solid_test in_ball = [&](const std::vector<Point_3>& xs, std::vector<char>& inside) {
+    inside.resize(xs.size());
+    for (std::size_t q = 0; q < xs.size(); ++q) inside[q] = sdf(xs[q]) < 0;
+  };
+  auto deep_inside_signs = [&](const Narrow_band& band) {  // of the shell bricks well inside the ball
+    std::vector<int> signs;
+    for (std::size_t q = 0; q < band.shell.size(); ++q)
+      if (sdf(brick_centre(grid, band.shell[q])) < -0.3) signs.push_back(band.shell_sign[q]);
+    return signs;
+  };
+  const Narrow_band leaky = build_narrow_band(grid, open, 0.1, sdf);
+  EXPECT_TRUE(leaky.hole_front.empty());
+  const std::vector<int> leaked = deep_inside_signs(leaky);
+  ASSERT_FALSE(leaked.empty());
+  EXPECT_TRUE(std::all_of(leaked.begin(), leaked.end(), [](int s) { return s > 0; }));
+
+  const Narrow_band band = build_narrow_band(grid, open, 0.1, sdf, in_ball);
+  ASSERT_FALSE(band.hole_front.empty());
+  const double brick = Grid_values::brick * grid.cell_size[0];
+  for (std::uint64_t key : band.hole_front) {
+    EXPECT_TRUE(std::binary_search(band.band.begin(), band.band.end(), key));
+    const Point_3 c = brick_centre(grid, key);
+    EXPECT_LT(std::abs(sdf(c)), brick) << "a front brick far from the solid's surface, at " << c;
+    EXPECT_GT(c.z(), 0.6 - brick) << "a front brick away from the hole, at " << c;
+  }
+  const std::vector<int> enclosed = deep_inside_signs(band);
+  ASSERT_FALSE(enclosed.empty());
+  EXPECT_TRUE(std::all_of(enclosed.begin(), enclosed.end(), [](int s) { return s < 0; }));
+  for (std::size_t q = 0; q < band.shell.size(); ++q)
+    if (sdf(brick_centre(grid, band.shell[q])) > brick) EXPECT_GT(band.shell_sign[q], 0);
 }
 
 // The flags and the votes run in parallel; the band, the shell and its signs

@@ -9,6 +9,14 @@
 
 namespace mlsurf::test {
 
+double signed_volume(const Triangle_mesh& mesh) {
+  double v = 0;
+  for (const auto& t : mesh.triangles)
+    v += CGAL::cross_product(mesh.vertices[t[1]] - CGAL::ORIGIN, mesh.vertices[t[2]] - CGAL::ORIGIN) *
+         (mesh.vertices[t[0]] - CGAL::ORIGIN);
+  return v / 6;
+}
+
 Point_cloud noisy_sphere_with_outliers() {
   Sample_options s{20000, 54};
   s.noise = 0.002;

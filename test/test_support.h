@@ -27,6 +27,9 @@ inline Grid_3 cube_grid(double half, int cells) {
   return grid;
 }
 
+/// The volume a closed mesh encloses, positive when its normals point out.
+double signed_volume(const Triangle_mesh& mesh);
+
 /// 20000 points of the unit sphere with Gaussian noise (σ = 0.002 of the
 /// diagonal) and 1% of them replaced by uniform outliers with random normals.
 Point_cloud noisy_sphere_with_outliers();

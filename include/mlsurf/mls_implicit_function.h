@@ -84,8 +84,10 @@ struct Mls_options {
   /// falls to ¼, about 0.6 hole radii beyond the rim. g = f wherever f ≥ 0
   /// (but see fill_pockets) or f ≥ d − δ (inside, within about δ/2 of the
   /// surface); elsewhere g keeps f's sign or turns it positive. Holes wider
-  /// than the band around the points (about two supports) stay open as a
-  /// hollow: the band's outer region reaches in (doc/method.md, section 2c).
+  /// than the band around the points (about two supports) close too: there
+  /// the grid evaluates g beyond the band along its surface across the hole
+  /// (build_narrow_band(), doc/method.md), where the far field's tangent
+  /// planes meet or, where they run on, the cap.
   bool cap_holes = true;
   /// With cap_holes, also its mirror image: where f > 0 (the fit says
   /// outside) farther than δ from the data but w > ¾, g = min(f,
@@ -208,6 +210,12 @@ class Mls_implicit_function_3 {
   double support_radius() const;
   /// δ of the hole cap, absolute; 0 when the cap is off (Mls_options::cap_holes).
   double hole_margin() const;
+  /// \brief Whether f < 0 at each of `xs`, into `inside` (1 or 0), with OpenMP
+  /// over the points (`threads` = 0: all cores); the same signs as
+  /// operator(). With the hole cap, f < 0 beyond the support needs the
+  /// winding number above the cap's level, so most points far from the data
+  /// are settled by it alone (build_narrow_band() asks here beyond the band).
+  void negative(const std::vector<Point_3>& xs, std::vector<char>& inside, int threads = 0) const;
   /// True when no site's support reaches x (its nearest site is at least
   /// support_radius() away): f(x) is then the far field alone, and a zero
   /// there is no surface (see remove_far_field_pockets()).

@@ -70,6 +70,7 @@ struct Reconstruction_report {
   std::size_t band_nodes = 0;         ///< nodes of the band's bricks
   std::size_t evaluations = 0;        ///< full evaluations of f on the grid (see evaluate_bricks)
   std::size_t band_bricks = 0;
+  std::size_t hole_front_bricks = 0;  ///< of band_bricks, those that close holes wider than the band
   std::size_t grid_memory_bytes = 0;
   std::size_t removed_components = 0;
   /// Far-field pockets beyond every site's support whose sign was turned

@@ -41,8 +41,10 @@ class Pocket_finder {
 
   // Grows the same-signed nodes beyond the support around `a` and `b` in step;
   // returns the side that closed first, or nothing when both outgrew `cap`.
-  // A side that outgrew the cap is remembered as large, so the many edges
-  // of one large sign change do not each grow it again.
+  // A side that outgrew the cap is remembered as large, and so is one that
+  // reaches a node of a large side (it is part of that side): the many edges
+  // of one large sign change do not each grow it again (a hole's flat cap
+  // of far field, 5k such edges: 2.1 s before the second rule, 0.55 s after).
   std::vector<Node> smaller_side(const Node& a, const Node& b, std::size_t cap) {
     Side side[2];
     bool large[2] = {large_.count(key(a)) > 0, large_.count(key(b)) > 0};
@@ -54,9 +56,9 @@ class Pocket_finder {
         Side& s = side[q];
         if (s.frontier.empty()) return std::move(s.members);
         s.grow(*this);
-        if (s.members.size() > cap) {
+        if (s.joins_large || s.members.size() > cap) {
           large[q] = true;
-          large_.insert(s.seen.begin(), s.seen.end());
+          for (const Node& n : s.members) large_.insert(key(n));
         }
       }
       if (large[0] && large[1]) return {};
@@ -74,6 +76,7 @@ class Pocket_finder {
  private:
   struct Side {
     bool negative = false;
+    bool joins_large = false;  // a member is a member of a large side
     std::deque<Node> frontier;
     std::vector<Node> members;
     std::unordered_set<std::uint64_t> seen;
@@ -96,6 +99,7 @@ class Pocket_finder {
           float v;
           if (m[a] < 0 || m[a] > f.grid_.cells[a] || !f.value(m, v) || (v < 0) != negative) continue;
           if (!seen.insert(f.key(m)).second || !f.beyond(m)) continue;
+          joins_large = joins_large || f.large_.count(f.key(m)) > 0;
           frontier.push_back(m);
           members.push_back(m);
         }
@@ -106,7 +110,7 @@ class Pocket_finder {
   const Grid_3& grid_;
   const std::function<bool(const Point_3&)>& beyond_support_;
   std::unordered_map<std::uint64_t, bool> beyond_;
-  std::unordered_set<std::uint64_t> large_;  // nodes of sides that outgrew the cap
+  std::unordered_set<std::uint64_t> large_;  // members of sides larger than the cap
 };
 
 // Where a turned pocket meets same-signed nodes within the support, its

@@ -41,6 +41,7 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
     << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks
+    << ",\n  \"hole_front_bricks\": " << hole_front_bricks
     << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
     << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
     << ",\n  \"peak_memory_bytes\": " << peak_memory_bytes
@@ -76,8 +77,9 @@ std::size_t grid_bricks(const Grid_values& values) {
   return std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]);
 }
 
-// build_narrow_band()'s one int per brick of the whole grid.
-std::size_t region_label_bytes(const Grid_values& values) { return grid_bricks(values) * sizeof(int); }
+// build_narrow_band()'s region label (an int) and hole-front state (a byte)
+// per brick of the whole grid.
+std::size_t region_label_bytes(const Grid_values& values) { return grid_bricks(values) * (sizeof(int) + 1); }
 
 // The grid's storage: every brick (dense), or the band's and shell's bricks
 // and the region labels; the band into *narrow when it is not null.
@@ -85,8 +87,11 @@ std::size_t grid_memory(const Grid_3& grid, const Point_cloud& cloud, const Mls_
                         bool dense, Narrow_band* narrow) {
   const Grid_values shape(grid);
   if (dense) return Grid_values::memory_bytes(grid_bricks(shape));
-  Narrow_band band = build_narrow_band(grid, cloud.points, function.support_radius(),
-                                       [&](const Point_3& x) { return function.far_field(x); });
+  Solid_test in_solid;
+  if (function.options().cap_holes)
+    in_solid = [&](const std::vector<Point_3>& xs, std::vector<char>& inside) { function.negative(xs, inside); };
+  Narrow_band band = build_narrow_band(
+      grid, cloud.points, function.support_radius(), [&](const Point_3& x) { return function.far_field(x); }, in_solid);
   const std::size_t bytes = Grid_values::memory_bytes(band.band.size() + band.shell.size()) + region_label_bytes(shape);
   if (narrow) *narrow = std::move(band);
   return bytes;
@@ -182,6 +187,7 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   report.grid_cells = grid.cells;
   report.grid_nodes = grid.node_count();
   report.band_bricks = options.dense ? values->brick_count() : narrow.band.size();
+  report.hole_front_bricks = narrow.hole_front.size();
   report.band_nodes = count_nodes_inside(grid, options.dense ? std::vector<std::uint64_t>() : narrow.band, *values);
   report.grid_memory_bytes = values->memory_bytes();
   watch.lap("grid");
@@ -194,8 +200,18 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
         return !options.progress || options.progress("evaluate", double(done) / double(total));
       });
   watch.lap("evaluate");
+  // The hole front's zero crossings lie beyond the support too, but they
+  // close a hole: no pocket grows into them.
+  auto in_hole_front = [&](const Point_3& x) {
+    const std::array<double, 3> g = grid.to_grid(x);
+    const std::uint64_t key = Grid_values::brick_key(int(std::lround(g[0])) / Grid_values::brick,
+                                                     int(std::lround(g[1])) / Grid_values::brick,
+                                                     int(std::lround(g[2])) / Grid_values::brick);
+    return std::binary_search(narrow.hole_front.begin(), narrow.hole_front.end(), key);
+  };
   const Far_field_pockets pockets = remove_far_field_pockets(
-      *values, [&](const Point_3& x) { return function.beyond_support(x); }, 1 << 16, options.threads,
+      *values, [&](const Point_3& x) { return function.beyond_support(x) && !in_hole_front(x); }, 1 << 16,
+      options.threads,
       [&](const Point_3* xs, std::size_t n, double* out) {  // scattered nodes: one search each, not a cluster's
         for (std::size_t i = 0; i < n; ++i) out[i] = function(xs[i]);
       });
