@@ -105,6 +105,9 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
                 100.0 * double(r.band_nodes) / double(r.grid_nodes), double(r.grid_memory_bytes) / 1048576.0);
     std::printf("evaluated:   f at %zu nodes (%.1f%% of the band), the rest interpolated where proven\n",
                 r.evaluations, 100.0 * double(r.evaluations) / double(std::max<std::size_t>(r.band_nodes, 1)));
+    if (r.hole_front_bricks)
+      std::printf("holes:       %zu bricks beyond the band evaluated, closing holes wider than it\n",
+                  r.hole_front_bricks);
     if (r.far_field_pockets)
       std::printf("far field:   %zu sign pockets beyond every site's support removed\n", r.far_field_pockets);
   }
