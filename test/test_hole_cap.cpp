@@ -297,6 +297,30 @@ TEST(HoleCap, GradientMatchesCentralDifferencesWhereItCaps) {
   EXPECT_GT(capped, 3);
 }
 
+TEST(HoleCap, NegativeGivesTheSignsOfTheFunction) {
+  // negative() settles points beyond the support by the winding number
+  // alone where it can; its answers must be f's signs anyway: random points
+  // around and far beyond an open tube, where the cap, the fill and the far
+  // field all decide somewhere.
+  const Point_cloud tube = open_tube(6000);
+  const Mls_implicit_function_3 f(tube);
+  std::mt19937 random(12);
+  std::uniform_real_distribution<double> across(-0.6, 0.6), along(-2.5, 2.5);
+  std::vector<Point_3> xs;
+  for (int i = 0; i < 4000; ++i) xs.emplace_back(across(random), across(random), along(random));
+  std::vector<char> inside;
+  f.negative(xs, inside);
+  ASSERT_EQ(inside.size(), xs.size());
+  std::size_t negatives = 0, beyond = 0;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    ASSERT_EQ(bool(inside[i]), f(xs[i]) < 0) << xs[i];
+    negatives += inside[i] != 0;
+    beyond += f.beyond_support(xs[i]);
+  }
+  EXPECT_GT(negatives, 30u);  // the tube holds 1.7% of the box
+  EXPECT_GT(beyond, 1000u);
+}
+
 TEST(HoleCap, FillsOutsidePocketsInsideTheSolid) {
   // On the disc's axis, inside the sphere and farther than the margin δ from
   // the disc, the plain fit is positive (a pocket of outside in the solid);
