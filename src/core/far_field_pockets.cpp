@@ -1,11 +1,11 @@
 // Removing far-field zero crossings beyond every site's support.
 #include <mlsurf/far_field_pockets.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
-#include <unordered_map>
 #include <unordered_set>
 
 #include "threads.h"
@@ -24,19 +24,46 @@ std::uint64_t node_key(const Grid_3& grid, const Node& n) {
 // f → −f; a node at exactly 0 (outside) moves just inside.
 float turned(float v) { return v == 0 ? -std::numeric_limits<float>::min() : -v; }
 
+// A bit per allocated node of the grid (brick slot × 512 + local index).
+class Node_bits {
+ public:
+  explicit Node_bits(std::size_t nodes) : words_((nodes + 63) / 64, 0) {}
+  bool test(std::size_t i) const { return words_[i / 64] >> (i % 64) & 1; }
+  void set(std::size_t i) { words_[i / 64] |= std::uint64_t(1) << (i % 64); }
+  void reset(std::size_t i) { words_[i / 64] &= ~(std::uint64_t(1) << (i % 64)); }
+
+ private:
+  std::vector<std::uint64_t> words_;
+};
+
 class Pocket_finder {
  public:
+  // Its state is a few bits per allocated node (half a byte: an eighth of
+  // the values), not hash sets: the sides of a hole's closure grow to the
+  // cap, 65536 nodes each, and std::unordered_set made that 0.1 s a side.
   Pocket_finder(Grid_values& values, const std::function<bool(const Point_3&)>& beyond_support)
-      : values_(values), grid_(values.grid()), beyond_support_(beyond_support) {}
+      : values_(values),
+        grid_(values.grid()),
+        beyond_support_(beyond_support),
+        beyond_known_(values.node_count()),
+        beyond_(values.node_count()),
+        large_(values.node_count()),
+        seen_(values.node_count()) {}
 
-  std::uint64_t key(const Node& n) const { return node_key(grid_, n); }
+  // The node's index among the allocated ones, or −1 outside them.
+  long index(const Node& n) const {
+    constexpr int B = Grid_values::brick;
+    const long slot = values_.slot(n[0] / B, n[1] / B, n[2] / B);
+    return slot < 0 ? -1 : slot * Grid_values::brick_nodes + Grid_values::local_index(n[0] % B, n[1] % B, n[2] % B);
+  }
+  float value(long i) const { return values_.brick_values(0)[i]; }  // the bricks' values are contiguous
 
-  bool value(const Node& n, float& v) const { return values_.value(n[0], n[1], n[2], v) && !std::isnan(v); }
-
-  bool beyond(const Node& n) {
-    const auto [it, fresh] = beyond_.try_emplace(key(n), false);
-    if (fresh) it->second = beyond_support_(grid_.node(n[0], n[1], n[2]));
-    return it->second;
+  bool beyond(long i, const Node& n) {
+    if (!beyond_known_.test(std::size_t(i))) {
+      beyond_known_.set(std::size_t(i));
+      if (beyond_support_(grid_.node(n[0], n[1], n[2]))) beyond_.set(std::size_t(i));
+    }
+    return beyond_.test(std::size_t(i));
   }
 
   // Grows the same-signed nodes beyond the support around `a` and `b` in step;
@@ -46,31 +73,34 @@ class Pocket_finder {
   // of one large sign change do not each grow it again (a hole's flat cap
   // of far field, 5k such edges: 2.1 s before the second rule, 0.55 s after).
   std::vector<Node> smaller_side(const Node& a, const Node& b, std::size_t cap) {
-    Side side[2];
-    bool large[2] = {large_.count(key(a)) > 0, large_.count(key(b)) > 0};
+    const long ia = index(a), ib = index(b);
+    bool large[2] = {large_.test(std::size_t(ia)), large_.test(std::size_t(ib))};
     if (large[0] && large[1]) return {};
-    side[0].start(a, *this), side[1].start(b, *this);
-    while (true) {
+    Side side[2];
+    side[0].start(a, ia, *this), side[1].start(b, ib, *this);
+    std::vector<Node> pocket;
+    while (pocket.empty() && !(large[0] && large[1])) {
       for (int q = 0; q < 2; ++q) {
         if (large[q]) continue;
         Side& s = side[q];
-        if (s.frontier.empty()) return std::move(s.members);
+        if (s.frontier.empty()) {
+          pocket = std::move(s.members);
+          break;
+        }
         s.grow(*this);
         if (s.joins_large || s.members.size() > cap) {
           large[q] = true;
-          for (const Node& n : s.members) large_.insert(key(n));
+          for (const Node& n : s.members) large_.set(std::size_t(index(n)));
         }
       }
-      if (large[0] && large[1]) return {};
     }
+    for (long i : touched_) seen_.reset(std::size_t(i));  // a side sees only its own sign: one set for both
+    touched_.clear();
+    return pocket;
   }
 
   void turn(const std::vector<Node>& pocket) {
-    for (const Node& n : pocket) {
-      float v;
-      value(n, v);
-      values_.set(n[0], n[1], n[2], turned(v));
-    }
+    for (const Node& n : pocket) values_.set(n[0], n[1], n[2], turned(value(index(n))));
   }
 
  private:
@@ -79,15 +109,12 @@ class Pocket_finder {
     bool joins_large = false;  // a member is a member of a large side
     std::deque<Node> frontier;
     std::vector<Node> members;
-    std::unordered_set<std::uint64_t> seen;
 
-    void start(const Node& n, Pocket_finder& f) {
-      float v;
-      f.value(n, v);
-      negative = v < 0;
+    void start(const Node& n, long i, Pocket_finder& f) {
+      negative = f.value(i) < 0;
       frontier.assign(1, n);
       members.assign(1, n);
-      seen = {f.key(n)};
+      f.see(i);
     }
     void grow(Pocket_finder& f) {
       const Node n = frontier.front();
@@ -96,21 +123,28 @@ class Pocket_finder {
         for (int step = -1; step <= 1; step += 2) {
           Node m = n;
           m[a] += step;
-          float v;
-          if (m[a] < 0 || m[a] > f.grid_.cells[a] || !f.value(m, v) || (v < 0) != negative) continue;
-          if (!seen.insert(f.key(m)).second || !f.beyond(m)) continue;
-          joins_large = joins_large || f.large_.count(f.key(m)) > 0;
+          if (m[a] < 0 || m[a] > f.grid_.cells[a]) continue;
+          const long i = f.index(m);
+          if (i < 0) continue;
+          const float v = f.value(i);
+          if (std::isnan(v) || (v < 0) != negative || f.seen_.test(std::size_t(i))) continue;
+          f.see(i);
+          if (!f.beyond(i, m)) continue;
+          joins_large = joins_large || f.large_.test(std::size_t(i));
           frontier.push_back(m);
           members.push_back(m);
         }
     }
   };
+  void see(long i) { seen_.set(std::size_t(i)), touched_.push_back(i); }
 
   Grid_values& values_;
   const Grid_3& grid_;
   const std::function<bool(const Point_3&)>& beyond_support_;
-  std::unordered_map<std::uint64_t, bool> beyond_;
-  std::unordered_set<std::uint64_t> large_;  // members of sides larger than the cap
+  Node_bits beyond_known_, beyond_;  // beyond_support_, asked once a node
+  Node_bits large_;                  // members of sides larger than the cap
+  Node_bits seen_;                   // of the sides growing now, cleared through touched_
+  std::vector<long> touched_;
 };
 
 // Where a turned pocket meets same-signed nodes within the support, its
@@ -188,12 +222,12 @@ Far_field_pockets remove_far_field_pockets(Grid_values& values,
   }
   // Then, serially in brick order, the pockets.
   Far_field_pockets report;
+  if (std::all_of(crossings.begin(), crossings.end(), [](const auto& list) { return list.empty(); })) return {};
   Pocket_finder finder(values, beyond_support);
   std::vector<Node> pocket_nodes;  // of every turned pocket
   for (const auto& list : crossings)
     for (const auto& [n, m] : list) {
-      float v, w;
-      finder.value(n, v), finder.value(m, w);
+      const float v = finder.value(finder.index(n)), w = finder.value(finder.index(m));
       if ((v < 0) == (w < 0)) continue;  // an earlier pocket took it
       const std::vector<Node> pocket = finder.smaller_side(n, m, max_pocket_nodes);
       if (pocket.empty()) {
