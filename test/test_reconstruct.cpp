@@ -90,14 +90,24 @@ TEST(Reconstruct, GridNormalsAreCloseToTheExactGradient) {
 }
 
 TEST(Reconstruct, SameMeshWithOneAndTwoThreads) {
-  const Point_cloud cloud = sample_shape(*make_torus(), {10000, 32});
-  Reconstruction_options one, two;
-  one.threads = 1;
-  two.threads = 2;
-  const Reconstruction a = reconstruct_surface(cloud, one), b = reconstruct_surface(cloud, two);
-  EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
-  ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size());
-  for (std::size_t i = 0; i < a.mesh.vertices.size(); ++i) EXPECT_EQ(a.mesh.vertices[i], b.mesh.vertices[i]);
+  // A torus, and a sphere open above z = 0.7, whose hole, wider than the
+  // band, the hole front closes (its walk asks f's sign in parallel).
+  const Point_cloud torus = sample_shape(*make_torus(), {10000, 32});
+  const Point_cloud sphere = sample_shape(*make_sphere(), {10000, 33});
+  Point_cloud open_sphere;
+  for (std::size_t i = 0; i < sphere.size(); ++i)
+    if (sphere.points[i].z() <= 0.7)
+      open_sphere.points.push_back(sphere.points[i]), open_sphere.normals.push_back(sphere.normals[i]);
+  for (const Point_cloud* cloud : {&torus, static_cast<const Point_cloud*>(&open_sphere)}) {
+    Reconstruction_options one, two;
+    one.threads = 1;
+    two.threads = 2;
+    const Reconstruction a = reconstruct_surface(*cloud, one), b = reconstruct_surface(*cloud, two);
+    if (cloud == &open_sphere) EXPECT_GT(a.report.hole_front_bricks, 0u);
+    EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+    ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size());
+    for (std::size_t i = 0; i < a.mesh.vertices.size(); ++i) EXPECT_EQ(a.mesh.vertices[i], b.mesh.vertices[i]);
+  }
 }
 
 #ifdef _OPENMP
