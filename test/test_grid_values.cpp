@@ -70,3 +70,29 @@ TEST(GridValues, SameValuesWithOneAndTwoThreads) {
       EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << s << " " << q;
     }
 }
+
+TEST(GridValues, RaisedBoundaryCutsAnInsideFlatAndMidway) {
+  // A half-space f = z − 0.5 on [−1, 1]³: its inside reaches the faces
+  // x, y = ±1 and z = −1. raise_boundary makes every face node positive;
+  // inside nodes there become −f, so each cut lies midway between the face
+  // and the next node, whatever f is there (it was at the raised value's
+  // mercy: a node of f = −0.01 cut at a hundredth of the cell).
+  const Grid_3 grid = cube_grid(1.0, 16);
+  Grid_values values(grid);
+  values.allocate_all();
+  for (int k = 0; k <= 16; ++k)
+    for (int j = 0; j <= 16; ++j)
+      for (int i = 0; i <= 16; ++i) values.set(i, j, k, float(grid.node(i, j, k).z() - 0.5));
+  values.raise_boundary(0.25f);
+  for (int k = 0; k <= 16; ++k)
+    for (int j = 0; j <= 16; ++j)
+      for (int i = 0; i <= 16; ++i) {
+        const bool face = i == 0 || j == 0 || k == 0 || i == 16 || j == 16 || k == 16;
+        const double f = grid.node(i, j, k).z() - 0.5;
+        float v;
+        ASSERT_TRUE(values.value(i, j, k, v));
+        if (!face) EXPECT_EQ(v, float(f));
+        else if (f < 0) EXPECT_EQ(v, float(-f));
+        else EXPECT_GE(v, std::max(float(f), 0.25f));
+      }
+}

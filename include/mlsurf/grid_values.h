@@ -49,7 +49,9 @@ class Grid_values {
   void set(int i, int j, int k, float v);  ///< the node's brick must be allocated
   /// Raises the nodes on the grid's outer faces to at least `v`: they lie
   /// outside the data's bounding box by the band's width, so outside the shape,
-  /// and the mesh can then never run into the grid's boundary.
+  /// and the mesh can then never run into the grid's boundary. A negative
+  /// node there (a hole's closure reaching past the box) becomes −value
+  /// instead, so the box cuts the closure flat, midway to the next node.
   void raise_boundary(float v);
 
   static std::uint64_t brick_key(int bi, int bj, int bk) {

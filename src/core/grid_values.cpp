@@ -75,7 +75,12 @@ void Grid_values::raise_boundary(float v) {
           bool on_boundary = false;
           for (int a = 0; a < 3; ++a) on_boundary |= n[a] == 0 || n[a] == grid_.cells[a];
           float& x = values[local_index(li, lj, lk)];
-          if (on_boundary && !(x >= v)) x = v;
+          if (!on_boundary) continue;
+          // An inside node here (a hole's closure that the grid's box cuts)
+          // is mirrored, so the cut lies midway to the next node instead of
+          // wherever the inside's values put it (bumps across a flat cut).
+          if (x < 0) x = std::max(-x, std::numeric_limits<float>::min());
+          else if (!(x >= v)) x = v;
         }
   }
 }
