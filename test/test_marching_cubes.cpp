@@ -152,6 +152,50 @@ TEST(GridNormals, FollowTheFieldsGradientOnASphere) {
   }
 }
 
+TEST(GridNormals, WhereTheBoxCutsTheSolidTheyAreTheTrianglesNormals) {
+  // A solid ball of radius 1.3 in a box of half-width 1: the box cuts it on
+  // all six faces (raise_boundary), nearly flat, and there the field's
+  // differences read the inside's values, not the cut's. Vertices in the
+  // outermost cells take their triangles' normals, within 2° of the face's.
+  const int n = 24;
+  Grid_values values = dense_values(n, 2.0, [&](int i, int j, int k) {
+    const double x = -1 + i * 2.0 / n, y = -1 + j * 2.0 / n, z = -1 + k * 2.0 / n;
+    return std::sqrt(x * x + y * y + z * z) - 1.3;
+  });
+  values.raise_boundary(0.5f);
+  Triangle_mesh mesh = marching_cubes(values, 0.0, 1);
+  compute_grid_normals(mesh, values, 2);
+  std::vector<Vector_3> area(mesh.vertices.size(), CGAL::NULL_VECTOR);
+  for (const auto& t : mesh.triangles) {
+    const Vector_3 normal = CGAL::cross_product(mesh.vertices[t[1]] - mesh.vertices[t[0]],
+                                                mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    for (std::uint32_t v : t) area[v] = area[v] + normal;
+  }
+  std::size_t checked = 0, outermost = 0;
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const std::array<double, 3> g = values.grid().to_grid(mesh.vertices[v]);
+    int faces = 0, axis = 0;
+    double side = 0;
+    for (int a = 0; a < 3; ++a)
+      if (g[a] < 1 || g[a] > n - 1) ++faces, axis = a, side = g[a] < 1 ? -1 : 1;
+    if (faces == 0) continue;
+    ++outermost;
+    EXPECT_GT(mesh.normals[v] * area[v] / std::sqrt(area[v].squared_length()), 1 - 1e-12) << "vertex " << v;
+    if (faces != 1) continue;
+    // within the cut's disc (radius √(1.3² − 1) = 0.83 on the face), away
+    // from its rim, where the sphere's own surface meets it
+    double r2 = 0;
+    for (int a = 0; a < 3; ++a)
+      if (a != axis) r2 += CGAL::square(mesh.vertices[v][a]);
+    if (r2 > 0.6 * 0.6) continue;
+    ++checked;
+    const Vector_3 face(axis == 0 ? side : 0, axis == 1 ? side : 0, axis == 2 ? side : 0);
+    EXPECT_GT(mesh.normals[v] * face, std::cos(0.035)) << "vertex " << v << " on the face along axis " << axis;
+  }
+  EXPECT_GT(checked, 100u);
+  EXPECT_GT(outermost, checked);
+}
+
 TEST(GridNormals, FallBackToTheTrianglesWhereTheFieldIsFlat) {
   const Grid_values values = dense_values(4, 1.0, [](int, int, int) { return 0.25; });
   Triangle_mesh mesh;

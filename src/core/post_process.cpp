@@ -171,10 +171,20 @@ void compute_grid_normals(Triangle_mesh& mesh, const Grid_values& values, int th
   const Grid_3& grid = values.grid();
   mesh.normals.assign(mesh.vertices.size(), CGAL::NULL_VECTOR);
   const std::ptrdiff_t nv = std::ptrdiff_t(mesh.vertices.size());
-  bool vanished = false;  // some gradient vanished: those vertices take their triangles' normal
+  // Some gradient vanished, or a vertex lies in the grid's outermost cells:
+  // those vertices take their triangles' normal. The outermost cells hold
+  // surface only where the box cuts a hole's closure (raise_boundary), and
+  // that cut is flat while f's differences there read the inside's values.
+  bool vanished = false;
 #pragma omp parallel for schedule(dynamic, 1024) num_threads(team_size(threads)) reduction(|| : vanished)
   for (std::ptrdiff_t v = 0; v < nv; ++v) {
     const std::array<double, 3> x = grid.to_grid(mesh.vertices[std::size_t(v)]);
+    bool cut_by_the_box = false;
+    for (int a = 0; a < 3; ++a) cut_by_the_box |= x[a] < 1 || x[a] > grid.cells[a] - 1;
+    if (cut_by_the_box) {
+      vanished = true;
+      continue;
+    }
     int base[3];
     double t[3];
     for (int a = 0; a < 3; ++a) {
