@@ -48,7 +48,9 @@ function:
   --no-hole-cap      keep the fit's extension across holes in the sample
                      (by default f is cut where the points' winding number
                      falls below 1/4, farther than --hole-margin from them)
-                     and the outside pockets it grows inside the solid
+                     and the outside pockets it grows inside the solid;
+                     without the cap a hole wider than the band lets the
+                     outside in, and the mesh is a shell around the data
   --no-pocket-fill   keep only those pockets (by default f turns negative
                      where the winding number exceeds 3/4, farther than
                      --hole-margin from the data, as overlapping shells
