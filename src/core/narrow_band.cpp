@@ -127,7 +127,7 @@ Point_3 brick_centre(const Grid_3& grid, const std::array<int, 3>& b) {
 // a layer at a time (in parallel, in_solid's own), and the bricks found do
 // not depend on the threads.
 std::vector<std::uint64_t> hole_front(const Grid_3& grid, const Brick_lattice& lattice, const Regions& regions,
-                                          const std::vector<std::uint64_t>& band, const Solid_test& in_solid) {
+                                      const std::vector<std::uint64_t>& band, const Solid_test& in_solid) {
   enum : unsigned char { queued = 1, known = 2, inside = 4, front = 8 };
   std::vector<unsigned char> state(lattice.total(), 0);
   auto outer = [&](const std::array<int, 3>& b) {
