@@ -221,8 +221,8 @@ Far_field_pockets remove_far_field_pockets(Grid_values& values,
         }
   }
   // Then, serially in brick order, the pockets.
-  Far_field_pockets report;
   if (std::all_of(crossings.begin(), crossings.end(), [](const auto& list) { return list.empty(); })) return {};
+  Far_field_pockets report;
   Pocket_finder finder(values, beyond_support);
   std::vector<Node> pocket_nodes;  // of every turned pocket
   for (const auto& list : crossings)

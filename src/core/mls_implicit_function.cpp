@@ -785,15 +785,15 @@ void Mls_implicit_function_3::negative(const std::vector<Point_3>& xs, std::vect
   inside.assign(xs.size(), 0);
   constexpr std::size_t chunk = 64;  // nearby queries share the winding tree's traversal
   const std::ptrdiff_t chunks = std::ptrdiff_t((xs.size() + chunk - 1) / chunk);
+  // Beyond the support f < 0 only where w > τ (the cap makes f > 0 wherever
+  // w < τ, and the pocket fill needs w > 1 − τ).
+  const bool settle_by_w = state_->winding != nullptr;
 #pragma omp parallel num_threads(team_size(threads))
   {
     double w[chunk];
 #pragma omp for schedule(dynamic, 1)
     for (std::ptrdiff_t c = 0; c < chunks; ++c) {
       const std::size_t begin = std::size_t(c) * chunk, n = std::min(chunk, xs.size() - begin);
-      // Beyond the support f < 0 only where w > τ (the cap makes f > 0
-      // wherever w < τ, and the pocket fill needs w > 1 − τ).
-      const bool settle_by_w = state_->winding != nullptr;
       if (settle_by_w) state_->winding->evaluate(xs.data() + begin, n, w, nullptr);
       for (std::size_t i = begin; i < begin + n; ++i) {
         const bool maybe = !settle_by_w || w[i - begin] > State::hole_level || !beyond_support(xs[i]);

@@ -175,14 +175,14 @@ void compute_grid_normals(Triangle_mesh& mesh, const Grid_values& values, int th
   // those vertices take their triangles' normal. The outermost cells hold
   // surface only where the box cuts a hole's closure (raise_boundary), and
   // that cut is flat while f's differences there read the inside's values.
-  bool vanished = false;
-#pragma omp parallel for schedule(dynamic, 1024) num_threads(team_size(threads)) reduction(|| : vanished)
+  bool needs_triangle_normals = false;
+#pragma omp parallel for schedule(dynamic, 1024) num_threads(team_size(threads)) reduction(|| : needs_triangle_normals)
   for (std::ptrdiff_t v = 0; v < nv; ++v) {
     const std::array<double, 3> x = grid.to_grid(mesh.vertices[std::size_t(v)]);
     bool cut_by_the_box = false;
     for (int a = 0; a < 3; ++a) cut_by_the_box |= x[a] < 1 || x[a] > grid.cells[a] - 1;
     if (cut_by_the_box) {
-      vanished = true;
+      needs_triangle_normals = true;
       continue;
     }
     int base[3];
@@ -205,11 +205,11 @@ void compute_grid_normals(Triangle_mesh& mesh, const Grid_values& values, int th
       for (int a = 0; a < 3; ++a) gradient = gradient + (sum[a] / grid.cell_size[a]) * grid.axes[a];
     const double length = std::sqrt(gradient.squared_length());
     if (length > 0 && std::isfinite(length)) mesh.normals[std::size_t(v)] = gradient / length;
-    else vanished = true;
+    else needs_triangle_normals = true;
   }
   // The area-weighted normals only where needed: a serial pass over every
   // triangle (1M-point sample: a tenth of this stage, and its array's pages).
-  if (!vanished) return;
+  if (!needs_triangle_normals) return;
   const std::vector<Vector_3> area_normals = area_weighted_normals(mesh);
   for (std::size_t v = 0; v < mesh.normals.size(); ++v)
     if (mesh.normals[v] == CGAL::NULL_VECTOR) mesh.normals[v] = unit_or_fallback(CGAL::NULL_VECTOR, area_normals[v]);
