@@ -90,6 +90,37 @@ TEST(Grid, DefaultResolutionFollowsTheSpacing) {
   EXPECT_EQ(coarse.cells[0], 66);
 }
 
+TEST(Grid, ReachCropsToTheDataOnTheSameLattice) {
+  // Cropped a reach beyond the data: the same cells on the same lattice,
+  // fewer of them; the outermost cells lie wholly beyond the reach, and the
+  // box ends within the reach and two cells of the data.
+  const Point_cloud cloud = sample_shape(*make_box(2, 1, 0.5), {2000, 5});
+  Grid_options o;
+  o.resolution = {40, 0, 0};
+  const double margin = 0.3, reach = 0.04;
+  const Grid_3 full = make_grid(cloud.points, o, margin, 0.05), cropped = make_grid(cloud.points, o, margin, 0.05, reach);
+  std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (const Point_3& p : cloud.points) {
+    const auto g = cropped.to_grid(p);
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], g[a]), hi[a] = std::max(hi[a], g[a]);
+  }
+  const auto shift = full.to_grid(cropped.origin);
+  for (int a = 0; a < 3; ++a) {
+    const double cell = cropped.cell_size[a];
+    EXPECT_EQ(cell, full.cell_size[a]);
+    EXPECT_NEAR(shift[a], std::round(shift[a]), 1e-9);
+    EXPECT_LT(cropped.cells[a], full.cells[a]);
+    EXPECT_GE(lo[a] * cell, reach + cell - 1e-9);
+    EXPECT_LE(lo[a] * cell, reach + 2 * cell + 1e-9);
+    EXPECT_GE((cropped.cells[a] - hi[a]) * cell, reach + cell - 1e-9);
+    EXPECT_LE((cropped.cells[a] - hi[a]) * cell, reach + 2 * cell + 1e-9);
+  }
+  // A reach as wide as the margin crops nothing.
+  const Grid_3 same = make_grid(cloud.points, o, margin, 0.05, margin);
+  EXPECT_EQ(same.cells, full.cells);
+  EXPECT_EQ(same.origin, full.origin);
+}
+
 TEST(Grid, BadOptions) {
   EXPECT_THROW(Grid_options::parse_resolution("0"), Error);
   EXPECT_THROW(Grid_options::parse_resolution("10,20"), Error);

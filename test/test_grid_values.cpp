@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
 
 using namespace mlsurf;
 using mlsurf::test::cube_grid;
@@ -73,7 +74,8 @@ TEST(GridValues, SameValuesWithOneAndTwoThreads) {
 
 TEST(GridValues, RaisedBoundaryCutsAnInsideFlatAndMidway) {
   // A half-space f = z − 0.5 on [−1, 1]³: its inside reaches the faces
-  // x, y = ±1 and z = −1. raise_boundary makes every face node positive;
+  // x, y = ±1 and z = −1. raise_boundary makes every face node positive
+  // (and a NaN, a node never evaluated, the value given);
   // inside nodes there become −f, so each cut lies midway between the face
   // and the next node, whatever f is there (it was at the raised value's
   // mercy: a node of f = −0.01 cut at a hundredth of the cell).
@@ -83,7 +85,12 @@ TEST(GridValues, RaisedBoundaryCutsAnInsideFlatAndMidway) {
   for (int k = 0; k <= 16; ++k)
     for (int j = 0; j <= 16; ++j)
       for (int i = 0; i <= 16; ++i) values.set(i, j, k, float(grid.node(i, j, k).z() - 0.5));
+  values.set(16, 3, 13, std::numeric_limits<float>::quiet_NaN());  // where f would be 0.125
   values.raise_boundary(0.25f);
+  float never = 0;
+  ASSERT_TRUE(values.value(16, 3, 13, never));
+  EXPECT_EQ(never, 0.25f);
+  values.set(16, 3, 13, float(grid.node(16, 3, 13).z() - 0.5));
   for (int k = 0; k <= 16; ++k)
     for (int j = 0; j <= 16; ++j)
       for (int i = 0; i <= 16; ++i) {
@@ -91,8 +98,7 @@ TEST(GridValues, RaisedBoundaryCutsAnInsideFlatAndMidway) {
         const double f = grid.node(i, j, k).z() - 0.5;
         float v;
         ASSERT_TRUE(values.value(i, j, k, v));
-        if (!face) EXPECT_EQ(v, float(f));
-        else if (f < 0) EXPECT_EQ(v, float(-f));
-        else EXPECT_GE(v, std::max(float(f), 0.25f));
+        if (!face || f > 0) EXPECT_EQ(v, float(f));  // an outside node keeps its value: the box may lie near the surface
+        else EXPECT_EQ(v, std::max(float(-f), std::numeric_limits<float>::min()));
       }
 }

@@ -194,13 +194,25 @@ TEST(HoleCap, ClosesAnOpenTubeNearItsEnds) {
   // about a support radius; with it each end closes where w falls to ¼,
   // about 0.58 half-widths beyond the rim (on the axis of a round tube of
   // radius R, w = ½(1 − z/√(z² + R²))).
-  const Point_cloud tube = open_tube(6000);
+  // Two small balls beyond the ends keep them inside the data's box, which
+  // the grid would otherwise cut a spacing or so past the rims (make_grid's
+  // reach); they come out as small components and are removed.
+  Point_cloud tube = open_tube(6000);
+  for (double end : {-2.0, 2.0}) {
+    const auto ball = make_sphere(0.05);
+    const Point_cloud samples = sample_shape(*ball, {200, 9});
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      tube.points.push_back(samples.points[i] + Vector_3(0.6, 0, end));
+      tube.normals.push_back(samples.normals[i]);
+    }
+  }
   Reconstruction_options capped, open;
   capped.mls.radius = open.mls.radius = {Relative_length::Unit::spacing, 10};  // a band wider than the opening
   open.mls.cap_holes = false;
   const Reconstruction with = reconstruct_surface(tube, capped), without = reconstruct_surface(tube, open);
   const double cell = with.values->grid().cell_size[2];
   EXPECT_TRUE(with.report.topology.watertight()) << with.report.topology.summary();
+  EXPECT_EQ(with.report.topology.components, 1u) << with.report.topology.summary();
   EXPECT_EQ(with.report.topology.genus(), 0) << with.report.topology.summary();
   EXPECT_GT(max_abs_z(without.mesh), 1.5 + 0.8 * without.report.support);
   EXPECT_LT(max_abs_z(with.mesh), 1.5 + 0.6 * 0.1 + 2 * cell);
@@ -252,6 +264,34 @@ TEST(HoleCap, ClosesHolesWiderThanTheBand) {
     if (p.z() < 0.7) ASSERT_LT(std::abs(radial - 1), 0.02) << p;  // where sampled: the sphere
     ASSERT_LT(p.z(), 1.3) << p;
   }
+}
+
+TEST(HoleCap, AnOpeningAtTheDataEdgeClosesFlatThere) {
+  // The same sphere open above z = 0.8, as a scan's open base: the grid's
+  // box ends a spacing and a cell or two past the data (make_grid's reach),
+  // so the closure is cut flat just above the rim. Without the crop it
+  // bulged up to z = 0.89 (F@1% on cat.off, open at its base: 0.774 ->
+  // 0.789).
+  const Point_cloud all = sample_shape(*make_sphere(), {20000, 11});
+  Point_cloud open;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (all.points[i].z() <= 0.8) open.points.push_back(all.points[i]), open.normals.push_back(all.normals[i]);
+  const Reconstruction r = reconstruct_surface(open, {});
+  ASSERT_TRUE(r.report.topology.watertight()) << r.report.topology.summary();
+  const double cell = r.values->grid().cell_size[2];
+  double top = -1;
+  for (const Point_3& p : r.mesh.vertices) top = std::max(top, p.z());
+  EXPECT_GT(top, 0.8);
+  EXPECT_LT(top, 0.8 + r.report.mean_spacing + 2 * cell);
+  // Flat: every vertex above the rim and a cell inside the sphere lies on
+  // the cut, within half a cell of its top (the mirrored nodes' values).
+  std::size_t on_cut = 0;
+  for (const Point_3& p : r.mesh.vertices)
+    if (p.z() > 0.8 && (p - CGAL::ORIGIN).squared_length() < (1 - cell) * (1 - cell)) {
+      ++on_cut;
+      ASSERT_GT(p.z(), top - 0.5 * cell) << p;
+    }
+  EXPECT_GT(on_cut, 100u);
 }
 
 TEST(HoleCap, OutliersGrowNoPhantomShells) {

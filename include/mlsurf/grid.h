@@ -3,6 +3,7 @@
 #include <mlsurf/types.h>
 
 #include <array>
+#include <limits>
 #include <string>
 
 namespace mlsurf {
@@ -59,9 +60,15 @@ struct Grid_options {
 /// side plus one cell, so the band around the data stays inside it.
 /// Without an explicit resolution, the cell is about the mean spacing (one
 /// node per sample: finer adds no information), with 64 to 256 cells along
-/// the longest side.
+/// the longest side. The resolution counts cells across that padded box.
+///
+/// With `reach` < `margin`, the grid is then cropped to the data's box
+/// extended by `reach` plus one to two cells, on the same lattice: a closed
+/// surface does not reach farther than about a spacing beyond its points,
+/// so the crop only cuts what closes a hole at the data's edge (an open
+/// base), flat at the data's extent instead of a dome bulging past it.
 /// \throws Error on invalid options or an empty point set.
 Grid_3 make_grid(const std::vector<Point_3>& points, const Grid_options& options, double margin,
-                 double mean_spacing);
+                 double mean_spacing, double reach = std::numeric_limits<double>::infinity());
 
 }  // namespace mlsurf

@@ -47,11 +47,12 @@ class Grid_values {
   /// Value at node (i,j,k); false where the node lies outside allocated bricks.
   bool value(int i, int j, int k, float& v) const;
   void set(int i, int j, int k, float v);  ///< the node's brick must be allocated
-  /// Raises the nodes on the grid's outer faces to at least `v`: they lie
-  /// outside the data's bounding box by the band's width, so outside the shape,
-  /// and the mesh can then never run into the grid's boundary. A negative
-  /// node there (a hole's closure reaching past the box) becomes −value
-  /// instead, so the box cuts the closure flat, midway to the next node.
+  /// Makes the nodes on the grid's outer faces positive, so the mesh never
+  /// runs into the grid's boundary: a negative node there (a hole's closure
+  /// reaching past the box) becomes −value, so the box cuts the closure flat,
+  /// midway to the next node; a positive one keeps its value (the box may lie
+  /// within a cell or two of a closed surface, make_grid's `reach`); a NaN,
+  /// a node never evaluated, becomes `v`.
   void raise_boundary(float v);
 
   static std::uint64_t brick_key(int bi, int bj, int bk) {

@@ -58,9 +58,11 @@ function:
   --hole-margin L    no point nearer than L to the data is capped or filled
                      (default 2s)
 grid:
-  --resolution N     N cells along the longest side of the data and its band
-                     (plus a padding cell each side), or NX,NY,NZ per axis
-                     (default: about one cell per mean spacing, 64 to 256)
+  --resolution N     cells sized so N span the longest side of the data and
+                     its band, or NX,NY,NZ per axis (default: about one cell
+                     per mean spacing, 64 to 256); the grid ends a spacing
+                     and a cell or two beyond the data, where it cuts the
+                     closure of an opening at the data's edge flat
   --cell-size X      absolute cell size instead of a resolution
   --align A          axis (default) or pca (principal axes of the points)
   --dense            evaluate every node exactly, not just the band (reference mode)

@@ -49,7 +49,7 @@ Grid_options::Alignment Grid_options::parse_alignment(const std::string& text) {
 }
 
 Grid_3 make_grid(const std::vector<Point_3>& points, const Grid_options& options, double margin,
-                 double mean_spacing) {
+                 double mean_spacing, double reach) {
   options.validate();
   if (points.empty()) throw Error("cannot lay a grid over no points");
   Grid_3 grid;
@@ -86,10 +86,19 @@ Grid_3 make_grid(const std::vector<Point_3>& points, const Grid_options& options
     if (cells > options.max_cells)
       throw Error("the grid would need " + std::to_string(long(cells)) + " cells along an axis (limit " +
                   std::to_string(options.max_cells) + "); use a larger cell size or a lower resolution");
-    grid.cells[a] = int(cells);
     grid.cell_size[a] = cell[a];
-    const double centre = (lo[a] + hi[a]) / 2, start = centre - cells * cell[a] / 2;
-    origin = origin + start * grid.axes[a];
+    const double centre = (lo[a] + hi[a]) / 2;
+    double start = centre - cells * cell[a] / 2;
+    // The crop keeps the lattice: the same nodes, fewer of them. The
+    // outermost cells lie wholly beyond `reach` from the data, so a surface
+    // within reach never enters them (only a cut closure does).
+    int first = 0, last = int(cells);
+    if (reach < margin) {
+      first = std::max(first, int(std::floor((lo[a] - reach - start) / cell[a])) - 1);
+      last = std::min(last, int(std::ceil((hi[a] + reach - start) / cell[a])) + 1);
+    }
+    grid.cells[a] = last - first;
+    origin = origin + (start + first * cell[a]) * grid.axes[a];
   }
   grid.origin = origin;
   return grid;

@@ -79,8 +79,8 @@ void Grid_values::raise_boundary(float v) {
           // An inside node here (a hole's closure that the grid's box cuts)
           // is mirrored, so the cut lies midway to the next node instead of
           // wherever the inside's values put it (bumps across a flat cut).
-          if (x < 0) x = std::max(-x, std::numeric_limits<float>::min());
-          else if (!(x >= v)) x = v;
+          if (x <= 0) x = std::max(-x, std::numeric_limits<float>::min());
+          else if (!(x > 0)) x = v;  // NaN: never evaluated
         }
   }
 }

@@ -54,6 +54,16 @@ std::string Reconstruction_report::to_json() const {
 
 namespace {
 
+// The grid: cells sized over the data's box padded by the support (what
+// --resolution counts), cropped to a spacing beyond the data. A closed
+// surface stays within that; a hole's closure at the data's edge (a scan's
+// open base) is cut flat there instead of bulging up to a support past it
+// (cat.off: 171 units below its base, 3.6 spacings; F@1% 0.774 -> 0.798).
+Grid_3 grid_for(const Point_cloud& cloud, const Mls_implicit_function_3& function, const Grid_options& options) {
+  return make_grid(cloud.points, options, function.support_radius(), function.mean_spacing(),
+                   function.mean_spacing());
+}
+
 // Nodes of the given bricks (all allocated ones when empty) inside the grid.
 std::size_t count_nodes_inside(const Grid_3& grid, const std::vector<std::uint64_t>& keys, const Grid_values& values) {
   auto inside = [&](std::uint64_t key) {
@@ -112,7 +122,7 @@ void require_memory(std::size_t bytes, const Grid_3& grid, const Point_cloud& cl
   int fits = std::max(2, int(longest * std::cbrt(double(limit) / double(bytes)) * 0.95));
   for (int attempt = 0; attempt < 30 && fits > 2; ++attempt) {
     smaller.resolution = {fits, 0, 0};
-    const Grid_3 candidate = make_grid(cloud.points, smaller, function.support_radius(), function.mean_spacing());
+    const Grid_3 candidate = grid_for(cloud, function, smaller);
     if (grid_memory(candidate, cloud, function, options.dense, nullptr) <= limit) break;
     fits = std::max(2, std::min(fits - 1, int(fits * 0.9)));
   }
@@ -173,7 +183,7 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   // The band: every node within the support of an input point gets the full
   // fit; the margin keeps that band, and so the zero set, inside the grid.
   const double band = function.support_radius();
-  const Grid_3 grid = make_grid(cloud.points, options.grid, band, function.mean_spacing());
+  const Grid_3 grid = grid_for(cloud, function, options.grid);
   auto values = std::make_shared<Grid_values>(grid);
   Narrow_band narrow;
   // The region labels first: they alone follow the grid's volume, so a far
