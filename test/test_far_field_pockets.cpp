@@ -4,6 +4,7 @@
 
 #include "test_support.h"
 
+#include <algorithm>
 #include <cmath>
 
 using namespace mlsurf;
@@ -69,6 +70,29 @@ TEST(FarFieldPockets, APocketLargerThanTheCapIsLeft) {
   const Far_field_pockets report = remove_far_field_pockets(values, out_of_reach, 5);
   EXPECT_EQ(report.pockets, 0u);
   EXPECT_GT(report.unresolved, 0u);
+}
+
+TEST(FarFieldPockets, KeptBricksAreLeftAlone) {
+  // The blob's bricks kept (as the hole front's are): its crossings close a
+  // hole, not a pocket, and nothing changes.
+  Grid_values values = sphere_with_blob(0.1);
+  const Grid_values before = values;
+  const Grid_3& grid = values.grid();
+  std::vector<std::uint64_t> kept;
+  for (int k = 0; k <= 48; ++k)  // the bricks of the nodes within a cell of the blob
+    for (int j = 0; j <= 48; ++j)
+      for (int i = 0; i <= 48; ++i)
+        if (CGAL::squared_distance(grid.node(i, j, k), Point_3(0.85, 0, 0)) < 0.15 * 0.15)
+          kept.push_back(Grid_values::brick_key(i / Grid_values::brick, j / Grid_values::brick, k / Grid_values::brick));
+  ASSERT_FALSE(kept.empty());
+  std::sort(kept.begin(), kept.end());
+  kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
+  const Far_field_pockets report = remove_far_field_pockets(values, out_of_reach, 1 << 16, 0, {}, kept);
+  EXPECT_EQ(report.pockets, 0u);
+  for (std::size_t s = 0; s < values.brick_count(); ++s)
+    for (int q = 0; q < Grid_values::brick_nodes; ++q)
+      ASSERT_TRUE(values.brick_values(s)[q] == before.brick_values(s)[q] ||
+                  (std::isnan(values.brick_values(s)[q]) && std::isnan(before.brick_values(s)[q])));
 }
 
 TEST(FarFieldPockets, BordersWithinReachGetExactEnds) {

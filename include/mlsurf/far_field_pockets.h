@@ -2,7 +2,9 @@
 #pragma once
 #include <mlsurf/grid_values.h>
 
+#include <cstdint>
 #include <functional>
+#include <vector>
 
 namespace mlsurf {
 
@@ -30,10 +32,13 @@ struct Far_field_pockets {
 /// border is now a sign change; with `evaluate` (f on a cluster of points),
 /// both ends of each such edge are evaluated exactly (the pocket's end
 /// negated), so the mesh does not depend on which nodes evaluate_bricks()
-/// interpolated.
+/// interpolated. No pocket takes a node of `kept_bricks` (sorted brick
+/// keys): the hole front's (narrow_band.h), whose crossings beyond the
+/// support close a hole.
 Far_field_pockets remove_far_field_pockets(Grid_values& values,
                                            const std::function<bool(const Point_3&)>& beyond_support,
                                            std::size_t max_pocket_nodes = 1 << 16, int threads = 0,
-                                           const Cluster_evaluator& evaluate = {});
+                                           const Cluster_evaluator& evaluate = {},
+                                           const std::vector<std::uint64_t>& kept_bricks = {});
 
 }  // namespace mlsurf

@@ -36,15 +36,35 @@ class Node_bits {
   std::vector<std::uint64_t> words_;
 };
 
+// Whether a node may join a pocket: beyond the support, and not in one of
+// the kept bricks (sorted keys).
+class Pocket_ground {
+ public:
+  Pocket_ground(const Grid_3& grid, const std::function<bool(const Point_3&)>& beyond_support,
+                const std::vector<std::uint64_t>& kept_bricks)
+      : grid_(grid), beyond_support_(beyond_support), kept_(kept_bricks) {}
+  bool operator()(const Node& n) const {
+    constexpr int B = Grid_values::brick;
+    const std::uint64_t brick = Grid_values::brick_key(n[0] / B, n[1] / B, n[2] / B);
+    if (!kept_.empty() && std::binary_search(kept_.begin(), kept_.end(), brick)) return false;
+    return beyond_support_(grid_.node(n[0], n[1], n[2]));
+  }
+
+ private:
+  const Grid_3& grid_;
+  const std::function<bool(const Point_3&)>& beyond_support_;
+  const std::vector<std::uint64_t>& kept_;
+};
+
 class Pocket_finder {
  public:
   // Its state is a few bits per allocated node (half a byte: an eighth of
   // the values), not hash sets: the sides of a hole's closure grow to the
   // cap, 65536 nodes each, and std::unordered_set made that 0.1 s a side.
-  Pocket_finder(Grid_values& values, const std::function<bool(const Point_3&)>& beyond_support)
+  Pocket_finder(Grid_values& values, const Pocket_ground& ground)
       : values_(values),
         grid_(values.grid()),
-        beyond_support_(beyond_support),
+        ground_(ground),
         beyond_known_(values.node_count()),
         beyond_(values.node_count()),
         large_(values.node_count()),
@@ -61,7 +81,7 @@ class Pocket_finder {
   bool beyond(long i, const Node& n) {
     if (!beyond_known_.test(std::size_t(i))) {
       beyond_known_.set(std::size_t(i));
-      if (beyond_support_(grid_.node(n[0], n[1], n[2]))) beyond_.set(std::size_t(i));
+      if (ground_(n)) beyond_.set(std::size_t(i));
     }
     return beyond_.test(std::size_t(i));
   }
@@ -140,8 +160,8 @@ class Pocket_finder {
 
   Grid_values& values_;
   const Grid_3& grid_;
-  const std::function<bool(const Point_3&)>& beyond_support_;
-  Node_bits beyond_known_, beyond_;  // beyond_support_, asked once a node
+  const Pocket_ground& ground_;
+  Node_bits beyond_known_, beyond_;  // ground_, asked once a node
   Node_bits large_;                  // members of sides larger than the cap
   Node_bits seen_;                   // of the sides growing now, cleared through touched_
   std::vector<long> touched_;
@@ -189,9 +209,11 @@ void evaluate_pocket_borders(Grid_values& values, const std::vector<Node>& pocke
 Far_field_pockets remove_far_field_pockets(Grid_values& values,
                                            const std::function<bool(const Point_3&)>& beyond_support,
                                            std::size_t max_pocket_nodes, int threads,
-                                           const Cluster_evaluator& evaluate) {
+                                           const Cluster_evaluator& evaluate,
+                                           const std::vector<std::uint64_t>& kept_bricks) {
   constexpr int B = Grid_values::brick;
   const Grid_3& grid = values.grid();
+  const Pocket_ground ground(grid, beyond_support, kept_bricks);
   // First, in parallel, every edge from a brick's own node along +axis whose
   // signs differ and whose nodes are both beyond the support.
   std::vector<std::vector<std::array<Node, 2>>> crossings(values.brick_count());
@@ -215,15 +237,14 @@ Far_field_pockets remove_far_field_pockets(Grid_values& values,
             if (local[a] < B) w = own[Grid_values::local_index(local[0], local[1], local[2])];
             else if (!values.value(m[0], m[1], m[2], w)) continue;
             if (std::isnan(w) || (v < 0) == (w < 0)) continue;
-            if (beyond_support(grid.node(n[0], n[1], n[2])) && beyond_support(grid.node(m[0], m[1], m[2])))
-              crossings[s].push_back({n, m});
+            if (ground(n) && ground(m)) crossings[s].push_back({n, m});
           }
         }
   }
   // Then, serially in brick order, the pockets.
   if (std::all_of(crossings.begin(), crossings.end(), [](const auto& list) { return list.empty(); })) return {};
   Far_field_pockets report;
-  Pocket_finder finder(values, beyond_support);
+  Pocket_finder finder(values, ground);
   std::vector<Node> pocket_nodes;  // of every turned pocket
   for (const auto& list : crossings)
     for (const auto& [n, m] : list) {

@@ -89,7 +89,7 @@ std::size_t grid_bricks(const Grid_values& values) {
 
 // build_narrow_band()'s region label (an int) and hole-front state (a byte)
 // per brick of the whole grid.
-std::size_t region_label_bytes(const Grid_values& values) { return grid_bricks(values) * (sizeof(int) + 1); }
+std::size_t labels_and_front_bytes(const Grid_values& values) { return grid_bricks(values) * (sizeof(int) + 1); }
 
 // The grid's storage: every brick (dense), or the band's and shell's bricks
 // and the region labels; the band into *narrow when it is not null.
@@ -102,7 +102,7 @@ std::size_t grid_memory(const Grid_3& grid, const Point_cloud& cloud, const Mls_
     in_solid = [&](const std::vector<Point_3>& xs, std::vector<char>& inside) { function.negative(xs, inside); };
   Narrow_band band = build_narrow_band(
       grid, cloud.points, function.support_radius(), [&](const Point_3& x) { return function.far_field(x); }, in_solid);
-  const std::size_t bytes = Grid_values::memory_bytes(band.band.size() + band.shell.size()) + region_label_bytes(shape);
+  const std::size_t bytes = Grid_values::memory_bytes(band.band.size() + band.shell.size()) + labels_and_front_bytes(shape);
   if (narrow) *narrow = std::move(band);
   return bytes;
 }
@@ -188,7 +188,7 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   Narrow_band narrow;
   // The region labels first: they alone follow the grid's volume, so a far
   // too fine grid fails before the band is even built.
-  if (!options.dense) require_memory(region_label_bytes(*values), grid, cloud, function, options);
+  if (!options.dense) require_memory(labels_and_front_bytes(*values), grid, cloud, function, options);
   require_memory(grid_memory(grid, cloud, function, options.dense, &narrow), grid, cloud, function, options);
   if (options.dense)
     values->allocate_all();
@@ -212,19 +212,12 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   watch.lap("evaluate");
   // The hole front's zero crossings lie beyond the support too, but they
   // close a hole: no pocket grows into them.
-  auto in_hole_front = [&](const Point_3& x) {
-    const std::array<double, 3> g = grid.to_grid(x);
-    const std::uint64_t key = Grid_values::brick_key(int(std::lround(g[0])) / Grid_values::brick,
-                                                     int(std::lround(g[1])) / Grid_values::brick,
-                                                     int(std::lround(g[2])) / Grid_values::brick);
-    return std::binary_search(narrow.hole_front.begin(), narrow.hole_front.end(), key);
-  };
   const Far_field_pockets pockets = remove_far_field_pockets(
-      *values, [&](const Point_3& x) { return function.beyond_support(x) && !in_hole_front(x); }, 1 << 16,
-      options.threads,
+      *values, [&](const Point_3& x) { return function.beyond_support(x); }, 1 << 16, options.threads,
       [&](const Point_3* xs, std::size_t n, double* out) {  // scattered nodes: one search each, not a cluster's
         for (std::size_t i = 0; i < n; ++i) out[i] = function(xs[i]);
-      });
+      },
+      narrow.hole_front);
   report.far_field_pockets = pockets.pockets;
   values->raise_boundary(float(band));
   watch.lap("far_field");
