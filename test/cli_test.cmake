@@ -172,6 +172,12 @@ run(FAIL out reconstruct builtin:sphere:500 -o "${WORK}/mixed.ply" --method pois
 expect_text("${out}" "^mlsurf reconstruct: error: --save-constraints and --save-grid belong to the MLS methods")
 run(FAIL out reconstruct builtin:sphere:500 -o "${WORK}/mixed.ply" --save-constraints "${WORK}/mixed-constraints.xyz")
 expect_text("${out}" "^mlsurf reconstruct: error: .*mixed-constraints.xyz: the constraints are coloured points; give a .ply file")
+# A grid too coarse to meet the surface is an error, not an empty mesh.
+run(FAIL out reconstruct builtin:sphere:500 -o "${WORK}/coarse.ply" --cell-size 10)
+expect_text("${out}" "^mlsurf reconstruct: error: no surface came out: .*the grid is too coarse: raise --resolution")
+if(EXISTS "${WORK}/coarse.ply")
+  message(FATAL_ERROR "a failed reconstruction wrote ${WORK}/coarse.ply")
+endif()
 # Point clouds are written in the output's format; an unknown one fails first.
 run(0 out sample "${WORK}/box.off" -n 300 -o "${WORK}/box_sample.xyz")
 run(0 out info "${WORK}/box_sample.xyz")

@@ -210,6 +210,16 @@ TEST(Reconstruct, RefusesCloudsWithoutASurface) {
   Reconstruction_options bad;
   bad.min_component = 2;
   EXPECT_THROW(reconstruct_surface(sample_shape(*make_sphere(), {500, 1}), bad), Error);
+  // Cells larger than the shape: no grid edge meets the surface, and an
+  // empty mesh would pass for a result.
+  Reconstruction_options coarse;
+  coarse.grid.cell_size = 10;
+  try {
+    reconstruct_surface(sample_shape(*make_sphere(), {500, 1}), coarse);
+    ADD_FAILURE() << "expected an error for a grid that misses the surface";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("too coarse"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Reconstruct, AssignmentFilesGiveOneClosedManifoldComponent) {

@@ -231,6 +231,16 @@ Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_
   Stopwatch watch(report);
   report_progress(options, "mesh", 0);
   Triangle_mesh mesh = marching_cubes(values, 0.0, options.threads);
+  if (mesh.triangles.empty()) {  // an empty mesh is no reconstruction: say why rather than write it
+    const Grid_3& grid = values.grid();
+    const double cell = std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
+    char message[320];
+    std::snprintf(message, sizeof message, "no surface came out: f changes sign across no grid edge (cells of %g, "
+                  "the data %g across); %s", cell, function.diagonal(),
+                  4 * cell > function.diagonal() ? "the grid is too coarse: raise --resolution or lower --cell-size"
+                                                 : "check the normals, or try --estimate-normals");
+    throw Error(message);
+  }
   report.removed_components = remove_small_components(mesh, options.min_component);
   watch.lap("marching_cubes");
 
