@@ -117,9 +117,13 @@ void require_memory(std::size_t bytes, const Grid_3& grid, const Point_cloud& cl
   const std::size_t limit = options.memory_limit;
   if (limit == 0 || bytes <= limit) return;
   const int longest = std::max({grid.cells[0], grid.cells[1], grid.cells[2]});
+  // The resolution this grid was made at: its cells across the padded box
+  // (grid_for), the crop's and the padding cells aside.
+  const Grid_3 uncropped = make_grid(cloud.points, options.grid, function.support_radius(), function.mean_spacing());
+  const int resolution = std::max({uncropped.cells[0], uncropped.cells[1], uncropped.cells[2]}) - 2;
   Grid_options smaller = options.grid;
   smaller.cell_size = 0;
-  int fits = std::max(2, int(longest * std::cbrt(double(limit) / double(bytes)) * 0.95));
+  int fits = std::max(2, int(resolution * std::cbrt(double(limit) / double(bytes)) * 0.95));
   for (int attempt = 0; attempt < 30 && fits > 2; ++attempt) {
     smaller.resolution = {fits, 0, 0};
     const Grid_3 candidate = grid_for(cloud, function, smaller);
@@ -128,9 +132,9 @@ void require_memory(std::size_t bytes, const Grid_3& grid, const Point_cloud& cl
   }
   char message[256];
   std::snprintf(message, sizeof message,
-                "the grid needs %.0f MiB at %d cells along its longest side, over the memory limit of %.0f MiB; "
-                "try --resolution %d or less, or raise --memory-limit",
-                double(bytes) / 1048576.0, longest, double(limit) / 1048576.0, fits);
+                "the grid needs %.0f MiB at resolution %d (%d cells along its longest side), over the memory "
+                "limit of %.0f MiB; try --resolution %d or less, or raise --memory-limit",
+                double(bytes) / 1048576.0, resolution, longest, double(limit) / 1048576.0, fits);
   throw Error(message);
 }
 
