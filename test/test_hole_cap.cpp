@@ -97,6 +97,15 @@ std::vector<Point_3> vertices_below(const Triangle_mesh& mesh, double z) {
   return out;
 }
 
+// 20000 samples of the unit sphere, those above z = `top` left out.
+Point_cloud sphere_open_above(double top) {
+  const Point_cloud all = sample_shape(*make_sphere(), {20000, 11});
+  Point_cloud open;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (all.points[i].z() <= top) open.points.push_back(all.points[i]), open.normals.push_back(all.normals[i]);
+  return open;
+}
+
 double max_abs_z(const Triangle_mesh& mesh) {
   double z = 0;
   for (const Point_3& p : mesh.vertices) z = std::max(z, std::abs(p.z()));
@@ -246,10 +255,7 @@ TEST(HoleCap, ClosesHolesWiderThanTheBand) {
   // (volume 1.83 of the ball's 4.19, its inner wall 0.084 inside the
   // sphere); now the hole closes and the solid is the ball's, its cap
   // bulging a little beyond the sphere where the rim's tangent planes meet.
-  const Point_cloud all = sample_shape(*make_sphere(), {20000, 11});
-  Point_cloud open;
-  for (std::size_t i = 0; i < all.size(); ++i)
-    if (all.points[i].z() <= 0.8) open.points.push_back(all.points[i]), open.normals.push_back(all.normals[i]);
+  const Point_cloud open = sphere_open_above(0.8);
   const Reconstruction r = reconstruct_surface(open, {});
   ASSERT_GT(0.6, 2 * r.report.support);
   EXPECT_GT(r.report.hole_front_bricks, 0u);
@@ -272,10 +278,7 @@ TEST(HoleCap, AnOpeningAtTheDataEdgeClosesFlatThere) {
   // so the closure is cut flat just above the rim. Without the crop it
   // bulged up to z = 0.89 (F@1% on cat.off, open at its base: 0.774 ->
   // 0.789).
-  const Point_cloud all = sample_shape(*make_sphere(), {20000, 11});
-  Point_cloud open;
-  for (std::size_t i = 0; i < all.size(); ++i)
-    if (all.points[i].z() <= 0.8) open.points.push_back(all.points[i]), open.normals.push_back(all.normals[i]);
+  const Point_cloud open = sphere_open_above(0.8);
   const Reconstruction r = reconstruct_surface(open, {});
   ASSERT_TRUE(r.report.topology.watertight()) << r.report.topology.summary();
   const double cell = r.values->grid().cell_size[2];
