@@ -58,7 +58,7 @@ namespace {
 // --resolution counts), cropped to a spacing beyond the data. A closed
 // surface stays within that; a hole's closure at the data's edge (a scan's
 // open base) is cut flat there instead of bulging up to a support past it
-// (cat.off: 171 units below its base, 3.6 spacings; F@1% 0.774 -> 0.798).
+// (cat.off: 171 units below its base, 3.6 spacings; F@1% 0.774 -> 0.789).
 Grid_3 grid_for(const Point_cloud& cloud, const Mls_implicit_function_3& function, const Grid_options& options) {
   return make_grid(cloud.points, options, function.support_radius(), function.mean_spacing(),
                    function.mean_spacing());
@@ -185,7 +185,8 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   const Scoped_team_size team(options.threads);
   Stopwatch watch(report);
   // The band: every node within the support of an input point gets the full
-  // fit; the margin keeps that band, and so the zero set, inside the grid.
+  // fit, as far as the grid reaches (a spacing and a cell or two beyond the
+  // data, grid_for): no closed surface lies farther out.
   const double band = function.support_radius();
   const Grid_3 grid = grid_for(cloud, function, options.grid);
   auto values = std::make_shared<Grid_values>(grid);
