@@ -254,7 +254,9 @@ TEST(HoleCap, ClosesHolesWiderThanTheBand) {
   // outside reached in through it, and the mesh was a shell one band thick
   // (volume 1.83 of the ball's 4.19, its inner wall 0.084 inside the
   // sphere); now the hole closes and the solid is the ball's, its cap
-  // bulging a little beyond the sphere where the rim's tangent planes meet.
+  // where the rim's tangent planes meet, cut flat by the grid's box just
+  // above the rim (the opening is at the data's edge; see
+  // AnOpeningAtTheDataEdgeClosesFlatThere).
   const Point_cloud open = sphere_open_above(0.8);
   const Reconstruction r = reconstruct_surface(open, {});
   ASSERT_GT(0.6, 2 * r.report.support);

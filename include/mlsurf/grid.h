@@ -41,8 +41,10 @@ struct Grid_options {
     pca    ///< the principal axes of the points: tighter for tilted shapes (luigi.off)
   };
   Alignment alignment = Alignment::axis;
-  /// Cells along each axis. {n, 0, 0}: n cells along the longest side, cubic
-  /// cells; {0, 0, 0}: chosen from the data (see make_grid).
+  /// Cells along each axis of the data's box padded by make_grid's margin
+  /// (the grid itself is then cropped to its reach). {n, 0, 0}: n cells
+  /// along the longest side, cubic cells; {0, 0, 0}: chosen from the data
+  /// (see make_grid).
   std::array<int, 3> resolution{0, 0, 0};
   /// Cubic cells of this absolute size; overrides `resolution` when > 0.
   double cell_size = 0;

@@ -63,6 +63,15 @@ struct Brick_lattice {
       if (b[a] == 0 || b[a] == n[a] - 1) return true;
     return false;
   }
+  template <class Visit>  // visit(neighbour) for the 6 face neighbours inside the grid
+  void for_each_face_neighbour(const std::array<int, 3>& b, Visit visit) const {
+    for (int a = 0; a < 3; ++a)
+      for (int step : {-1, 1}) {
+        std::array<int, 3> c = b;
+        c[a] += step;
+        if (contains(c)) visit(c);
+      }
+  }
   template <class Visit>  // visit(neighbour) for the 26 neighbours inside the grid
   void for_each_neighbour(const std::array<int, 3>& b, Visit visit) const {
     for (int di = -1; di <= 1; ++di)
@@ -87,14 +96,10 @@ Regions label_regions(const Brick_lattice& lattice, const std::vector<std::uint6
     while (!stack.empty()) {
       const auto c = stack.back();
       stack.pop_back();
-      for (int a = 0; a < 3; ++a)
-        for (int step : {-1, 1}) {
-          auto d = c;
-          d[a] += step;
-          if (!lattice.contains(d)) continue;
-          int& l = r.label[lattice.index(d)];
-          if (l == 0) l = r.count, stack.push_back(d);
-        }
+      lattice.for_each_face_neighbour(c, [&](const std::array<int, 3>& d) {
+        int& l = r.label[lattice.index(d)];
+        if (l == 0) l = r.count, stack.push_back(d);
+      });
     }
   };
   const auto& n = lattice.n;
@@ -163,25 +168,19 @@ std::vector<std::uint64_t> hole_front(const Grid_3& grid, const Brick_lattice& l
     sides.clear();
     for (const auto& b : layer)
       if (state[lattice.index(b)] & inside)
-        for (int a = 0; a < 3; ++a)
-          for (int step : {-1, 1}) {
-            auto c = b;
-            c[a] += step;
-            if (lattice.contains(c) && outer(c)) sides.push_back(c);
-          }
+        lattice.for_each_face_neighbour(b, [&](const std::array<int, 3>& c) {
+          if (outer(c)) sides.push_back(c);
+        });
     learn_sides(sides);
     next.clear();
     for (const auto& b : layer) {
       if (!(state[lattice.index(b)] & inside)) continue;
       bool beside_outside = lattice.on_boundary(b);  // the grid's boundary is outside
-      for (int a = 0; a < 3; ++a)
-        for (int step : {-1, 1}) {
-          auto c = b;
-          c[a] += step;
-          if (!lattice.contains(c) || !outer(c) || (state[lattice.index(c)] & inside)) continue;
-          beside_outside = true;
-          mark(c);
-        }
+      lattice.for_each_face_neighbour(b, [&](const std::array<int, 3>& c) {
+        if (!outer(c) || (state[lattice.index(c)] & inside)) return;
+        beside_outside = true;
+        mark(c);
+      });
       if (beside_outside) mark(b);
     }
     std::swap(layer, next);
