@@ -1,8 +1,8 @@
 add_library(mlsurf
   io/read_off.cpp io/read_obj.cpp io/read_xyz.cpp io/read_ply.cpp io/read_points.cpp io/write_files.cpp io/write_grid.cpp
-  core/point_index.cpp core/statistics.cpp core/weights.cpp core/constraints.cpp
+  core/point_index.cpp core/statistics.cpp core/scale_estimation.cpp core/weights.cpp core/constraints.cpp
   core/mls_implicit_function.cpp core/shapes.cpp core/grid.cpp core/grid_values.cpp core/narrow_band.cpp
-  core/normals.cpp core/exterior_votes.cpp core/robust_fits.cpp core/site_kernels.cpp core/cell_index.cpp core/hilbert_order.cpp core/mesh_sampling.cpp core/far_field_pockets.cpp core/winding_number.cpp core/marching_cubes.cpp core/mesh_topology.cpp core/post_process.cpp core/reconstruct.cpp core/poisson.cpp core/metrics.cpp core/peak_memory.cpp
+  core/normals.cpp core/exterior_votes.cpp core/robust_fits.cpp core/site_kernels.cpp core/cell_index.cpp core/hilbert_order.cpp core/mesh_sampling.cpp core/virtual_scan.cpp core/far_field_pockets.cpp core/winding_number.cpp core/marching_cubes.cpp core/mesh_topology.cpp core/post_process.cpp core/reconstruct.cpp core/poisson.cpp core/metrics.cpp core/peak_memory.cpp
 )
 add_library(mlsurf::mlsurf ALIAS mlsurf)
 target_include_directories(mlsurf PUBLIC
@@ -28,7 +28,7 @@ add_library(mlsurf_cli_common STATIC cli/arguments.cpp cli/input.cpp cli/reconst
 target_link_libraries(mlsurf_cli_common PUBLIC mlsurf)
 target_compile_options(mlsurf_cli_common PRIVATE -Wall -Wextra)
 
-add_executable(mlsurf_cli cli/main.cpp cli/info.cpp cli/reconstruct.cpp cli/sample.cpp cli/metrics.cpp
+add_executable(mlsurf_cli cli/main.cpp cli/info.cpp cli/reconstruct.cpp cli/sample.cpp cli/scan.cpp cli/metrics.cpp
   cli/compare.cpp cli/huge_pages.cpp cli/viewer_process.cpp)
 set_target_properties(mlsurf_cli PROPERTIES OUTPUT_NAME mlsurf)
 target_link_libraries(mlsurf_cli PRIVATE mlsurf_cli_common)

@@ -47,13 +47,15 @@ bool is_mesh_path(const std::string& path);
 Triangle_mesh read_mesh(const std::string& path);
 
 /// \brief Writes points in the format of the extension: binary PLY (.ply,
-/// with optional normals and colours, each either empty or one per point),
-/// "x y z [nx ny nz]" lines (.xyz, .pts, .txt) or an OFF without faces
-/// (.off, NOFF with normals); colours need .ply. Written whole or not at all.
+/// with optional normals, colours and scan view ids (an `int view`
+/// property), each either empty or one per point), "x y z [nx ny nz]" lines
+/// (.xyz, .pts, .txt) or an OFF without faces (.off, NOFF with normals);
+/// colours and view ids need .ply. Written whole or not at all.
 /// \throws Error on an unknown extension, size mismatches or I/O failure.
 void write_points(const std::string& path, const std::vector<Point_3>& points,
                   const std::vector<Vector_3>& normals = {},
-                  const std::vector<Rgb>& colors = {});
+                  const std::vector<Rgb>& colors = {},
+                  const std::vector<std::int32_t>& view_ids = {});
 
 /// True when write_points() can write `path` (with colours: .ply only);
 /// check it before long work, so a typo fails at once.

@@ -15,6 +15,7 @@ int info_command(int argc, char** argv);
 int reconstruct_command(int argc, char** argv);
 int normals_command(int argc, char** argv);
 int sample_command(int argc, char** argv);
+int scan_command(int argc, char** argv);
 int metrics_command(int argc, char** argv);
 int compare_command(int argc, char** argv);
 int view_command(int argc, char** argv);  ///< in mlsurf-view, not in mlsurf

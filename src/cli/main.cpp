@@ -25,6 +25,7 @@ commands:
   reconstruct FILE -o MESH  MLS implicit function + marching cubes -> watertight mesh
   normals FILE -o PLY       estimate and orient normals (PCA or jet, MST orientation)
   sample MESH -n N -o PLY   oriented area-uniform samples of a mesh, with optional defects
+  scan MESH -o PLY          a virtual multi-view range scan of a mesh: noise, occlusion, misregistration
   metrics MESH REFERENCE    accuracy, completeness, Chamfer, Hausdorff, F-score against a reference
   compare INPUT             several methods (MLS, Poisson) on one input: meshes + Markdown/JSON report
   view [INPUT]              interactive viewer: points, constraints, grid, mesh; --screenshot for a PNG
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
     if (command == "reconstruct") return mlsurf::cli::reconstruct_command(argc - 2, argv + 2);
     if (command == "normals") return mlsurf::cli::normals_command(argc - 2, argv + 2);
     if (command == "sample") return mlsurf::cli::sample_command(argc - 2, argv + 2);
+    if (command == "scan") return mlsurf::cli::scan_command(argc - 2, argv + 2);
     if (command == "metrics") return mlsurf::cli::metrics_command(argc - 2, argv + 2);
     if (command == "compare") return mlsurf::cli::compare_command(argc - 2, argv + 2);
     std::fprintf(stderr, "mlsurf: unknown command '%s'\n\n%s", command.c_str(), usage);

@@ -61,7 +61,7 @@ std::string mesh_as_obj(const Triangle_mesh& m) {
 }
 
 std::string ply_header(const char* format, std::size_t n_vertices, bool normals, bool colors, std::size_t n_faces,
-                       bool with_faces, const char* coordinate_type) {
+                       bool with_faces, const char* coordinate_type, bool view_ids = false) {
   std::ostringstream s;
   s << "ply\nformat " << format << " 1.0\ncomment written by mlsurf\nelement vertex " << n_vertices << '\n';
   for (const char* c : {"x", "y", "z"}) s << "property " << coordinate_type << ' ' << c << '\n';
@@ -69,6 +69,7 @@ std::string ply_header(const char* format, std::size_t n_vertices, bool normals,
     for (const char* c : {"nx", "ny", "nz"}) s << "property " << coordinate_type << ' ' << c << '\n';
   if (colors)
     for (const char* c : {"red", "green", "blue"}) s << "property uchar " << c << '\n';
+  if (view_ids) s << "property int view\n";
   if (with_faces) s << "element face " << n_faces << "\nproperty list uchar int vertex_indices\n";
   s << "end_header\n";
   return s.str();
@@ -98,19 +99,20 @@ std::string mesh_as_ply(const Triangle_mesh& m, bool ascii) {
   return out;
 }
 
-// The binary PLY of a point cloud: float coordinates, then normals and
-// colours where given.
+// The binary PLY of a point cloud: float coordinates, then normals, colours
+// and view ids where given.
 std::string points_as_ply(const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
-                          const std::vector<Rgb>& colors) {
+                          const std::vector<Rgb>& colors, const std::vector<std::int32_t>& view_ids) {
   std::string out = ply_header("binary_little_endian", points.size(), !normals.empty(), !colors.empty(), 0, false,
-                               "float");
-  out.reserve(out.size() + points.size() * (normals.empty() ? 12 : 24) + colors.size() * 3);
+                               "float", !view_ids.empty());
+  out.reserve(out.size() + points.size() * (normals.empty() ? 12 : 24) + colors.size() * 3 + view_ids.size() * 4);
   for (std::size_t i = 0; i < points.size(); ++i) {
     for (int c = 0; c < 3; ++c) put(out, float(points[i][c]));
     if (!normals.empty())
       for (int c = 0; c < 3; ++c) put(out, float(normals[i][c]));
     if (!colors.empty())
       for (std::uint8_t c : colors[i]) put(out, c);
+    if (!view_ids.empty()) put(out, view_ids[i]);
   }
   return out;
 }
@@ -167,17 +169,19 @@ bool is_point_path(const std::string& path, bool with_colours) {
 }
 
 void write_points(const std::string& path, const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
-                  const std::vector<Rgb>& colors) {
-  if ((!normals.empty() && normals.size() != points.size()) || (!colors.empty() && colors.size() != points.size()))
-    throw Error(path + ": normals and colours must be empty or one per point");
+                  const std::vector<Rgb>& colors, const std::vector<std::int32_t>& view_ids) {
+  for (std::size_t size : {normals.size(), colors.size(), view_ids.size()})
+    if (size != 0 && size != points.size())
+      throw Error(path + ": normals, colours and view ids must be empty or one per point");
   const std::string ext = internal::lower_extension(path);
   if (ext == "ply") {
-    write_file_atomically(path, points_as_ply(points, normals, colors));
+    write_file_atomically(path, points_as_ply(points, normals, colors, view_ids));
     return;
   }
   if (!is_point_path(path))
     throw Error(path + ": unknown point format '." + ext + "'; use .ply, .xyz (or .pts, .txt) or .off");
   if (!colors.empty()) throw Error(path + ": coloured points need .ply");
+  if (!view_ids.empty()) throw Error(path + ": view ids need .ply");
   Triangle_mesh cloud;  // no triangles: the OFF and xyz text bodies are its vertex lines
   cloud.vertices = points;
   cloud.normals = normals;
