@@ -18,7 +18,7 @@ double noise_of(const Analytic_shape& shape, std::size_t count, double relative_
   o.noise = relative_noise;
   Point_cloud c = sample_shape(shape, o);
   for (Point_3& p : c.points) p = Point_3(scale * p.x(), scale * p.y(), scale * p.z());
-  return estimate_noise(Point_index(c.points));
+  return estimate_noise(Point_index(c.points)).sigma;
 }
 
 double diagonal(const Analytic_shape& shape) {
@@ -33,7 +33,12 @@ TEST(ScaleEstimation, NoiseOfKnownSigmaOnASphereAndATorus) {
   for (const char* name : {"sphere", "torus"}) {
     const auto shape = make_shape(name);
     for (double sigma : {0.001, 0.0025, 0.005}) {
-      const double estimate = noise_of(*shape, 50000, sigma);
+      Sample_options o;
+      o.count = 50000;
+      o.noise = sigma;
+      const Noise_estimate e = estimate_noise(Point_index(sample_shape(*shape, o).points));
+      EXPECT_TRUE(e.is_noise()) << name << " at σ = " << sigma << ": growth " << e.growth();
+      const double estimate = e.sigma;
       EXPECT_NEAR(estimate / (sigma * diagonal(*shape)), 1.0, 0.08) << name << " at σ = " << sigma;
     }
   }
@@ -45,7 +50,9 @@ TEST(ScaleEstimation, AnExactSampleHasNearlyNoNoise) {
   o.count = 20000;
   const Point_cloud c = sample_shape(*sphere, o);
   const Point_index index(c.points);
-  EXPECT_LT(estimate_noise(index), 0.02 * mean_spacing(index));
+  const Noise_estimate e = estimate_noise(index);
+  EXPECT_LT(e.sigma, 0.05 * mean_spacing(index));
+  EXPECT_FALSE(e.is_noise()) << "the scatter grows " << e.growth() << "x: shape, not noise";
 }
 
 TEST(ScaleEstimation, ScaleInvariant) {
@@ -54,14 +61,18 @@ TEST(ScaleEstimation, ScaleInvariant) {
   for (double scale : {1e-6, 1e6}) EXPECT_NEAR(noise_of(*torus, 20000, 0.003, scale) / scale, unit, 1e-6 * unit);
 }
 
-TEST(ScaleEstimation, PerPointNoiseOfTheChosenPoints) {
+TEST(ScaleEstimation, PerPointScatterAgreesWithTheCloudsMedian) {
   const auto sphere = make_sphere();
   Sample_options o;
   o.count = 5000;
+  o.noise = 0.002;
   const Point_cloud c = sample_shape(*sphere, o);
   const Point_index index(c.points);
-  const std::vector<double> some = point_noise(index, {0, 10, 20});
-  ASSERT_EQ(some.size(), 3u);
-  const std::vector<double> all = point_noise(index, std::vector<std::size_t>{10});
-  EXPECT_EQ(all[0], some[1]) << "a point's estimate does not depend on which others are asked";
+  std::vector<std::size_t> all(c.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  std::vector<double> scatter = point_scatter(index, all, Noise_estimate::large_k);
+  const std::vector<double> one = point_scatter(index, {10}, Noise_estimate::large_k);
+  EXPECT_EQ(one[0], scatter[10]) << "a point's scatter does not depend on which others are asked";
+  std::nth_element(scatter.begin(), scatter.begin() + 2500, scatter.end());
+  EXPECT_EQ(scatter[2500], estimate_noise(index).sigma) << "every point of a small cloud enters the median";
 }

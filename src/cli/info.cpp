@@ -1,4 +1,5 @@
 #include <mlsurf/point_index.h>
+#include <mlsurf/scale_estimation.h>
 #include <mlsurf/statistics.h>
 
 #include "arguments.h"
@@ -12,8 +13,14 @@ namespace mlsurf::cli {
 static const char* info_help = R"(usage: mlsurf info INPUT
 
 Prints what a point cloud holds: point count, bounding box and its diagonal,
-mean nearest-neighbour spacing, whether normals are present and unit length,
+mean nearest-neighbour spacing, the noise level (see below), whether normals are present and unit length,
 and how many points are duplicates.
+
+The noise is the median, over up to 20000 points, of the scatter left by a
+quadric fitted to each point's 96 nearest neighbours: about the sigma of
+Gaussian noise on a smooth surface. Where that scatter grows more than
+twofold from 24 to 96 neighbours it is the shape's, not noise (an exact
+sample), and info says so; reconstruct picks its method and radius from it.
 
 INPUT is a .off, .obj, .ply or .xyz file, or builtin:NAME[:COUNT] for a
 sample of an analytic shape (sphere, torus, box; 20000 points by default).
@@ -35,6 +42,14 @@ int info_command(int argc, char** argv) {
               s.bbox.xmax(), s.bbox.ymax(), s.bbox.zmax());
   std::printf("diagonal:      %g\n", s.diagonal);
   std::printf("mean spacing:  %g (mean nearest-neighbour distance)\n", s.mean_spacing);
+  const Noise_estimate noise = estimate_noise(index);
+  if (noise.is_noise())
+    std::printf("noise:         %g (%.2f spacings, %.3g%% of the diagonal; the scatter grows %.2fx from %zu to %zu neighbours)\n",
+                noise.sigma, noise.sigma / s.mean_spacing, 100 * noise.sigma / s.diagonal, noise.growth(),
+                Noise_estimate::small_k, Noise_estimate::large_k);
+  else
+    std::printf("noise:         none found (the scatter grows %.2fx from %zu to %zu neighbours: the shape's, not noise)\n",
+                noise.growth(), Noise_estimate::small_k, Noise_estimate::large_k);
   if (!s.has_normals) std::printf("normals:       none\n");
   else if (s.invalid_normals == 0) std::printf("normals:       present, all unit length (normalised on load)\n");
   else
