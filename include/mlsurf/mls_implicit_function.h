@@ -2,6 +2,7 @@
 #pragma once
 #include <mlsurf/constraints.h>
 #include <mlsurf/point_index.h>
+#include <mlsurf/scale_estimation.h>
 #include <mlsurf/types.h>
 #include <mlsurf/weights.h>
 
@@ -20,9 +21,16 @@ struct Mls_options {
     normal,      ///< Shen, O'Brien, Shewchuk 2004: blend S_k(x) = (x − p_k)·n_k over the N points
     imls,        ///< Kolluri 2005: the weighted mean of S_k(x) (normal MLS at degree 0)
     rimls,       ///< Öztireli, Guennebaud, Gross 2009: IMLS refitted with residual and normal weights
-    apss         ///< Guennebaud, Gross 2007: distance to an algebraic sphere fitted to points and normals
+    apss,        ///< Guennebaud, Gross 2007: distance to an algebraic sphere fitted to points and normals
+    /// The default: apss where the cloud is noisy (Noise_estimate::is_noise()),
+    /// constraint where it is not. On exact samples constraint MLS is the
+    /// more accurate, most of all on sparse ones (cat.off F@1% 0.79 against
+    /// 0.70); on noisy samples and scans it grows bubbles and handles that
+    /// APSS, whose spheres average the scatter, does not (100k samples of the
+    /// bunny at σ = 0.5% of the diagonal: genus 170 against 0; doc/scans.md).
+    automatic
   };
-  Method method = Method::constraint;
+  Method method = Method::automatic;
   /// Polynomial degree 0, 1 or 2 (1, 4 or 10 basis terms; degree 2 has xy, xz, yz)
   /// of the constraint and normal methods (the others ignore it); −1, the
   /// default, picks the method's own (fitted_degree()):
@@ -49,6 +57,12 @@ struct Mls_options {
   /// clamp(d₆(p_i) / mean d₆, 1, 3), d₆ the distance to the 6th nearest
   /// neighbour, for samples of uneven density. Dense regions keep h.
   bool adaptive_radius = false;
+  /// Where the cloud's scatter is noise (Noise_estimate::is_noise()), the
+  /// radius is at least this × its σ, so that a support averages the noise
+  /// rather than fitting it (0: the radius as given). 7σ measured best for
+  /// APSS on noisy samples (doc/scans.md); it exceeds 6 spacings from about
+  /// σ = 0.9 spacings up.
+  double noise_radius = 7.0;
   /// Initial offset ε of constraint MLS (default 1% of the bounding-box
   /// diagonal, the classic exercise's), before the per-point halving.
   Relative_length epsilon{Relative_length::Unit::diagonal, 0.01};
@@ -203,8 +217,12 @@ class Mls_implicit_function_3 {
   /// the bounding box's centre is not inside the shape.
   Kernel::Sphere_3 bounding_sphere() const;
 
+  /// The options as used: Method::automatic replaced by the method chosen.
   const Mls_options& options() const;
   double radius() const;          ///< the base radius h, absolute
+  /// The cloud's noise as estimated (estimate_noise()), when the method was
+  /// automatic or noise_radius is set; zero otherwise.
+  const Noise_estimate& noise() const;
   /// The largest support of any site (h_i × weight support factor): no site
   /// farther than this from x influences f(x).
   double support_radius() const;

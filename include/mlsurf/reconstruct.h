@@ -59,7 +59,11 @@ struct Stage_time {
 
 /// Everything a person or a script wants to know about one run.
 struct Reconstruction_report {
-  std::string method;
+  std::string method;                 ///< the method fitted (the one chosen, for Method::automatic)
+  bool automatic_method = false;      ///< chosen from the noise (Mls_options::Method::automatic)
+  /// The noise σ where estimate_noise() found noise, else 0; and how its
+  /// scatter grew from 24 to 96 neighbours (0: not estimated).
+  double noise = 0, noise_growth = 0;
   std::size_t points = 0;
   std::size_t constraints = 0;        ///< fitted sites (3N − 2·dropped for constraint MLS; N for normal MLS)
   std::size_t dropped_offsets = 0;

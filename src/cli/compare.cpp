@@ -34,8 +34,8 @@ A method that fails (CGAL's Poisson crashes on small or flat clouds) gets
 its error in its row; the others still run. The exit code is 0 when every
 method ran, 1 when some failed (the report is written either way).
 
-  --methods LIST     comma-separated from constraint, normal, imls, rimls,
-                     apss, poisson (default: constraint,poisson)
+  --methods LIST     comma-separated from auto, constraint, normal, imls,
+                     rimls, apss, poisson (default: auto,poisson)
   --reference MESH   the true surface, for the metrics
   -o, --output DIR   where to write (default: compare); created if missing
   --samples N        metric samples per surface (default 100000)
@@ -121,7 +121,8 @@ std::string markdown(const std::string& input, std::size_t points, const std::st
       continue;
     }
     const Mesh_topology& t = r.report.topology;
-    s << "| " << r.method << " | " << fixed(r.report.total_seconds(), 2) << " | "
+    const std::string chosen = r.report.automatic_method ? " (" + r.report.method + ")" : "";  // what auto chose
+    s << "| " << r.method << chosen << " | " << fixed(r.report.total_seconds(), 2) << " | "
       << fixed(double(r.report.peak_memory_bytes) / 1048576.0, 0) << " | " << t.vertices << " | " << t.triangles
       << " | " << (t.closed() ? "yes" : "no") << " | " << (t.manifold() ? "yes" : "no") << " | "
       << (t.genus() >= 0 ? std::to_string(t.genus()) : "-") << " | " << r.self_intersections << " |";
@@ -202,7 +203,7 @@ int compare_command(int argc, char** argv) {
     std::fputs(compare_help, stdout);
     return 0;
   }
-  const std::vector<std::string> methods = parse_methods(args.get("--methods", "constraint,poisson"));
+  const std::vector<std::string> methods = parse_methods(args.get("--methods", "auto,poisson"));
   const Reconstruction_options base = parse_reconstruction_options(args);
   Metric_options metric_options;
   const int samples = args.get_int("--samples", int(metric_options.samples));

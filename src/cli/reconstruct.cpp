@@ -26,11 +26,13 @@ diagonal, a = absolute. Defaults follow the data, so no tuning is needed
 between a model 1 unit across and one 1000 units across.
 
 function:
-  --method M         constraint (default), normal (Shen et al. 2004), imls
-                     (Kolluri 2005), rimls (Oztireli et al. 2009) or apss
+  --method M         auto (default), constraint, normal (Shen et al. 2004),
+                     imls (Kolluri 2005), rimls (Oztireli et al. 2009) or apss
                      (Guennebaud and Gross 2007); poisson runs CGAL's Poisson
                      reconstruction instead (with the parameters of CGAL's
-                     example; the other options do not apply)
+                     example; the other options do not apply). auto measures
+                     the noise (as 'mlsurf info' prints it) and picks apss
+                     for noisy input, constraint for exact samples
   --sigma-r X        RIMLS residual weight, x radius (default 0.5)
   --sigma-n X        RIMLS normal weight (default 0.5)
   --iterations N     RIMLS refits at most (default 10)
@@ -38,7 +40,9 @@ function:
                      0 for normal, as in Shen et al.)
   --weight W         wendland (default), gaussian (cut at 3h) or inverse
   --power P          exponent of the inverse weight (default 2)
-  --radius L         weight radius h (default 6s)
+  --radius L         weight radius h (default 6s, but at least 7 x the noise
+                     sigma where the input is noisy; a value given here is
+                     used as is)
   --adaptive-radius  grow each point's radius up to 3x where the sampling
                      is sparse (default: one radius everywhere)
   --epsilon L        initial constraint offset (default 0.01d, but at most
@@ -99,7 +103,15 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
   if (r.grid_nodes == 0) {  // CGAL's Poisson: no MLS function, no grid
     std::printf("function:    CGAL Poisson reconstruction, meshed by CGAL's surface mesher\n");
   } else {
-    std::printf("function:    %s MLS, %zu sites", r.method.c_str(), r.constraints);
+    if (r.noise_growth > 0) {
+      if (r.noise > 0)
+        std::printf("noise:       %g (%.2f spacings; the scatter grows %.2fx from 24 to 96 neighbours)\n", r.noise,
+                    r.noise / r.mean_spacing, r.noise_growth);
+      else
+        std::printf("noise:       none found (the scatter grows %.2fx from 24 to 96 neighbours: the shape's)\n",
+                    r.noise_growth);
+    }
+    std::printf("function:    %s MLS%s, %zu sites", r.method.c_str(), r.automatic_method ? " (auto)" : "", r.constraints);
     if (r.dropped_offsets) std::printf(" (%zu points kept no offsets)", r.dropped_offsets);
     std::printf(", radius %g, support %g", r.radius, r.support);
     if (r.hole_margin > 0) std::printf(", holes capped beyond %g", r.hole_margin);
@@ -144,9 +156,12 @@ int reconstruct_command(int argc, char** argv) {
   // Impossible combinations fail before any work, and before a mesh is written.
   if (poisson && (args.has("--save-constraints") || args.has("--save-grid")))
     throw Error("--save-constraints and --save-grid belong to the MLS methods, not to poisson");
-  if (args.has("--save-constraints") && options.mls.method != Mls_options::Method::constraint)
-    throw Error("--save-constraints needs --method constraint (" +
-                std::string(Mls_options::method_name(options.mls.method)) + " MLS has no offset constraints)");
+  const auto no_constraints = [](const std::string& method) {
+    return Error("--save-constraints needs --method constraint (" + method + " MLS has no offset constraints)");
+  };
+  if (args.has("--save-constraints") && options.mls.method != Mls_options::Method::constraint &&
+      options.mls.method != Mls_options::Method::automatic)
+    throw no_constraints(Mls_options::method_name(options.mls.method));
   if (args.has("--save-constraints") && !is_point_path(args.get("--save-constraints"), true))
     throw Error(args.get("--save-constraints") + ": the constraints are coloured points; give a .ply file");
   Input input = load_input(args.positional(0, "INPUT"));
@@ -160,6 +175,8 @@ int reconstruct_command(int argc, char** argv) {
   options.progress = [&](const std::string& stage, double fraction) { return bar.update(stage, fraction); };
   Reconstruction result = poisson ? reconstruct_poisson(input.cloud) : reconstruct_surface(input.cloud, options);
   bar.finish();
+  if (args.has("--save-constraints") && !result.function->constraints())  // before anything is written
+    throw no_constraints(result.report.method + ", chosen for noisy input,");
 
   write_mesh(output, result.mesh, args.has("--ascii"));
   if (args.has("--save-constraints")) write_constraints(args.get("--save-constraints"), *result.function->constraints());

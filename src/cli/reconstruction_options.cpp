@@ -49,7 +49,10 @@ Reconstruction_options parse_reconstruction_options(const Arguments& args) {
   if (args.has("--weight")) o.mls.weight.kind = Weight_function::parse(args.get("--weight"));
   o.mls.weight.power = args.get_double("--power", o.mls.weight.power);
   o.mls.adaptive_radius = args.has("--adaptive-radius");
-  if (args.has("--radius")) o.mls.radius = Relative_length::parse(args.get("--radius"));
+  if (args.has("--radius")) {  // a value asked for is used as given
+    o.mls.radius = Relative_length::parse(args.get("--radius"));
+    o.mls.noise_radius = 0;
+  }
   o.mls.far_field_weight = args.get_double("--far-field-weight", o.mls.far_field_weight);
   o.mls.cap_holes = !args.has("--no-hole-cap");
   o.mls.fill_pockets = !args.has("--no-pocket-fill");

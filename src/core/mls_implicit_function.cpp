@@ -44,6 +44,8 @@ void Mls_options::validate() const {
     throw Error("the far-field weight must be zero or positive");
   if (!(hole_margin.value > 0) || !std::isfinite(hole_margin.value))
     throw Error("the hole margin must be positive");
+  if (!(noise_radius >= 0) || !std::isfinite(noise_radius))
+    throw Error("the noise radius must be zero (off) or positive");
 }
 
 Mls_options::Method Mls_options::parse_method(const std::string& name) {
@@ -52,7 +54,8 @@ Mls_options::Method Mls_options::parse_method(const std::string& name) {
   if (name == "imls") return Method::imls;
   if (name == "rimls") return Method::rimls;
   if (name == "apss") return Method::apss;
-  throw Error("unknown MLS method '" + name + "'; use constraint, normal, imls, rimls or apss");
+  if (name == "auto") return Method::automatic;
+  throw Error("unknown MLS method '" + name + "'; use auto, constraint, normal, imls, rimls or apss");
 }
 
 const char* Mls_options::method_name(Method method) {
@@ -62,6 +65,7 @@ const char* Mls_options::method_name(Method method) {
     case Method::imls: return "imls";
     case Method::rimls: return "rimls";
     case Method::apss: return "apss";
+    case Method::automatic: return "auto";
   }
   return "?";
 }
@@ -170,8 +174,9 @@ bool fit(const Support_sites& nb, const Moments& sums, const Prior& prior, doubl
 }  // namespace
 
 struct Mls_implicit_function_3::State {
-  Mls_options options;
+  Mls_options options;  // Method::automatic resolved
   Cloud_statistics stats;
+  Noise_estimate noise;
   double h = 0, support = 0;
   Point_index input;
   std::vector<Vector_3> normals;
@@ -593,10 +598,17 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   stats.mean_spacing = mlsurf::mean_spacing(distances);
   state->stats = std::move(stats);
   state->h = options.radius.resolve(state->stats.mean_spacing, state->stats.diagonal);
+  if (options.method == Mls_options::Method::automatic || options.noise_radius > 0)
+    state->noise = estimate_noise(state->input);
+  if (options.method == Mls_options::Method::automatic)  // a given constraint set is fitted as such
+    state->options.method = state->noise.is_noise() && !given ? Mls_options::Method::apss
+                                                              : Mls_options::Method::constraint;
+  if (options.noise_radius > 0 && state->noise.is_noise())
+    state->h = std::max(state->h, options.noise_radius * state->noise.sigma);
   const std::vector<double> point_radius = state->point_radii(cloud);
   const double factor = options.weight.support_factor();
   state->support = *std::max_element(point_radius.begin(), point_radius.end()) * factor;
-  if (options.method == Mls_options::Method::constraint) {
+  if (state->options.method == Mls_options::Method::constraint) {
     if (given) {
       const Constraint_set& set = *given;
       if (set.values.size() != set.size() || set.sources.size() != set.size() || set.size() == 0)
@@ -779,6 +791,7 @@ Kernel::Sphere_3 Mls_implicit_function_3::bounding_sphere() const {
 
 const Mls_options& Mls_implicit_function_3::options() const { return state_->options; }
 double Mls_implicit_function_3::radius() const { return state_->h; }
+const Noise_estimate& Mls_implicit_function_3::noise() const { return state_->noise; }
 double Mls_implicit_function_3::support_radius() const { return state_->support; }
 double Mls_implicit_function_3::hole_margin() const { return state_->winding ? state_->hole_margin : 0.0; }
 void Mls_implicit_function_3::negative(const std::vector<Point_3>& xs, std::vector<char>& inside, int threads) const {

@@ -34,7 +34,8 @@ double Reconstruction_report::total_seconds() const {
 std::string Reconstruction_report::to_json() const {
   std::ostringstream s;
   s.precision(10);
-  s << "{\n  \"method\": \"" << method << "\",\n  \"points\": " << points << ",\n  \"constraints\": " << constraints
+  s << "{\n  \"method\": \"" << method << "\",\n  \"automatic_method\": " << (automatic_method ? "true" : "false")
+    << ",\n  \"noise\": " << noise << ",\n  \"noise_growth\": " << noise_growth << ",\n  \"points\": " << points << ",\n  \"constraints\": " << constraints
     << ",\n  \"dropped_offsets\": " << dropped_offsets << ",\n  \"mean_spacing\": " << mean_spacing
     << ",\n  \"diagonal\": " << diagonal << ",\n  \"radius\": " << radius << ",\n  \"support\": " << support
     << ",\n  \"hole_margin\": " << hole_margin
@@ -167,7 +168,10 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
   report_progress(options, "fit", 0);
   auto function = std::make_shared<const Mls_implicit_function_3>(cloud, options.mls);
   watch.lap("fit");
-  report.method = Mls_options::method_name(options.mls.method);
+  report.method = Mls_options::method_name(function->options().method);
+  report.automatic_method = options.mls.method == Mls_options::Method::automatic;
+  report.noise = function->noise().is_noise() ? function->noise().sigma : 0;
+  report.noise_growth = function->noise().growth();
   report.points = cloud.size();
   report.constraints = function->site_count();
   report.dropped_offsets = function->constraints() ? function->constraints()->dropped_offsets : 0;

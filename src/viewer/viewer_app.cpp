@@ -23,8 +23,8 @@ namespace mlsurf::viewer {
 
 namespace {
 
-const char* method_labels[] = {"constraint", "normal", "imls", "rimls", "apss", "poisson"};
-constexpr int method_count = 6;
+const char* method_labels[] = {"auto", "constraint", "normal", "imls", "rimls", "apss", "poisson"};
+constexpr int method_count = 7;
 
 int method_index(const std::string& label) {
   for (int i = 0; i < method_count; ++i)
@@ -42,7 +42,9 @@ Box input_box(const Point_cloud& cloud) { return bounding_box(cloud.points); }
 
 // What a pane shows, in a line: "constraint MLS: 12345 triangles, genus 0".
 std::string pane_label(const Pipeline_result& result, const View_settings& view) {
-  std::string label = result.method == "poisson" ? "CGAL Poisson" : result.method + " MLS";
+  std::string label = result.method == "poisson" ? "CGAL Poisson"
+                      : result.function ? std::string(Mls_options::method_name(result.function->options().method)) + " MLS"
+                                        : result.method + " MLS";
   switch (view.view) {
     case View::points:
       if (result.cloud) label = std::to_string(result.cloud->size()) + " points";
