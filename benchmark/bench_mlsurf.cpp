@@ -1,8 +1,9 @@
-// Micro-benchmarks: kd-tree queries, MLS evaluations per method and degree on
-// hound.off, and marching cubes. Run: build/benchmark/bench_mlsurf
+// Micro-benchmarks: kd-tree queries, the noise estimate, MLS evaluations per
+// method and degree on hound.off, and marching cubes. Run: build/benchmark/bench_mlsurf
 #include <mlsurf/io.h>
 #include <mlsurf/marching_cubes.h>
 #include <mlsurf/mls_implicit_function.h>
+#include <mlsurf/scale_estimation.h>
 #include <mlsurf/shapes.h>
 
 #include <benchmark/benchmark.h>
@@ -74,6 +75,15 @@ void BM_kd_tree_k_nearest(benchmark::State& state) {
   state.SetLabel(state.range(0) ? "brute force" : "kd-tree");
 }
 BENCHMARK(BM_kd_tree_k_nearest)->Arg(0)->Arg(1);
+
+// The noise estimate every default reconstruction makes: 20000 points' 96
+// nearest neighbours and two quadric fits each, whatever the cloud's size.
+void BM_estimate_noise(benchmark::State& state) {
+  const Point_index index(input().points);
+  for (auto _ : state) benchmark::DoNotOptimize(estimate_noise(index).sigma);
+  state.SetItemsProcessed(state.iterations() * std::int64_t(std::min<std::size_t>(index.size(), 20000)));
+}
+BENCHMARK(BM_estimate_noise)->Unit(benchmark::kMillisecond);
 
 // The options of a benchmark's args: method (0 constraint, 1 normal, 2 imls,
 // 3 rimls, 4 apss), degree; and its label.
