@@ -4,6 +4,7 @@
 #include <mlsurf/grid_values.h>
 #include <mlsurf/mesh_topology.h>
 #include <mlsurf/mls_implicit_function.h>
+#include <mlsurf/outliers.h>
 #include <mlsurf/types.h>
 
 #include <functional>
@@ -26,6 +27,13 @@ struct Reconstruction_options {
   /// function leaves small shells where few samples are in support; a real
   /// part of a shape is rarely a tenth of the main one. 0 keeps everything.
   double min_component = 0.1;
+  /// Remove outliers (remove_outliers()) before the fit. Off by default:
+  /// the fit, the hole cap and min_component already keep the stray points'
+  /// blobs out of the mesh (100k bunny samples with 1% uniform outliers:
+  /// genus 0, the same Chamfer-L1 as without them; doc/scans.md), and a
+  /// removal that misjudged a sparse region would cut into the surface.
+  bool remove_outliers = false;
+  Outlier_options outliers;
   /// Newton projection of the vertices onto f = 0 (off by default: linear
   /// interpolation on a grid finer than the spacing is already within the
   /// MLS surface's own accuracy).
@@ -76,6 +84,7 @@ struct Reconstruction_report {
   std::size_t band_bricks = 0;
   std::size_t hole_front_bricks = 0;  ///< of band_bricks, those that close holes wider than the band
   std::size_t grid_memory_bytes = 0;
+  std::size_t removed_outliers = 0;    ///< points removed before the fit (remove_outliers)
   std::size_t removed_components = 0;
   /// Far-field pockets beyond every site's support whose sign was turned
   /// (see remove_far_field_pockets()).
@@ -96,7 +105,7 @@ struct Reconstruction {
   std::shared_ptr<const Grid_values> values;  ///< the sampled grid, for --save-grid
 };
 
-/// \brief Builds the MLS function, samples it on the band of a grid,
+/// \brief Removes outliers where asked, builds the MLS function, samples it on the band of a grid,
 /// extracts the zero set with marching_cubes(), removes small components,
 /// optionally projects, and computes vertex normals (grid differences, or ∇f).
 /// \throws Error for input no closed surface can come from (see

@@ -73,6 +73,11 @@ grid:
   --lipschitz L      interpolate band nodes whose sign a sparser lattice of
                      exact values proves, assuming |grad f| <= L (default 2;
                      0 evaluates every band node)
+input:
+  --remove-outliers  remove points whose 6 nearest neighbours lie farther
+                     than 8 x the mean such distance first (CGAL's
+                     remove_outliers); off by default, since the fit and
+                     --min-component already keep stray points' blobs out
 mesh:
   --min-component F  drop components under F x the largest (default 0.1; 0 keeps all)
   --project          Newton-project vertices onto f = 0
@@ -99,7 +104,9 @@ output:
 namespace {
 
 void print_summary(const Reconstruction_report& r, const std::string& output) {
-  std::printf("input:       %zu points, mean spacing %g, diagonal %g\n", r.points, r.mean_spacing, r.diagonal);
+  std::printf("input:       %zu points, mean spacing %g, diagonal %g", r.points, r.mean_spacing, r.diagonal);
+  if (r.removed_outliers) std::printf(" (%zu outliers removed first)", r.removed_outliers);
+  std::printf("\n");
   if (r.grid_nodes == 0) {  // CGAL's Poisson: no MLS function, no grid
     std::printf("function:    CGAL Poisson reconstruction, meshed by CGAL's surface mesher\n");
   } else {

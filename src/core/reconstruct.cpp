@@ -2,6 +2,7 @@
 #include <mlsurf/far_field_pockets.h>
 #include <mlsurf/marching_cubes.h>
 #include <mlsurf/narrow_band.h>
+#include <mlsurf/outliers.h>
 #include <mlsurf/peak_memory.h>
 #include <mlsurf/post_process.h>
 #include <mlsurf/reconstruct.h>
@@ -23,6 +24,7 @@ void Reconstruction_options::validate() const {
     throw Error("min_component is a fraction of the largest component, in [0, 1]");
   if (threads < 0) throw Error("threads must be 0 (all cores) or positive");
   if (!(lipschitz >= 0) || !std::isfinite(lipschitz)) throw Error("lipschitz must be 0 (off) or positive");
+  outliers.validate();
 }
 
 double Reconstruction_report::total_seconds() const {
@@ -44,7 +46,7 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks
     << ",\n  \"hole_front_bricks\": " << hole_front_bricks
     << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
-    << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
+    << ",\n  \"removed_outliers\": " << removed_outliers << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
     << ",\n  \"peak_memory_bytes\": " << peak_memory_bytes
     << ",\n  \"stages\": {";
   for (std::size_t i = 0; i < stages.size(); ++i)
@@ -274,8 +276,19 @@ Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_
   return mesh;
 }
 
-Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstruction_options& options) {
+Reconstruction reconstruct_surface(const Point_cloud& input, const Reconstruction_options& options) {
   Reconstruction result;
+  Point_cloud cleaned;
+  const Point_cloud* points = &input;
+  if (options.remove_outliers) {
+    options.validate();
+    Stopwatch watch(result.report);
+    cleaned = input;
+    result.report.removed_outliers = remove_outliers(cleaned, options.outliers);
+    if (result.report.removed_outliers) points = &cleaned;
+    watch.lap("outliers");
+  }
+  const Point_cloud& cloud = *points;
   result.function = fit_stage(cloud, options, result.report);
   result.values = sample_stage(cloud, *result.function, options, result.report);
   result.mesh = mesh_stage(*result.values, *result.function, options, result.report);

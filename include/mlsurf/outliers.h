@@ -1,0 +1,25 @@
+// mlsurf: removing outliers (points far from every other) before a fit.
+#pragma once
+#include <mlsurf/types.h>
+
+#include <cstddef>
+
+namespace mlsurf {
+
+struct Outlier_options {
+  std::size_t k = 6;  ///< neighbours whose distance decides
+  /// A point is an outlier where the root-mean-square distance to its k
+  /// nearest neighbours exceeds this × that distance's mean over the cloud
+  /// (CGAL's compute_average_spacing): far above any spacing a real sample
+  /// has (a 10:1 density gradient reaches about 3.2×), far below the
+  /// distance between isolated points scattered through the volume.
+  double distance = 8;
+  void validate() const;  ///< \throws Error
+};
+
+/// \brief Removes outliers from `cloud` (points and normals alike, the rest
+/// kept in order) with CGAL::remove_outliers, and returns how many.
+/// \throws Error on invalid options.
+std::size_t remove_outliers(Point_cloud& cloud, const Outlier_options& options = {});
+
+}  // namespace mlsurf
