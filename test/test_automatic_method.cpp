@@ -21,12 +21,6 @@ Point_cloud torus_sample(double noise, std::size_t count = 40000) {
   return sample_shape(*make_torus(), o);
 }
 
-double mean_error(const Triangle_mesh& mesh, const Analytic_shape& shape) {
-  double sum = 0;
-  for (const Point_3& v : mesh.vertices) sum += std::abs(shape.signed_distance(v));
-  return sum / double(mesh.vertices.size());
-}
-
 }  // namespace
 
 TEST(AutomaticMethod, ExactSamplesGetConstraintMlsUnchanged) {
@@ -68,8 +62,8 @@ TEST(AutomaticMethod, NoisySamplesGetApssWithARadiusThatAveragesTheNoise) {
   plain.mls.noise_radius = 0;
   const Reconstruction constraint = reconstruct_surface(noisy, plain);
   EXPECT_GT(constraint.report.topology.genus(), 1) << constraint.report.topology.summary();
-  EXPECT_LT(mean_error(automatic.mesh, *torus), mean_error(constraint.mesh, *torus));
-  EXPECT_LT(mean_error(automatic.mesh, *torus), 0.2 * 0.005 * diagonal);
+  EXPECT_LT(test::mean_error(automatic.mesh, *torus), test::mean_error(constraint.mesh, *torus));
+  EXPECT_LT(test::mean_error(automatic.mesh, *torus), 0.2 * 0.005 * diagonal);
 }
 
 TEST(AutomaticMethod, AGivenRadiusIsUsedAsGiven) {

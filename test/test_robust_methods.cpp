@@ -21,12 +21,6 @@ Reconstruction reconstruct(const Point_cloud& cloud, Method method) {
   return reconstruct_surface(cloud, o);
 }
 
-double mean_error(const Triangle_mesh& mesh, const Analytic_shape& shape) {
-  double sum = 0;
-  for (const Point_3& p : mesh.vertices) sum += std::abs(shape.signed_distance(p));
-  return sum / double(mesh.vertices.size());
-}
-
 }  // namespace
 
 TEST(RobustMethods, ApssReproducesASphere) {
@@ -58,7 +52,7 @@ TEST(RobustMethods, RimlsKeepsSharpEdgesBetter) {
   const auto box = make_box();
   const Point_cloud cloud = sample_shape(*box, {20000, 53});
   const Reconstruction plain = reconstruct(cloud, Method::constraint), robust = reconstruct(cloud, Method::rimls);
-  EXPECT_LT(mean_error(robust.mesh, *box), mean_error(plain.mesh, *box));
+  EXPECT_LT(test::mean_error(robust.mesh, *box), test::mean_error(plain.mesh, *box));
   // Near the edges and corners: vertices within 0.1 of two faces' planes.
   auto edge_error = [&](const Triangle_mesh& mesh) {
     double sum = 0;
@@ -89,8 +83,8 @@ TEST(RobustMethods, RimlsResistsNoiseAndOutliers) {
   const Reconstruction plain = surface(Method::imls), robust = surface(Method::rimls);
   EXPECT_TRUE(robust.report.topology.watertight()) << robust.report.topology.summary();
   EXPECT_EQ(robust.report.topology.genus(), 0) << robust.report.topology.summary();
-  EXPECT_LT(mean_error(robust.mesh, *sphere), mean_error(plain.mesh, *sphere));
-  EXPECT_LT(mean_error(robust.mesh, *sphere), 0.005);
+  EXPECT_LT(test::mean_error(robust.mesh, *sphere), test::mean_error(plain.mesh, *sphere));
+  EXPECT_LT(test::mean_error(robust.mesh, *sphere), 0.005);
 }
 
 TEST(RobustMethods, GradientsPointAlongTheFiniteDifferences) {

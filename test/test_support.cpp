@@ -9,6 +9,12 @@
 
 namespace mlsurf::test {
 
+double mean_error(const Triangle_mesh& mesh, const Analytic_shape& shape) {
+  double sum = 0;
+  for (const Point_3& p : mesh.vertices) sum += std::abs(shape.signed_distance(p));
+  return sum / double(mesh.vertices.size());
+}
+
 double signed_volume(const Triangle_mesh& mesh) {
   double v = 0;
   for (const auto& t : mesh.triangles)

@@ -1,6 +1,7 @@
 // Helpers shared by the tests: the shared data folder, temporary files, test grids.
 #pragma once
 #include <mlsurf/grid.h>
+#include <mlsurf/shapes.h>
 #include <mlsurf/types.h>
 
 #include <gtest/gtest.h>
@@ -29,6 +30,9 @@ inline Grid_3 cube_grid(double half, int cells) {
 
 /// The volume a closed mesh encloses, positive when its normals point out.
 double signed_volume(const Triangle_mesh& mesh);
+
+/// Mean distance of the mesh's vertices to an analytic shape's surface.
+double mean_error(const Triangle_mesh& mesh, const Analytic_shape& shape);
 
 /// 20000 points of the unit sphere with Gaussian noise (σ = 0.002 of the
 /// diagonal) and 1% of them replaced by uniform outliers with random normals.
