@@ -76,12 +76,12 @@ void BM_kd_tree_k_nearest(benchmark::State& state) {
 }
 BENCHMARK(BM_kd_tree_k_nearest)->Arg(0)->Arg(1);
 
-// The noise estimate every default reconstruction makes: 20000 points' 96
+// The noise estimate every default reconstruction makes: 4000 points' 96
 // nearest neighbours and two quadric fits each, whatever the cloud's size.
 void BM_estimate_noise(benchmark::State& state) {
   const Point_index index(input().points);
   for (auto _ : state) benchmark::DoNotOptimize(estimate_noise(index).sigma);
-  state.SetItemsProcessed(state.iterations() * std::int64_t(std::min<std::size_t>(index.size(), 20000)));
+  state.SetItemsProcessed(state.iterations() * std::int64_t(std::min<std::size_t>(index.size(), 4000)));
 }
 BENCHMARK(BM_estimate_noise)->Unit(benchmark::kMillisecond);
 

@@ -23,11 +23,8 @@ data=../shared/data
 [ -x "$mlsurf" ] || { echo "build mlsurf first: cmake --build $build --target mlsurf_cli" >&2; exit 1; }
 [ -d "$data" ] || { echo "no $data: the shared data is needed" >&2; exit 1; }
 mkdir -p "$out"
-if ! /usr/bin/python3 -c "import open3d" 2>/dev/null; then
-  { apt-get install -y -q python3-open3d || sudo apt-get install -y -q python3-open3d; } > "$out/apt.log" 2>&1 || true
-fi
-have_open3d=0
-/usr/bin/python3 -c "import open3d" 2>/dev/null && have_open3d=1
+# shellcheck source=open3d_setup.sh
+. benchmark/open3d_setup.sh
 
 [ -f "$out/bunny-100k.ply" ] || "$mlsurf" sample "$data/meshes/bunny.off" -n 100000 --seed 1 -o "$out/bunny-100k.ply" > /dev/null
 [ -f "$out/bunny-1m.ply" ] || "$mlsurf" sample "$data/meshes/bunny.off" -n 1000000 --seed 1 -o "$out/bunny-1m.ply" > /dev/null

@@ -25,11 +25,8 @@ data=../shared/data/meshes
 [ -x "$mlsurf" ] || { echo "build mlsurf first: cmake --build $build --target mlsurf_cli" >&2; exit 1; }
 [ -d "$data" ] || { echo "no $data: the shared data is needed" >&2; exit 1; }
 mkdir -p "$out"
-if ! /usr/bin/python3 -c "import open3d" 2>/dev/null; then
-  { apt-get install -y -q python3-open3d || sudo apt-get install -y -q python3-open3d; } > "$out/apt.log" 2>&1 || true
-fi
-have_open3d=0
-/usr/bin/python3 -c "import open3d" 2>/dev/null && have_open3d=1
+# shellcheck source=open3d_setup.sh
+. benchmark/open3d_setup.sh
 
 # score MESH REFERENCE: "genus components closed cl1 f1" (or "-")
 score() {
@@ -50,8 +47,8 @@ cell() {
   [ "$1" = "-" ] && { echo "-"; return; }
   read -r g c closed cl1 f1 <<< "$1"
   local shape="genus $g"
+  [ "$closed" != 1 ] && shape="open"  # no genus without a closed manifold
   [ "$c" != 1 ] && shape="$shape, $c parts"
-  [ "$closed" != 1 ] && shape="$shape, open"
   echo "$shape; $cl1; $f1"
 }
 

@@ -44,6 +44,6 @@ struct Noise_estimate {
 /// \brief The medians of point_scatter() at both scales, over an evenly
 /// strided subset of at most `samples` indexed points (all of them in a
 /// smaller cloud), so it costs the same on any cloud size. Deterministic.
-Noise_estimate estimate_noise(const Point_index& index, std::size_t samples = 20000);
+Noise_estimate estimate_noise(const Point_index& index, std::size_t samples = 4000);
 
 }  // namespace mlsurf

@@ -13,10 +13,10 @@ namespace mlsurf::cli {
 static const char* info_help = R"(usage: mlsurf info INPUT
 
 Prints what a point cloud holds: point count, bounding box and its diagonal,
-mean nearest-neighbour spacing, the noise level (see below), whether normals are present and unit length,
-and how many points are duplicates.
+mean nearest-neighbour spacing, the noise level (see below), whether normals
+are present and unit length, and how many points are duplicates.
 
-The noise is the median, over up to 20000 points, of the scatter left by a
+The noise is the median, over up to 4000 points, of the scatter left by a
 quadric fitted to each point's 96 nearest neighbours: about the sigma of
 Gaussian noise on a smooth surface. Where that scatter grows more than
 twofold from 24 to 96 neighbours it is the shape's, not noise (an exact
