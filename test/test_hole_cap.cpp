@@ -307,6 +307,7 @@ TEST(HoleCap, OutliersGrowNoPhantomShells) {
   const Point_cloud cloud = test::noisy_sphere_with_outliers();
   Reconstruction_options o;
   o.min_component = 0.99;  // the largest component only
+  o.remove_outliers = false;  // the cap alone must hold
   const Reconstruction r = reconstruct_surface(cloud, o);
   EXPECT_EQ(r.report.topology.genus(), 0) << r.report.topology.summary();
   double worst = 0;

@@ -45,6 +45,16 @@ TEST(Outliers, ScatteredPointsGoAndTheSurfaceStaysInOrder) {
   }
 }
 
+TEST(Outliers, TheScreenSeesWhatTheFullSearchRemoves) {
+  Outlier_options full;
+  full.screen_samples = 0;
+  for (std::size_t count : {0, 20, 200}) {
+    Point_cloud screened = sphere_with_scattered(count), searched = screened;
+    EXPECT_EQ(remove_outliers(screened), count);
+    EXPECT_EQ(remove_outliers(searched, full), count);
+  }
+}
+
 TEST(Outliers, AnUnevenSampleLosesNothing) {
   Sample_options o;
   o.count = 20000;
@@ -57,7 +67,9 @@ TEST(Outliers, AnUnevenSampleLosesNothing) {
       uneven.normals.push_back(c.normals[i]);
     }
   const std::size_t before = uneven.size();
-  EXPECT_EQ(remove_outliers(uneven), 0u);
+  Outlier_options full;
+  full.screen_samples = 0;
+  EXPECT_EQ(remove_outliers(uneven, full), 0u);
   EXPECT_EQ(uneven.size(), before);
 }
 

@@ -78,6 +78,7 @@ TEST(RobustMethods, RimlsResistsNoiseAndOutliers) {
     Reconstruction_options o;
     o.mls.method = method;
     o.min_component = 0.99;
+    o.remove_outliers = false;  // the fit alone must resist them
     return reconstruct_surface(cloud, o);
   };
   const Reconstruction plain = surface(Method::imls), robust = surface(Method::rimls);

@@ -14,6 +14,14 @@ struct Outlier_options {
   /// has (a 10:1 density gradient reaches about 3.2×), far below the
   /// distance between isolated points scattered through the volume.
   double distance = 8;
+  /// CGAL's removal searches every point's neighbours; first, an evenly
+  /// strided subset of at most this many points is searched, and the
+  /// removal runs only where one of them lies beyond `distance` (0: always).
+  /// A clean cloud then costs a kd-tree and a few thousand searches (1M
+  /// points: BENCH); outliers of a tenth of a percent or more are always
+  /// seen, and rarer ones are left to the fit, which keeps their blobs
+  /// apart from the surface (see Reconstruction_options::min_component).
+  std::size_t screen_samples = 4000;
   void validate() const;  ///< \throws Error
 };
 

@@ -27,12 +27,12 @@ struct Reconstruction_options {
   /// function leaves small shells where few samples are in support; a real
   /// part of a shape is rarely a tenth of the main one. 0 keeps everything.
   double min_component = 0.1;
-  /// Remove outliers (remove_outliers()) before the fit. Off by default:
-  /// the fit, the hole cap and min_component already keep the stray points'
-  /// blobs out of the mesh (100k bunny samples with 1% uniform outliers:
-  /// genus 0, the same Chamfer-L1 as without them; doc/scans.md), and a
-  /// removal that misjudged a sparse region would cut into the surface.
-  bool remove_outliers = false;
+  /// Remove outliers (remove_outliers()) before the fit. The fit, the hole
+  /// cap and min_component keep the stray points' blobs out of the mesh,
+  /// but each leaves a small bump where it lies near the surface (100k
+  /// bunny samples with 1% uniform outliers: Chamfer-L1 1.85e-05 without the
+  /// removal, 1.44e-05 with it, 1.41e-05 for no outliers; doc/scans.md).
+  bool remove_outliers = true;
   Outlier_options outliers;
   /// Newton projection of the vertices onto f = 0 (off by default: linear
   /// interpolation on a grid finer than the spacing is already within the

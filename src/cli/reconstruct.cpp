@@ -74,10 +74,10 @@ grid:
                      exact values proves, assuming |grad f| <= L (default 2;
                      0 evaluates every band node)
 input:
-  --remove-outliers  remove points whose 6 nearest neighbours lie farther
-                     than 8 x the mean such distance first (CGAL's
-                     remove_outliers); off by default, since the fit and
-                     --min-component already keep stray points' blobs out
+  --keep-outliers    fit every point; by default the points whose 6 nearest
+                     neighbours lie farther than 8 x the mean such distance
+                     are removed first (CGAL's remove_outliers), where a
+                     screen of 4000 points finds any
 mesh:
   --min-component F  drop components under F x the largest (default 0.1; 0 keeps all)
   --project          Newton-project vertices onto f = 0

@@ -16,7 +16,7 @@ std::set<std::string> reconstruction_value_options() {
 }
 
 std::set<std::string> reconstruction_flags() { return {"--estimate-normals", "--dense", "--adaptive-radius", "--no-hole-cap", "--no-pocket-fill", "--project",
-          "--exact-normals", "--remove-outliers"}; }
+          "--exact-normals", "--keep-outliers"}; }
 
 // "512M", "2G", "1.5G", "800000K" or plain bytes.
 std::size_t parse_bytes(const std::string& text) {
@@ -69,7 +69,7 @@ Reconstruction_options parse_reconstruction_options(const Arguments& args) {
   o.lipschitz = args.get_double("--lipschitz", o.lipschitz);
   o.min_component = args.get_double("--min-component", o.min_component);
   o.project = args.has("--project");
-  o.remove_outliers = args.has("--remove-outliers");
+  o.remove_outliers = !args.has("--keep-outliers");
   o.exact_normals = args.has("--exact-normals");
   o.threads = args.get_int("--threads", 0);
   if (args.has("--memory-limit")) o.memory_limit = parse_bytes(args.get("--memory-limit"));
