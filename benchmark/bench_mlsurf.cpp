@@ -1,8 +1,10 @@
-// Micro-benchmarks: kd-tree queries, the noise estimate, MLS evaluations per
-// method and degree on hound.off, and marching cubes. Run: build/benchmark/bench_mlsurf
+// Micro-benchmarks: kd-tree queries, the noise estimate, the outlier screen,
+// MLS evaluations per method and degree on hound.off, and marching cubes.
+// Run: build/benchmark/bench_mlsurf
 #include <mlsurf/io.h>
 #include <mlsurf/marching_cubes.h>
 #include <mlsurf/mls_implicit_function.h>
+#include <mlsurf/outliers.h>
 #include <mlsurf/scale_estimation.h>
 #include <mlsurf/shapes.h>
 
@@ -84,6 +86,16 @@ void BM_estimate_noise(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * std::int64_t(std::min<std::size_t>(index.size(), 4000)));
 }
 BENCHMARK(BM_estimate_noise)->Unit(benchmark::kMillisecond);
+
+// The outlier removal on a clean cloud: the kd-tree and the 4000-point
+// screen, which finds nothing, so CGAL's full search does not run.
+void BM_remove_outliers_clean(benchmark::State& state) {
+  for (auto _ : state) {
+    Point_cloud cloud = input();
+    benchmark::DoNotOptimize(remove_outliers(cloud));
+  }
+}
+BENCHMARK(BM_remove_outliers_clean)->Unit(benchmark::kMillisecond);
 
 // The options of a benchmark's args: method (0 constraint, 1 normal, 2 imls,
 // 3 rimls, 4 apss), degree; and its label.

@@ -270,3 +270,15 @@ TEST(Io, AssignmentFilesReadWithTheirCounts) {
     EXPECT_TRUE(c.has_valid_normals()) << name;
   }
 }
+
+TEST(Io, PlyVertexElementsAndCoordinatesThatCannotBePoints) {
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n";
+  expect_read_error("two_vertex.ply",
+                    header + "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+                             "end_header\n0 0 0\n1 0 0\n0 1 0\n",
+                    "a second 'vertex' element");
+  expect_read_error("list_x.ply",
+                    "ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\nproperty float y\n"
+                    "property float z\nend_header\n1 0.5 0 0\n",
+                    "vertex property 'x' is a list");
+}

@@ -274,3 +274,21 @@ TEST(MlsImplicitFunction, RejectsNonFiniteCoordinates) {
   cloud.points[7] = Point_3(0, std::numeric_limits<double>::quiet_NaN(), 0);
   EXPECT_THROW(Mls_implicit_function_3{cloud}, Error);
 }
+
+TEST(MlsImplicitFunction, RefusesNormalsThatBreakThePointCloudsRules) {
+  Point_cloud c = sample_shape(*make_sphere(), {500, 3});
+  Point_cloud fewer = c;
+  fewer.normals.pop_back();
+  EXPECT_THROW(Mls_implicit_function_3{fewer}, Error) << "one normal fewer than points";
+  Point_cloud long_normal = c;
+  long_normal.normals[7] = 10 * long_normal.normals[7];
+  try {
+    Mls_implicit_function_3 f(long_normal);
+    ADD_FAILURE() << "a normal of length 10 was used as given";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("normal 7 has length 10"), std::string::npos) << e.what();
+  }
+  Point_cloud uncounted_zero = c;
+  uncounted_zero.normals[3] = CGAL::NULL_VECTOR;  // invalid_normals left at 0
+  EXPECT_THROW(Mls_implicit_function_3{uncounted_zero}, Error);
+}

@@ -64,7 +64,7 @@ TEST(ScaleEstimation, ScaleInvariant) {
 TEST(ScaleEstimation, PerPointScatterAgreesWithTheCloudsMedian) {
   const auto sphere = make_sphere();
   Sample_options o;
-  o.count = 5000;
+  o.count = 3000;  // within estimate_noise()'s subset, so every point counts
   o.noise = 0.002;
   const Point_cloud c = sample_shape(*sphere, o);
   const Point_index index(c.points);
@@ -73,6 +73,6 @@ TEST(ScaleEstimation, PerPointScatterAgreesWithTheCloudsMedian) {
   std::vector<double> scatter = point_scatter(index, all, Noise_estimate::large_k);
   const std::vector<double> one = point_scatter(index, {10}, Noise_estimate::large_k);
   EXPECT_EQ(one[0], scatter[10]) << "a point's scatter does not depend on which others are asked";
-  std::nth_element(scatter.begin(), scatter.begin() + 2500, scatter.end());
-  EXPECT_EQ(scatter[2500], estimate_noise(index).sigma) << "every point of a small cloud enters the median";
+  std::nth_element(scatter.begin(), scatter.begin() + 1500, scatter.end());
+  EXPECT_EQ(scatter[1500], estimate_noise(index).sigma) << "every point of a small cloud enters the median";
 }

@@ -39,6 +39,11 @@ struct Triangle_mesh {
   std::vector<Vector_3> normals;
 };
 
+/// The most worker threads a `threads` option takes. More threads than
+/// cores only add overhead, and OpenMP gives each one a stack: tens of
+/// thousands fail to start (or crash inside libgomp).
+inline constexpr int max_threads = 256;
+
 /// An 8-bit RGB colour, used by point writers.
 using Rgb = std::array<std::uint8_t, 3>;
 

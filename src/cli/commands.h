@@ -8,6 +8,8 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace mlsurf::cli {
 
@@ -19,6 +21,13 @@ int scan_command(int argc, char** argv);
 int metrics_command(int argc, char** argv);
 int compare_command(int argc, char** argv);
 int view_command(int argc, char** argv);  ///< in mlsurf-view, not in mlsurf
+
+/// \brief Refuses an output (label, path) that is the same file as an input
+/// or as an earlier output: by device and inode where both exist (links and
+/// other spellings of a name too), by canonical path where one does not yet.
+/// \throws Error naming both.
+void require_distinct_files(const std::vector<std::pair<std::string, std::string>>& inputs,
+                            const std::vector<std::pair<std::string, std::string>>& outputs);
 
 class Arguments;
 /// The options of `mlsurf reconstruct` that shape the MLS function, the grid

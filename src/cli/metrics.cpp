@@ -61,7 +61,13 @@ int metrics_command(int argc, char** argv) {
   options.samples = std::size_t(samples);
   options.seed = std::uint64_t(args.get_int("--seed", int(options.seed)));
   options.threads = args.get_int("--threads", 0);
+  if (options.threads < 0 || options.threads > max_threads)
+    throw Error("--threads must be 0 (all cores) or 1.." + std::to_string(max_threads));
   options.validate();
+  if (args.has("--json"))
+    require_distinct_files({{"reconstruction", args.positional(0, "RECONSTRUCTION")},
+                            {"reference", args.positional(1, "REFERENCE")}},
+                           {{"--json", args.get("--json")}});
   const Triangle_mesh reconstruction = read_mesh(args.positional(0, "RECONSTRUCTION"));
   const Triangle_mesh reference = read_mesh(args.positional(1, "REFERENCE"));
   if (args.positionals().size() > 2) throw Error("give two meshes: RECONSTRUCTION REFERENCE (see --help)");

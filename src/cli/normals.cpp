@@ -56,6 +56,7 @@ int normals_command(int argc, char** argv) {
   if (output.empty()) throw Error("give the output point cloud with -o FILE.ply (see --help)");
   if (!is_point_path(output)) throw Error(output + ": unknown point format; use .ply, .xyz or .off");
   const Normal_estimation_options options = parse_normal_options(args, "--method");
+  require_distinct_files({{"input", args.positional(0, "INPUT")}}, {{"the output", output}});
   Input input = load_input(args.positional(0, "INPUT"));
   const std::vector<Vector_3> original = input.cloud.normals;
   if (args.has("--compare") && original.empty()) throw Error("--compare needs an input that has normals");

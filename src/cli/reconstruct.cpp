@@ -171,6 +171,17 @@ int reconstruct_command(int argc, char** argv) {
     throw no_constraints(Mls_options::method_name(options.mls.method));
   if (args.has("--save-constraints") && !is_point_path(args.get("--save-constraints"), true))
     throw Error(args.get("--save-constraints") + ": the constraints are coloured points; give a .ply file");
+  std::string grid_base = args.get("--save-grid");
+  if (grid_base.size() > 4 && (grid_base.substr(grid_base.size() - 4) == ".ply" || grid_base.substr(grid_base.size() - 4) == ".vtk"))
+    grid_base.resize(grid_base.size() - 4);
+  std::vector<std::pair<std::string, std::string>> outputs{{"the output", output}};
+  if (args.has("--report")) outputs.emplace_back("--report", args.get("--report"));
+  if (args.has("--save-constraints")) outputs.emplace_back("--save-constraints", args.get("--save-constraints"));
+  if (args.has("--save-grid")) {
+    outputs.emplace_back("--save-grid's points", grid_base + ".ply");
+    outputs.emplace_back("--save-grid's volume", grid_base + ".vtk");
+  }
+  require_distinct_files({{"input", args.positional(0, "INPUT")}}, outputs);
   Input input = load_input(args.positional(0, "INPUT"));
   if (args.has("--estimate-normals")) {
     const Normal_estimation_report report = estimate_normals(input.cloud, parse_normal_options(args, "--normal-method"));
@@ -188,12 +199,9 @@ int reconstruct_command(int argc, char** argv) {
   write_mesh(output, result.mesh, args.has("--ascii"));
   if (args.has("--save-constraints")) write_constraints(args.get("--save-constraints"), *result.function->constraints());
   if (args.has("--save-grid")) {
-    std::string base = args.get("--save-grid");
-    if (base.size() > 4 && (base.substr(base.size() - 4) == ".ply" || base.substr(base.size() - 4) == ".vtk"))
-      base.resize(base.size() - 4);
-    write_grid_points(base + ".ply", *result.values, result.function->support_radius());
+    write_grid_points(grid_base + ".ply", *result.values, result.function->support_radius());
     const auto& f = *result.function;
-    write_grid_volume(base + ".vtk", *result.values, [&](const Point_3& x) { return f.far_field(x); });
+    write_grid_volume(grid_base + ".vtk", *result.values, [&](const Point_3& x) { return f.far_field(x); });
   }
   std::string error_json;
   if (!args.has("--quiet")) print_summary(result.report, output);

@@ -52,6 +52,7 @@ int sample_command(int argc, char** argv) {
   o.normal_noise = args.get_double("--normal-noise", 0);
   o.flipped_fraction = args.get_double("--flipped", 0);
   o.validate();
+  require_distinct_files({{"mesh", args.positional(0, "MESH")}}, {{"the output", output}});
   const Point_cloud cloud = sample_mesh(read_mesh(args.positional(0, "MESH")), o);
   write_points(output, cloud.points, cloud.normals);
   std::printf("%zu oriented points -> %s\n", cloud.size(), output.c_str());

@@ -58,6 +58,9 @@ int scan_command(int argc, char** argv) {
     o.cameras = read_points(args.get("--cameras")).points;
   }
   o.validate();
+  std::vector<std::pair<std::string, std::string>> inputs{{"mesh", args.positional(0, "MESH")}};
+  if (args.has("--cameras")) inputs.emplace_back("--cameras file", args.get("--cameras"));
+  require_distinct_files(inputs, {{"the output", output}});
   const Scan scan = scan_mesh(read_mesh(args.positional(0, "MESH")), o);
   const bool ply = is_point_path(output, true);
   write_points(output, scan.cloud.points, scan.cloud.normals, {}, ply ? scan.view : std::vector<std::int32_t>{});

@@ -22,7 +22,9 @@ void Reconstruction_options::validate() const {
   grid.validate();
   if (!(min_component >= 0 && min_component <= 1))
     throw Error("min_component is a fraction of the largest component, in [0, 1]");
-  if (threads < 0) throw Error("threads must be 0 (all cores) or positive");
+  if (threads < 0 || threads > max_threads)
+    throw Error("threads must be 0 (all cores) or 1.." + std::to_string(max_threads) +
+                ": more threads than cores only add overhead");
   if (!(lipschitz >= 0) || !std::isfinite(lipschitz)) throw Error("lipschitz must be 0 (off) or positive");
   outliers.validate();
 }

@@ -76,9 +76,24 @@ void require_reconstructible(const Point_cloud& cloud, const Cloud_statistics& s
   if (needs_normals && !cloud.has_normals())
     throw Error("the input has no normals; estimate them first (mlsurf normals, or "
                 "mlsurf reconstruct --estimate-normals once available) or give a file with normals");
-  if (needs_normals && cloud.invalid_normals > 0)
-    throw Error(std::to_string(cloud.invalid_normals) + " of " + std::to_string(cloud.size()) +
-                " points have a missing, zero or non-finite normal; fix or remove them, or re-estimate the normals");
+  if (needs_normals && cloud.normals.size() != cloud.size())
+    throw Error("the cloud has " + std::to_string(cloud.normals.size()) + " normals for " +
+                std::to_string(cloud.size()) + " points; give one normal per point");
+  if (needs_normals) {
+    std::size_t zero = 0;
+    for (std::size_t i = 0; i < cloud.normals.size(); ++i) {
+      const double length2 = cloud.normals[i].squared_length();
+      if (length2 == 0) {
+        ++zero;
+      } else if (!(std::abs(length2 - 1) < 1e-6)) {  // NaN fails too
+        throw Error("normal " + std::to_string(i) + " has length " + std::to_string(std::sqrt(length2)) +
+                    "; normals must be unit length (read_points() normalises them)");
+      }
+    }
+    if (zero > 0 || cloud.invalid_normals > 0)
+      throw Error(std::to_string(std::max(zero, cloud.invalid_normals)) + " of " + std::to_string(cloud.size()) +
+                  " points have a missing, zero or non-finite normal; fix or remove them, or re-estimate the normals");
+  }
 }
 
 }  // namespace mlsurf

@@ -184,7 +184,13 @@ Raw_geometry read_ply(const std::string& path, std::string_view text) {
       if (n == "vertex_indices" || n == "vertex_index") indices = int(k);
     }
     if (is_vertex) {
+      if (found_vertices)
+        throw Error(path + ": a second 'vertex' element; mlsurf reads PLY files with one (merge them first)");
       if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0) throw Error(path + ": the vertex element lacks x, y or z");
+      for (const int k : {xyz[0], xyz[1], xyz[2], nxyz[0], nxyz[1], nxyz[2]})
+        if (k >= 0 && e.properties[std::size_t(k)].is_list)
+          throw Error(path + ": vertex property '" + e.properties[std::size_t(k)].name +
+                      "' is a list; a coordinate or normal component must be a scalar (float or double)");
       found_vertices = true;
       g.points.reserve(e.count);
     }

@@ -1,0 +1,59 @@
+// Refusing an output that would overwrite an input or another output.
+#include <mlsurf/error.h>
+
+#include "commands.h"
+
+#include <filesystem>
+#include <sys/stat.h>
+
+namespace mlsurf::cli {
+
+namespace {
+
+struct File_identity {
+  bool exists = false;
+  dev_t device = 0;
+  ino_t inode = 0;
+  std::string canonical;  // where the file would be, for outputs not yet made
+};
+
+File_identity identify(const std::string& path) {
+  File_identity id;
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0) {
+    id.exists = true;
+    id.device = info.st_dev;
+    id.inode = info.st_ino;
+  }
+  std::error_code error;
+  id.canonical = std::filesystem::weakly_canonical(path, error).string();
+  if (error) id.canonical = path;
+  return id;
+}
+
+bool same_file(const File_identity& a, const File_identity& b) {
+  if (a.exists && b.exists) return a.device == b.device && a.inode == b.inode;  // links and other names too
+  return a.canonical == b.canonical;
+}
+
+}  // namespace
+
+void require_distinct_files(const std::vector<std::pair<std::string, std::string>>& inputs,
+                            const std::vector<std::pair<std::string, std::string>>& outputs) {
+  std::vector<File_identity> seen;
+  for (const auto& [what, path] : inputs) seen.push_back(identify(path));
+  for (std::size_t o = 0; o < outputs.size(); ++o) {
+    const File_identity id = identify(outputs[o].second);
+    for (std::size_t i = 0; i < inputs.size(); ++i)
+      if (same_file(id, seen[i]))
+        throw Error(outputs[o].first + " " + outputs[o].second + " is the " + inputs[i].first +
+                    "; writing it would destroy the input: choose another name");
+    for (std::size_t p = 0; p < o; ++p)
+      if (same_file(id, seen[inputs.size() + p]))
+        throw Error(outputs[o].first + " and " + outputs[p].first + " are the same file (" + outputs[o].second +
+                    "); give each output its own name");
+    seen.push_back(id);
+  }
+}
+
+}  // namespace mlsurf::cli
