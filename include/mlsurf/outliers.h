@@ -18,7 +18,7 @@ struct Outlier_options {
   /// strided subset of at most this many points is searched, and the
   /// removal runs only where one of them lies beyond `distance` (0: always).
   /// A clean cloud then costs a kd-tree and a few thousand searches (1M
-  /// points: BENCH); outliers of a tenth of a percent or more are always
+  /// points: 0.6 s, doc/scans.md); outliers of a tenth of a percent or more are always
   /// seen, and rarer ones are left to the fit, which keeps their blobs
   /// apart from the surface (see Reconstruction_options::min_component).
   std::size_t screen_samples = 4000;
