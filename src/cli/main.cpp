@@ -21,7 +21,7 @@ const char* usage = R"(usage: mlsurf <command> [options]
 Surface reconstruction from point clouds with moving least squares.
 
 commands:
-  info FILE                 what a point cloud holds: count, bounds, spacing, normals
+  info FILE                 what a point cloud holds: count, bounds, spacing, noise, normals
   reconstruct FILE -o MESH  MLS implicit function + marching cubes -> watertight mesh
   normals FILE -o PLY       estimate and orient normals (PCA or jet, MST orientation)
   sample MESH -n N -o PLY   oriented area-uniform samples of a mesh, with optional defects
