@@ -24,7 +24,7 @@ install(TARGETS mlsurf EXPORT mlsurfTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # What mlsurf and mlsurf-view share: argument parsing, inputs, options.
-add_library(mlsurf_cli_common STATIC cli/arguments.cpp cli/distinct_files.cpp cli/input.cpp cli/reconstruction_options.cpp cli/normals.cpp)
+add_library(mlsurf_cli_common STATIC cli/arguments.cpp cli/outputs.cpp cli/input.cpp cli/reconstruction_options.cpp cli/normals.cpp)
 target_link_libraries(mlsurf_cli_common PUBLIC mlsurf)
 target_compile_options(mlsurf_cli_common PRIVATE -Wall -Wextra)
 

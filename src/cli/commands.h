@@ -30,6 +30,9 @@ void require_distinct_files(const std::vector<std::pair<std::string, std::string
                             const std::vector<std::pair<std::string, std::string>>& outputs);
 
 class Arguments;
+/// The point cloud output of -o (or --output), checked to be given and in a
+/// format write_points() knows. \throws Error saying what to give.
+std::string point_cloud_output(const Arguments& args);
 /// The options of `mlsurf reconstruct` that shape the MLS function, the grid
 /// and the mesh (shared with `compare`), and their parser; `--method` is the
 /// caller's to read.

@@ -52,9 +52,7 @@ int normals_command(int argc, char** argv) {
     std::fputs(normals_help, stdout);
     return 0;
   }
-  const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
-  if (output.empty()) throw Error("give the output point cloud with -o FILE.ply (see --help)");
-  if (!is_point_path(output)) throw Error(output + ": unknown point format; use .ply, .xyz or .off");
+  const std::string output = point_cloud_output(args);
   const Normal_estimation_options options = parse_normal_options(args, "--method");
   require_distinct_files({{"input", args.positional(0, "INPUT")}}, {{"the output", output}});
   Input input = load_input(args.positional(0, "INPUT"));

@@ -36,9 +36,7 @@ int sample_command(int argc, char** argv) {
     std::fputs(sample_help, stdout);
     return 0;
   }
-  const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
-  if (output.empty()) throw Error("give the output point cloud with -o FILE.ply (see --help)");
-  if (!is_point_path(output)) throw Error(output + ": unknown point format; use .ply, .xyz or .off");
+  const std::string output = point_cloud_output(args);
   Mesh_sample_options o;
   const int count = args.get_int("-n", 100000);
   if (count < 1) throw Error("-n must be positive");

@@ -40,9 +40,7 @@ int scan_command(int argc, char** argv) {
     std::fputs(scan_help, stdout);
     return 0;
   }
-  const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
-  if (output.empty()) throw Error("give the output point cloud with -o FILE.ply (see --help)");
-  if (!is_point_path(output)) throw Error(output + ": unknown point format; use .ply, .xyz or .off");
+  const std::string output = point_cloud_output(args);
   Scan_options o;
   o.views = args.get_int("--views", o.views);
   o.distance = args.get_double("--distance", o.distance);

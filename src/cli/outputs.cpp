@@ -1,5 +1,9 @@
-// Refusing an output that would overwrite an input or another output.
+// Checking outputs before any work: the point cloud's path and format, and
+// that no output would overwrite an input or another output.
 #include <mlsurf/error.h>
+#include <mlsurf/io.h>
+
+#include "arguments.h"
 
 #include "commands.h"
 
@@ -37,6 +41,13 @@ bool same_file(const File_identity& a, const File_identity& b) {
 }
 
 }  // namespace
+
+std::string point_cloud_output(const Arguments& args) {
+  const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
+  if (output.empty()) throw Error("give the output point cloud with -o FILE.ply (see --help)");
+  if (!is_point_path(output)) throw Error(output + ": unknown point format; use .ply, .xyz or .off");
+  return output;
+}
 
 void require_distinct_files(const std::vector<std::pair<std::string, std::string>>& inputs,
                             const std::vector<std::pair<std::string, std::string>>& outputs) {
