@@ -72,7 +72,6 @@ struct Range_image {
   std::vector<Point_3> hits;
   std::vector<Vector_3> face_normals;
   std::vector<char> valid;
-  std::size_t dropped_grazing = 0;
 };
 
 // Unit normal of the plane fitted to the pixel's valid 5 × 5 neighbours that
@@ -177,7 +176,6 @@ Scan scan_mesh(const Triangle_mesh& mesh, const Scan_options& options) {
         image.face_normals[k] = normal * ray < 0 ? normal : -normal;  // facing the camera
         image.valid[k] = 1;
       }
-    image.dropped_grazing = dropped;
 
     // The view's rigid misregistration, about the box's centre.
     Random motion(options.seed, registration, v);
@@ -204,7 +202,7 @@ Scan scan_mesh(const Triangle_mesh& mesh, const Scan_options& options) {
         scan.cloud.normals.push_back(rotate(normal, axis, angle));
         scan.view.push_back(std::int32_t(v));
       }
-    scan.dropped_grazing.push_back(image.dropped_grazing);
+    scan.dropped_grazing.push_back(dropped);
   }
   if (scan.cloud.points.empty())
     throw Error("no camera sees the mesh; check the camera positions or raise the resolution");
