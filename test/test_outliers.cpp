@@ -35,6 +35,8 @@ Point_cloud sphere_with_scattered(std::size_t count) {
 
 TEST(Outliers, ScatteredPointsGoAndTheSurfaceStaysInOrder) {
   const Point_cloud original = sphere_with_scattered(200);
+  EXPECT_TRUE(may_have_outliers(original));
+  EXPECT_FALSE(may_have_outliers(sphere_with_scattered(0)));
   Point_cloud c = original;
   EXPECT_EQ(remove_outliers(c), 200u);
   ASSERT_EQ(c.size(), 20000u);

@@ -25,6 +25,11 @@ struct Outlier_options {
   void validate() const;  ///< \throws Error
 };
 
+/// \brief The screen of Outlier_options::screen_samples alone: whether an
+/// evenly strided subset of `cloud` holds an outlier, so that a caller
+/// copies and cleans a cloud only where that is needed.
+bool may_have_outliers(const Point_cloud& cloud, const Outlier_options& options = {});
+
 /// \brief Removes outliers from `cloud` (points and normals alike, the rest
 /// kept in order) with CGAL::remove_outliers, and returns how many.
 /// \throws Error on invalid options.

@@ -22,7 +22,7 @@ namespace {
 // Whether a strided subset of the cloud holds a point whose RMS distance to
 // its k nearest others exceeds `distance` × the subset's mean distance to
 // them: the two measures CGAL's removal compares.
-bool subset_has_outliers(const Point_cloud& cloud, const Outlier_options& options) {
+bool screen_finds_outliers(const Point_cloud& cloud, const Outlier_options& options) {
   const Point_index index(cloud.points);
   const std::size_t n = cloud.size(), stride = std::max<std::size_t>(1, (n + options.screen_samples - 1) / options.screen_samples);
   const std::ptrdiff_t count = std::ptrdiff_t((n + stride - 1) / stride);
@@ -52,10 +52,16 @@ bool subset_has_outliers(const Point_cloud& cloud, const Outlier_options& option
 
 }  // namespace
 
+bool may_have_outliers(const Point_cloud& cloud, const Outlier_options& options) {
+  options.validate();
+  if (cloud.size() <= options.k + 1) return false;
+  return options.screen_samples == 0 || screen_finds_outliers(cloud, options);
+}
+
 std::size_t remove_outliers(Point_cloud& cloud, const Outlier_options& options) {
   options.validate();
   if (cloud.size() <= options.k + 1) return 0;
-  if (options.screen_samples > 0 && !subset_has_outliers(cloud, options)) return 0;
+  if (options.screen_samples > 0 && !screen_finds_outliers(cloud, options)) return 0;
   std::vector<std::size_t> indices(cloud.size());
   std::iota(indices.begin(), indices.end(), std::size_t(0));
   const auto points = CGAL::parameters::point_map(CGAL::make_property_map(cloud.points));

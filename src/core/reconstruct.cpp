@@ -285,9 +285,13 @@ Reconstruction reconstruct_surface(const Point_cloud& input, const Reconstructio
   if (options.remove_outliers) {
     options.validate();
     Stopwatch watch(result.report);
-    cleaned = input;
-    result.report.removed_outliers = remove_outliers(cleaned, options.outliers);
-    if (result.report.removed_outliers) points = &cleaned;
+    if (may_have_outliers(input, options.outliers)) {  // copy only a cloud that needs cleaning
+      cleaned = input;
+      Outlier_options screened = options.outliers;
+      screened.screen_samples = 0;  // the screen has run
+      result.report.removed_outliers = remove_outliers(cleaned, screened);
+      if (result.report.removed_outliers) points = &cleaned;
+    }
     watch.lap("outliers");
   }
   const Point_cloud& cloud = *points;
