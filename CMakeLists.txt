@@ -13,14 +13,12 @@ option(MLSURF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${MLSURF_TO
 # Dear ImGui, libepoxy and stb are found (scripts/setup installs them).
 option(MLSURF_BUILD_VIEWER "Build the interactive viewer (mlsurf view)" ${MLSURF_TOP_LEVEL})
 option(MLSURF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# The MLS fits are vectorised over neighbours; AVX2 makes the whole
-# reconstruction about 1.5x faster than the x86-64 baseline
-# (doc/performance.md). AVX-512 is left out of the library at large (GCC 12
-# warns throughout Eigen's AVX-512 code) and given to the site kernels alone,
-# eight doubles wide, where the CPU has it (src/CMakeLists.txt).
-# Turn it off for binaries that must run on other CPUs (packages).
-option(MLSURF_NATIVE "Optimise for the building machine's CPU (-march=native)" ${MLSURF_TOP_LEVEL})
-
+# The library is built for its target's baseline, so that it runs wherever a
+# consumer's program does and lends no wider code to it; the site kernels
+# come in AVX2 and AVX-512 versions chosen at run time (src/CMakeLists.txt).
+# -march=native is for local experiments only: its library runs on the
+# building CPU alone.
+option(MLSURF_NATIVE "Optimise all of mlsurf for the building machine's CPU (-march=native)" OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -29,16 +27,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
 if(MLSURF_NATIVE)
-  include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag(-march=native MLSURF_HAS_MARCH_NATIVE)
-  if(MLSURF_HAS_MARCH_NATIVE)
-    add_compile_options(-march=native -mno-avx512f)
-    include(CheckCXXSourceCompiles)
-    set(CMAKE_REQUIRED_FLAGS -march=native)
-    check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512F\n#endif\nint main() { return 0; }"
-                              MLSURF_NATIVE_AVX512)
-    unset(CMAKE_REQUIRED_FLAGS)
-  endif()
+  add_compile_options(-march=native -mno-avx512f)  # GCC 12 warns throughout Eigen's AVX-512 code
 endif()
 if(MLSURF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

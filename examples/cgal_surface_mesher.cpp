@@ -4,7 +4,6 @@
 #include <mlsurf/error.h>
 #include <mlsurf/io.h>
 #include <mlsurf/mls_implicit_function.h>
-#include <mlsurf/statistics.h>
 
 #include <CGAL/Complex_2_in_triangulation_3.h>
 #include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>
@@ -27,11 +26,9 @@ int main(int argc, char** argv) {
   try {
     const mlsurf::Point_cloud cloud = mlsurf::read_points(argv[1]);
     const mlsurf::Mls_implicit_function_3 f(cloud);
-    // The mesher needs a bounding sphere whose centre is inside (f < 0): the
-    // data's centroid is, for the solid shapes this example is meant for.
-    const GT::Point_3 centre = mlsurf::principal_axes(cloud.points).centroid;
-    if (!(f(centre) < 0)) throw mlsurf::Error("the centroid is not inside the shape; pick an inside point");
-    // Centred on an inside point, the sphere must still hold the data and its support.
+    // The mesher needs a bounding sphere whose centre is inside (f < 0) and
+    // which still holds the data and its support.
+    const GT::Point_3 centre = f.get_inner_point();
     const double radius = f.diagonal() + 2 * f.support_radius();
     CGAL::Implicit_surface_3<GT, mlsurf::Mls_implicit_function_3> surface(f, GT::Sphere_3(centre, radius * radius),
                                                                           1e-6);

@@ -1,24 +1,47 @@
 add_library(mlsurf
   io/read_off.cpp io/read_obj.cpp io/read_xyz.cpp io/read_ply.cpp io/read_points.cpp io/write_files.cpp io/write_grid.cpp
-  core/point_index.cpp core/statistics.cpp core/scale_estimation.cpp core/outliers.cpp core/weights.cpp core/constraints.cpp
+  core/point_cloud.cpp core/point_index.cpp core/statistics.cpp core/scale_estimation.cpp core/outliers.cpp core/weights.cpp core/constraints.cpp
   core/mls_implicit_function.cpp core/shapes.cpp core/grid.cpp core/grid_values.cpp core/narrow_band.cpp
-  core/normals.cpp core/exterior_votes.cpp core/robust_fits.cpp core/site_kernels.cpp core/cell_index.cpp core/hilbert_order.cpp core/mesh_sampling.cpp core/virtual_scan.cpp core/far_field_pockets.cpp core/winding_number.cpp core/marching_cubes.cpp core/mesh_topology.cpp core/post_process.cpp core/reconstruct.cpp core/poisson.cpp core/metrics.cpp core/peak_memory.cpp
+  core/normals.cpp core/exterior_votes.cpp core/robust_fits.cpp core/site_kernel_dispatch.cpp core/cell_index.cpp core/hilbert_order.cpp core/mesh_sampling.cpp core/virtual_scan.cpp core/far_field_pockets.cpp core/winding_number.cpp core/marching_cubes.cpp core/mesh_topology.cpp core/post_process.cpp core/reconstruct.cpp core/poisson.cpp core/metrics.cpp core/peak_memory.cpp
 )
 add_library(mlsurf::mlsurf ALIAS mlsurf)
 target_include_directories(mlsurf PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(mlsurf PUBLIC CGAL::CGAL Eigen3::Eigen OpenMP::OpenMP_CXX)
+# The public headers need CGAL's kernel only; Eigen and OpenMP stay inside
+# (a static library still links them: find_dependency in mlsurfConfig.cmake).
+target_link_libraries(mlsurf PUBLIC CGAL::CGAL PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX)
 # -fno-math-errno: nothing here reads errno, and without it GCC cannot
 # vectorise a loop that takes a square root (the MLS weights).
-target_compile_options(mlsurf PRIVATE -Wall -Wextra -fno-math-errno)
-# The site loops (no CGAL inside) without CGAL's -frounding-math, and eight
-# doubles wide where the building CPU has AVX-512: see the file.
-set(site_kernel_options -fno-rounding-math)
-if(MLSURF_NATIVE_AVX512)
-  list(APPEND site_kernel_options -mavx512f -mavx512vl -mavx512dq -mprefer-vector-width=512)
+# -Wno-psabi: vectors of four doubles pass between functions of one file only.
+target_compile_options(mlsurf PRIVATE -Wall -Wextra -fno-math-errno -Wno-psabi)
+
+# The site kernels (core/site_kernels.cpp), once per instruction set, each in
+# its own namespace; core/site_kernel_dispatch.cpp picks the widest the CPU
+# runs. Without CGAL's -frounding-math, and without template instances of
+# their own (-fno-implicit-templates), so no wider code can stand in for
+# another object's copy of an inline function. Only optimised builds get the
+# wider versions: at -O0 even trivial inline functions are emitted out of line.
+set(site_kernel_sets baseline)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  list(APPEND site_kernel_sets avx2 avx512)
 endif()
-set_source_files_properties(core/site_kernels.cpp PROPERTIES COMPILE_OPTIONS "${site_kernel_options}")
+set(site_kernel_flags_baseline -Wno-psabi)  # its four-double vectors never cross a file's boundary
+set(site_kernel_flags_avx2 -mavx2 -mfma)
+set(site_kernel_flags_avx512 -mavx2 -mfma -mavx512f -mavx512vl -mavx512dq -mprefer-vector-width=512)
+foreach(set IN LISTS site_kernel_sets)
+  add_library(mlsurf_site_kernels_${set} OBJECT core/site_kernels.cpp)
+  target_compile_definitions(mlsurf_site_kernels_${set} PRIVATE MLSURF_SITE_KERNELS_ISA=${set})
+  target_compile_options(mlsurf_site_kernels_${set} PRIVATE -Wall -Wextra -fno-math-errno -fno-rounding-math
+                         ${site_kernel_flags_${set}})
+  if(NOT set STREQUAL "baseline")
+    target_compile_options(mlsurf_site_kernels_${set} PRIVATE -fno-implicit-templates -fno-implicit-inline-templates)
+    string(TOUPPER ${set} upper)
+    target_compile_definitions(mlsurf PRIVATE MLSURF_SITE_KERNELS_${upper})
+  endif()
+  set_target_properties(mlsurf_site_kernels_${set} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_sources(mlsurf PRIVATE $<TARGET_OBJECTS:mlsurf_site_kernels_${set}>)
+endforeach()
 set_target_properties(mlsurf PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS mlsurf EXPORT mlsurfTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -31,7 +54,7 @@ target_compile_options(mlsurf_cli_common PRIVATE -Wall -Wextra)
 add_executable(mlsurf_cli cli/main.cpp cli/info.cpp cli/reconstruct.cpp cli/sample.cpp cli/scan.cpp cli/metrics.cpp
   cli/compare.cpp cli/huge_pages.cpp cli/viewer_process.cpp)
 set_target_properties(mlsurf_cli PROPERTIES OUTPUT_NAME mlsurf)
-target_link_libraries(mlsurf_cli PRIVATE mlsurf_cli_common)
+target_link_libraries(mlsurf_cli PRIVATE mlsurf_cli_common Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_definitions(mlsurf_cli PRIVATE MLSURF_VERSION="${PROJECT_VERSION}")
 target_compile_options(mlsurf_cli PRIVATE -Wall -Wextra)
 install(TARGETS mlsurf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -40,7 +63,7 @@ install(TARGETS mlsurf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(MLSURF_BUILD_VIEWER)
   add_library(mlsurf_viewer STATIC viewer/pipeline.cpp viewer/background_worker.cpp viewer/scene.cpp
     viewer/camera.cpp viewer/renderer.cpp viewer/gl_context.cpp viewer/picture.cpp viewer/viewer_app.cpp)
-  target_link_libraries(mlsurf_viewer PUBLIC mlsurf PkgConfig::MLSURF_VIEWER_DEPS Threads::Threads)
+  target_link_libraries(mlsurf_viewer PUBLIC mlsurf Eigen3::Eigen PkgConfig::MLSURF_VIEWER_DEPS Threads::Threads)
   target_compile_options(mlsurf_viewer PRIVATE -Wall -Wextra)
   add_executable(mlsurf_view_cli cli/view_main.cpp cli/view.cpp)
   set_target_properties(mlsurf_view_cli PROPERTIES OUTPUT_NAME mlsurf-view)

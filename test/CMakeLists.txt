@@ -6,7 +6,8 @@ set(MLSURF_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder
 
 function(mlsurf_test name)
   add_executable(${name} ${name}.cpp test_support.cpp)
-  target_link_libraries(${name} PRIVATE mlsurf GTest::gtest GTest::gtest_main)
+  # The tests reach into src/, whose headers use Eigen and OpenMP.
+  target_link_libraries(${name} PRIVATE mlsurf Eigen3::Eigen OpenMP::OpenMP_CXX GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE MLSURF_SHARED_DATA="${MLSURF_SHARED_DATA}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
@@ -67,8 +68,17 @@ endif()
 add_test(NAME cli COMMAND ${CMAKE_COMMAND} -DMLSURF=$<TARGET_FILE:mlsurf_cli> -DDATA=${MLSURF_SHARED_DATA}
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
 
-# cmake --install into a temporary prefix, then build an outside project against it.
+# cmake --install into a temporary prefix, then build an outside project
+# against it, and run its mixed CGAL/mlsurf program under valgrind
+# (scripts/setup installs it; without it the program runs plain).
+find_program(MLSURF_VALGRIND valgrind)
 add_test(NAME install_and_consume COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
          -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_work
-         -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+         -DVALGRIND=${MLSURF_VALGRIND} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)
+
+# The library runs on any x86-64 CPU: wide instructions only in the
+# run-time-dispatched site kernels (src/CMakeLists.txt).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT MLSURF_NATIVE AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  add_test(NAME instruction_sets COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_instruction_sets.sh $<TARGET_FILE:mlsurf>)
+endif()

@@ -1,5 +1,6 @@
 # cmake --install the built project into a temporary prefix, then configure,
-# build and run an outside project that finds it with find_package(mlsurf).
+# build and run an outside project that finds it with find_package(mlsurf):
+# the consumer, and CGAL's jet normals beside mlsurf's under valgrind (VALGRIND).
 file(REMOVE_RECURSE "${WORK}")
 execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${WORK}/prefix"
                 RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -24,4 +25,15 @@ execute_process(COMMAND "${WORK}/build/consumer" RESULT_VARIABLE rc OUTPUT_VARIA
 message(STATUS "consumer: ${out}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the consumer ran but did not get a watertight mesh")
+endif()
+
+# CGAL's jet normals and mlsurf's in one program, under a memory checker.
+set(checker)
+if(VALGRIND)
+  set(checker ${VALGRIND} --error-exitcode=3 --quiet)
+endif()
+execute_process(COMMAND ${checker} "${WORK}/build/mixed_jet" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "mixed_jet: ${out}${err}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "CGAL's and mlsurf's jet normals in one program failed (exit ${rc})")
 endif()

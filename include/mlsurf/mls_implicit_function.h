@@ -1,6 +1,7 @@
 // mlsurf: MLS implicit functions (constraint MLS and normal-constraint MLS).
 #pragma once
 #include <mlsurf/constraints.h>
+#include <mlsurf/point_cloud.h>
 #include <mlsurf/point_index.h>
 #include <mlsurf/scale_estimation.h>
 #include <mlsurf/types.h>
@@ -10,6 +11,7 @@
 
 #include <memory>
 #include <string>
+#include <type_traits>
 
 namespace mlsurf {
 
@@ -192,7 +194,22 @@ class Mls_implicit_function_3 {
   /// \throws Error as above, or when the set is inconsistent with the cloud.
   Mls_implicit_function_3(const Point_cloud& cloud, Constraint_set constraints, const Mls_options& options);
 
+  /// \brief From the points and normals of [first, beyond) read through CGAL
+  /// property maps, of any kernel, as CGAL's
+  /// `Poisson_reconstruction_function(first, beyond, point_map, normal_map)`
+  /// (make_point_cloud() says how they are read).
+  /// \throws Error as above, and as make_point_cloud().
+  template <class Iterator, class PointMap, class NormalMap>
+  Mls_implicit_function_3(Iterator first, Iterator beyond, PointMap point_map, NormalMap normal_map,
+                          const Mls_options& options = {})
+      : Mls_implicit_function_3(make_point_cloud(first, beyond, point_map, normal_map), options) {}
+
   FT operator()(const Point_3& x) const noexcept { return value_and_gradient(x, nullptr); }
+  /// f at a point of any other CGAL kernel (Simple_cartesian<double>, ...).
+  template <class Other_point, class = std::enable_if_t<!std::is_same_v<Other_point, Point_3>>>
+  FT operator()(const Other_point& x) const noexcept {
+    return (*this)(Point_3(CGAL::to_double(x.x()), CGAL::to_double(x.y()), CGAL::to_double(x.z())));
+  }
   Vector_3 gradient(const Point_3& x) const noexcept;
   /// f(x); also ∇f(x) into *gradient when it is not null.
   FT value_and_gradient(const Point_3& x, Vector_3* gradient) const noexcept;
@@ -216,6 +233,11 @@ class Mls_implicit_function_3 {
   /// a point where f < 0; pass the sphere with such a centre yourself where
   /// the bounding box's centre is not inside the shape.
   Kernel::Sphere_3 bounding_sphere() const;
+  /// A point where f < 0, as CGAL's Poisson_reconstruction_function has: the
+  /// deepest of the input points stepped one radius inwards along their
+  /// normals (or the point of least f among them). CGAL's surface mesher
+  /// wants one for the centre of its bounding sphere.
+  Point_3 get_inner_point() const;
 
   /// The options as used: Method::automatic replaced by the method chosen.
   const Mls_options& options() const;

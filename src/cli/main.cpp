@@ -1,6 +1,7 @@
 // mlsurf: the command-line tool. Each subcommand lives in its own file.
 #include <mlsurf/error.h>
 
+#include "../core/site_kernel_table.h"
 #include "commands.h"
 #include "huge_pages.h"
 #include "viewer_process.h"
@@ -33,7 +34,8 @@ commands:
 INPUT may also be builtin:sphere, builtin:torus or builtin:box (optionally
 builtin:NAME:COUNT), a sample of an analytic shape with a known surface.
 Run 'mlsurf <command> --help' for a command's options; 'mlsurf --version'
-prints the version and the CGAL, Eigen and Boost it was built with.
+prints the version, the CGAL, Eigen and Boost it was built with, and the
+instruction set its vectorised kernels use on this CPU.
 
 mlsurf restarts itself once with GLIBC_TUNABLES=glibc.malloc.hugetlb=1, so
 that its large allocations get transparent huge pages (a fifth faster on
@@ -57,9 +59,10 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   if (!std::strcmp(argv[1], "--version") || !std::strcmp(argv[1], "version")) {
-    std::printf("mlsurf %s (CGAL %s, Eigen %d.%d.%d, Boost %d.%d.%d)\n", MLSURF_VERSION, CGAL_VERSION_STR,
-                EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, BOOST_VERSION / 100000,
-                BOOST_VERSION / 100 % 1000, BOOST_VERSION % 100);
+    std::printf("mlsurf %s (CGAL %s, Eigen %d.%d.%d, Boost %d.%d.%d; site kernels: %s)\n", MLSURF_VERSION,
+                CGAL_VERSION_STR, EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION,
+                BOOST_VERSION / 100000, BOOST_VERSION / 100 % 1000, BOOST_VERSION % 100,
+                mlsurf::internal::site_kernels().instruction_set);
     return 0;
   }
   const std::string command = argv[1];

@@ -789,6 +789,19 @@ Kernel::Sphere_3 Mls_implicit_function_3::bounding_sphere() const {
   return Kernel::Sphere_3(centre, r * r);
 }
 
+Point_3 Mls_implicit_function_3::get_inner_point() const {
+  const State& s = *state_;
+  const std::size_t n = s.input.size(), stride = std::max<std::size_t>(1, n / 1000);
+  Point_3 best = s.input.point(0);
+  double least = HUGE_VAL;
+  for (std::size_t i = 0; i < n; i += stride) {
+    const Point_3 x = s.input.point(i) - s.h * s.normals[i];
+    const double f = (*this)(x);
+    if (f < least) least = f, best = x;
+  }
+  return best;
+}
+
 const Mls_options& Mls_implicit_function_3::options() const { return state_->options; }
 double Mls_implicit_function_3::radius() const { return state_->h; }
 const Noise_estimate& Mls_implicit_function_3::noise() const { return state_->noise; }

@@ -1,12 +1,19 @@
 // The hot loops over the sites, a vector of sites at a time (eight doubles
-// with AVX-512, four with AVX2): the selection of those in support, their
+// with AVX-512, four otherwise): the selection of those in support, their
 // weights, and the weighted moments that make the normal equations of the
-// polynomial fits. This file includes no CGAL header and is built without
-// CGAL's -frounding-math, under which GCC treats a square root as a call that
-// may touch memory and vectorises no loop that takes one; and with AVX-512
-// where the building CPU has it (src/CMakeLists.txt), which the rest of the
-// library is not (GCC 12 warns throughout Eigen's AVX-512 code).
+// polynomial fits.
+//
+// This file is compiled once per instruction set (src/CMakeLists.txt), each
+// time into its own namespace MLSURF_SITE_KERNELS_ISA, and
+// site_kernel_dispatch.cpp picks the widest the CPU runs. So that no code of
+// a wider instruction set can stand in for another file's, everything here
+// has internal linkage but the table, and nothing here allocates: the
+// dispatch sizes the buffers, and the build keeps template instances out
+// (-fno-implicit-templates). It includes no CGAL header and is built without
+// CGAL's -frounding-math, under which GCC treats a square root as a call
+// that may touch memory and vectorises no loop that takes one.
 #include "candidate_sites.h"
+#include "site_kernel_table.h"
 #include "support_sites.h"
 
 #include <cmath>
@@ -16,7 +23,13 @@
 #include <immintrin.h>
 #endif
 
-namespace mlsurf::internal {
+#ifndef MLSURF_SITE_KERNELS_ISA
+#error "build this file through src/CMakeLists.txt, which names its instruction set"
+#endif
+#define MLSURF_STRING_OF(x) #x
+#define MLSURF_STRING(x) MLSURF_STRING_OF(x)
+
+namespace mlsurf::internal::MLSURF_SITE_KERNELS_ISA {
 
 namespace {
 
@@ -98,9 +111,11 @@ unsigned lanes_below(Lanes a, Lanes b) {
 // For each 4-bit mask, the permutation of a block's eight 32-bit halves that
 // moves the doubles whose bit is set to the front, in order (AVX2 has no
 // compress).
+// Built at compile time: this file's code runs only where the CPU has AVX2,
+// and a static initialiser would run everywhere.
 struct Compaction_table {
-  alignas(32) std::int32_t index[16][8];
-  Compaction_table() {
+  alignas(32) std::int32_t index[16][8] = {};
+  constexpr Compaction_table() {
     for (int mask = 0; mask < 16; ++mask) {
       int out = 0;
       for (int lane = 0; lane < 4; ++lane)
@@ -109,7 +124,7 @@ struct Compaction_table {
     }
   }
 };
-const Compaction_table compaction;
+constexpr Compaction_table compaction;
 struct Selected_lanes {
   explicit Selected_lanes(unsigned m)
       : permutation(_mm256_load_si256(reinterpret_cast<const __m256i*>(compaction.index[m]))) {}
@@ -126,13 +141,10 @@ unsigned lanes_below(Lanes a, Lanes b) {
 }
 #endif
 
-}  // namespace
-
 void select_in_support(const Candidate_sites& cs, const double* x, double inv_s, bool normals, bool reciprocal,
                        Support_sites& nb, double* h_out) {
   const std::vector<double>& radius = reciprocal ? cs.inv_h : cs.h;
   const std::size_t n = cs.padded();
-  nb.reserve_for(n);
   nb.normals = normals;
   std::size_t count = 0;
 #if defined(__AVX512F__) || defined(__AVX2__)
@@ -188,16 +200,14 @@ void select_in_support(const Candidate_sites& cs, const double* x, double inv_s,
 }
 
 void select_candidates(const Candidate_sites& from, const double* centre, double reach2, Candidate_sites& to) {
-  const std::size_t n = from.padded();
   std::vector<double>* fields[] = {&to.x, &to.y, &to.z, &to.support2, &to.d, &to.h, &to.inv_h, &to.nx, &to.ny, &to.nz};
   const std::vector<double>* sources[] = {&from.x, &from.y, &from.z, &from.support2, &from.d,
                                           &from.h, &from.inv_h, &from.nx, &from.ny, &from.nz};
   constexpr int field_count = 10;
-  for (int f = 0; f < field_count; ++f) fields[f]->resize(n + site_block);
   std::size_t count = 0;
 #if defined(__AVX512F__) || defined(__AVX2__)
   const Lanes cx = broadcast(centre[0]), cy = broadcast(centre[1]), cz = broadcast(centre[2]), reach = broadcast(reach2);
-  for (std::size_t q = 0; q < n; q += width) {
+  for (std::size_t q = 0; q < from.count; q += width) {
     const Lanes dx = load(from.x, q) - cx, dy = load(from.y, q) - cy, dz = load(from.z, q) - cz;
     unsigned mask = lanes_below(dx * dx + dy * dy + dz * dz, reach);
     if (from.count - q < std::size_t(width)) mask &= (1u << (from.count - q)) - 1;  // not the padding
@@ -214,7 +224,6 @@ void select_candidates(const Candidate_sites& from, const double* centre, double
   }
 #endif
   to.count = count;
-  to.pad();
 }
 
 void accumulate_moments(const Support_sites& s, int degree, double* moments, double* rhs) {
@@ -282,8 +291,6 @@ double weight_sum(const Support_sites& s) {
   return sum;
 }
 
-namespace {
-
 // nearest_sites() for k = 1 (the hole cap asks at nearly every node): a
 // running minimum per lane, strict so a lane keeps its earlier site, then
 // the lanes' minimum, the lower position among equals. The insertion loop
@@ -309,8 +316,6 @@ std::size_t nearest_site(const Support_sites& s, bool zero_only, std::size_t* at
   *at = std::size_t(best_at[lane]), *r2 = best[lane];
   return 1;
 }
-
-}  // namespace
 
 std::size_t nearest_sites(const Support_sites& s, bool zero_only, std::size_t k, std::size_t* at, double* r2,
                           double below) {
@@ -338,4 +343,9 @@ std::size_t nearest_sites(const Support_sites& s, bool zero_only, std::size_t k,
   return found;
 }
 
-}  // namespace mlsurf::internal
+}  // namespace
+
+extern const Site_kernel_table table = {MLSURF_STRING(MLSURF_SITE_KERNELS_ISA), select_in_support, select_candidates,
+                                        accumulate_moments, wendland_weights,  nearest_sites, weight_sum};
+
+}  // namespace mlsurf::internal::MLSURF_SITE_KERNELS_ISA

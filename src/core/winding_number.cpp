@@ -1,6 +1,8 @@
 // The generalised winding number of an oriented point cloud (winding_number.h).
 #include "winding_number.h"
 
+#include "target_clones.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -108,6 +110,16 @@ namespace {
 constexpr int lanes = 4;
 using Lanes = double __attribute__((vector_size(lanes * sizeof(double))));
 using Mask = std::int64_t __attribute__((vector_size(lanes * sizeof(std::int64_t))));
+// What the batch stores of them, aligned to their whole size, each vector
+// first: baseline code aligns a vector of four to 16 bytes, and visit()'s
+// AVX2 clone loads and stores it as 32-byte aligned.
+struct alignas(32) Lane_block {
+  Lanes v;
+};
+struct alignas(32) Near_group {
+  Mask mask;             // its lanes still near
+  std::uint32_t group;  // which four queries
+};
 
 bool any(const Mask& m) {
   for (int l = 0; l < lanes; ++l)
@@ -124,44 +136,47 @@ Lanes sqrt_lanes(const Lanes& v) {
 }  // namespace
 
 struct Winding_number::Batch {
-  std::vector<Lanes> x[3], w, g[3];
-  std::vector<std::vector<std::pair<std::uint32_t, Mask>>> active;  // per depth: groups of lanes still near
+  std::vector<Lane_block> x[3], w, g[3];
+  std::vector<std::vector<Near_group>> active;  // per depth: groups of lanes still near
 };
 
 void Winding_number::evaluate(const Point_3* xs, std::size_t n, double* out, Vector_3* gradients) const {
   if (n == 0) return;
   thread_local Batch b;
   const std::size_t groups = (n + lanes - 1) / lanes;
-  for (int a = 0; a < 3; ++a) b.x[a].resize(groups), b.g[a].assign(groups, Lanes{});
-  b.w.assign(groups, Lanes{});
+  for (int a = 0; a < 3; ++a) b.x[a].resize(groups), b.g[a].assign(groups, Lane_block{});
+  b.w.assign(groups, Lane_block{});
   for (std::size_t i = 0; i < groups * lanes; ++i) {
     const Point_3& p = xs[std::min(i, n - 1)];  // the last lanes repeat the last query
-    for (int a = 0; a < 3; ++a) b.x[a][i / lanes][i % lanes] = p[a];
+    for (int a = 0; a < 3; ++a) b.x[a][i / lanes].v[i % lanes] = p[a];
   }
   b.active.resize(max_depth + 2);  // never again inside visit(): it holds references into it
   b.active[0].clear();
-  for (std::uint32_t q = 0; q < groups; ++q) b.active[0].emplace_back(q, Mask{-1, -1, -1, -1});
+  for (std::uint32_t q = 0; q < groups; ++q) b.active[0].push_back(Near_group{Mask{-1, -1, -1, -1}, q});
   visit(0, 0, b, gradients != nullptr);
   for (std::size_t i = 0; i < n; ++i) {
-    out[i] = b.w[i / lanes][i % lanes] * inv_4pi;
+    out[i] = b.w[i / lanes].v[i % lanes] * inv_4pi;
     if (gradients)
-      *gradients++ = Vector_3(b.g[0][i / lanes][i % lanes] * inv_4pi, b.g[1][i / lanes][i % lanes] * inv_4pi,
-                              b.g[2][i / lanes][i % lanes] * inv_4pi);
+      *gradients++ = Vector_3(b.g[0][i / lanes].v[i % lanes] * inv_4pi, b.g[1][i / lanes].v[i % lanes] * inv_4pi,
+                              b.g[2][i / lanes].v[i % lanes] * inv_4pi);
   }
 }
 
 // The groups active at `depth` meet node `id`: lanes far from it add its
 // expansion, the others go on to its children (or its points) in the order
-// a single query's depth-first traversal takes.
-void Winding_number::visit(std::int32_t id, std::size_t depth, Batch& b, bool gradient) const {
+// a single query's depth-first traversal takes. Four doubles a lane group:
+// with AVX2 one instruction each, so it is cloned for it (the hole cap's
+// queries took 3.5 times as long in baseline code).
+MLSURF_TARGET_CLONES void Winding_number::visit(std::int32_t id, std::size_t depth, Batch& b, bool gradient) const {
   const Node& node = nodes_[std::size_t(id)];
   auto& near = b.active[depth + 1];
   near.clear();
   const double* D = node.dipole;
   const double* M = node.moment;
   const double trace = M[0] + M[4] + M[8];
-  for (const auto& [group, mask] : b.active[depth]) {
-    const Lanes r[3] = {node.centre[0] - b.x[0][group], node.centre[1] - b.x[1][group], node.centre[2] - b.x[2][group]};
+  for (const auto& [mask, group] : b.active[depth]) {
+    const Lanes r[3] = {node.centre[0] - b.x[0][group].v, node.centre[1] - b.x[1][group].v,
+                        node.centre[2] - b.x[2][group].v};
     const Lanes r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
     const Mask far = (r2 > node.radius2) & mask;
     if (any(far)) {
@@ -176,15 +191,15 @@ void Winding_number::visit(std::int32_t id, std::size_t depth, Batch& b, bool gr
       }
       const Lanes rMr = r[0] * Mr[0] + r[1] * Mr[1] + r[2] * Mr[2];
       const Lanes zero{};
-      b.w[group] += far ? (rd + trace - 3 * rMr * inv2) * inv3 : zero;
+      b.w[group].v += far ? (rd + trace - 3 * rMr * inv2) * inv3 : zero;
       if (gradient)  // ∇ₓ = −∂/∂r
         for (int k = 0; k < 3; ++k)
-          b.g[k][group] += far ? (3 * rd * r[k] * inv2 - D[k] + 3 * (trace * r[k] + Mr[k] + Mtr[k]) * inv2 -
+          b.g[k][group].v += far ? (3 * rd * r[k] * inv2 - D[k] + 3 * (trace * r[k] + Mr[k] + Mtr[k]) * inv2 -
                                   15 * rMr * r[k] * inv2 * inv2) * inv3
                                : zero;
     }
     const Mask rest = mask & ~far;
-    if (any(rest)) near.emplace_back(group, rest);
+    if (any(rest)) near.push_back(Near_group{rest, group});
   }
   if (near.empty()) return;
   if (node.left >= 0) {
@@ -193,16 +208,16 @@ void Winding_number::visit(std::int32_t id, std::size_t depth, Batch& b, bool gr
     return;
   }
   const Lanes zero{};
-  for (const auto& [group, mask] : near)
+  for (const auto& [mask, group] : near)
     for (std::uint32_t q = node.begin; q < node.end; ++q) {
-      const Lanes s[3] = {px_[q] - b.x[0][group], py_[q] - b.x[1][group], pz_[q] - b.x[2][group]};
+      const Lanes s[3] = {px_[q] - b.x[0][group].v, py_[q] - b.x[1][group].v, pz_[q] - b.x[2][group].v};
       const Lanes rho = s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + soft2_[q];
       const Lanes inv = 1 / (rho * sqrt_lanes(rho));
       const Lanes sd = s[0] * anx_[q] + s[1] * any_[q] + s[2] * anz_[q];
-      b.w[group] += mask ? sd * inv : zero;
+      b.w[group].v += mask ? sd * inv : zero;
       if (gradient) {
         const double an[3] = {anx_[q], any_[q], anz_[q]};
-        for (int k = 0; k < 3; ++k) b.g[k][group] += mask ? (3 * sd * s[k] / rho - an[k]) * inv : zero;
+        for (int k = 0; k < 3; ++k) b.g[k][group].v += mask ? (3 * sd * s[k] / rho - an[k]) * inv : zero;
       }
     }
 }

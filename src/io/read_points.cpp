@@ -1,6 +1,7 @@
-// Format dispatch, validation and normal normalisation for the readers.
+// Format dispatch and validation for the readers.
 #include <mlsurf/error.h>
 #include <mlsurf/io.h>
+#include <mlsurf/point_cloud.h>
 
 #include "raw_geometry.h"
 
@@ -60,20 +61,8 @@ internal::Raw_geometry read_raw(const std::string& path) {
 }  // namespace
 
 Point_cloud read_points(const std::string& path) {
-  internal::Raw_geometry g = read_raw(path);
-  Point_cloud cloud;
-  cloud.points = std::move(g.points);
-  cloud.normals = std::move(g.normals);
-  for (Vector_3& n : cloud.normals) {
-    const double length = std::sqrt(n.squared_length());
-    if (std::isfinite(length) && length > 1e-30) {
-      n = n / length;
-    } else {
-      n = Vector_3(0, 0, 0);
-      ++cloud.invalid_normals;
-    }
-  }
-  return cloud;
+  internal::Raw_geometry g = read_raw(path);  // finite coordinates, normals one per point or none
+  return make_point_cloud(std::move(g.points), std::move(g.normals));
 }
 
 Triangle_mesh read_mesh(const std::string& path) {
