@@ -77,6 +77,10 @@ add_test(NAME install_and_consume COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT
          -DVALGRIND=${MLSURF_VALGRIND} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)
 
+# Each public header compiles alone with plain flags.
+add_test(NAME public_headers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_public_headers.sh ${CMAKE_CXX_COMPILER}
+         ${PROJECT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/public_headers_work)
+
 # The library runs on any x86-64 CPU: wide instructions only in the
 # run-time-dispatched site kernels (src/CMakeLists.txt).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT MLSURF_NATIVE AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
