@@ -2,7 +2,11 @@
 #include <mlsurf/error.h>
 #include <mlsurf/io.h>
 #include <mlsurf/normals.h>
+#include <mlsurf/orient_normals.h>
 #include <mlsurf/shapes.h>
+
+#include <CGAL/pca_estimate_normals.h>
+#include <CGAL/property_map.h>
 
 #include "test_support.h"
 
@@ -49,6 +53,28 @@ TEST(Normals, MstOrientsTheTorusOutward) {
   const Normal_estimation_report report = estimate_normals(cloud);
   EXPECT_EQ(report.unoriented, 0u);
   EXPECT_EQ(compare_normals(cloud.normals, truth).flipped_fraction, 0.0);
+}
+
+TEST(Normals, OrientsCgalEstimatesInPointSetProcessingStyle) {
+  // CGAL's PCA normals (arbitrary signs) on pairs, then mlsurf's orientation
+  // through the same property maps: every normal outward, only signs changed.
+  const Point_cloud cloud = sample_shape(*make_torus(), {20000, 42});
+  using Pair = std::pair<Point_3, Vector_3>;
+  std::vector<Pair> points;
+  for (const Point_3& p : cloud.points) points.emplace_back(p, CGAL::NULL_VECTOR);
+  const auto maps = CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Pair>())
+                        .normal_map(CGAL::Second_of_pair_property_map<Pair>());
+  CGAL::pca_estimate_normals<CGAL::Sequential_tag>(points, 12, maps);
+  std::vector<Vector_3> before, after;
+  for (const Pair& p : points) before.push_back(p.second);
+  EXPECT_EQ(orient_normals(points, 12, maps), points.end());  // every point oriented
+  for (const Pair& p : points) after.push_back(p.second);
+  EXPECT_EQ(compare_normals(after, cloud.normals).flipped_fraction, 0.0);
+  for (std::size_t i = 0; i < points.size(); ++i) ASSERT_TRUE(after[i] == before[i] || after[i] == -before[i]) << i;
+  std::vector<Vector_3> too_few(cloud.size() - 1);
+  EXPECT_THROW(orient_normals(cloud.points, too_few), Error);
+  std::vector<Vector_3> normals = cloud.normals;
+  EXPECT_THROW(orient_normals(cloud.points, normals, 0), Error);
 }
 
 TEST(Normals, MstOrientsHoundOutwardExceptItsHead) {

@@ -57,6 +57,13 @@ struct Normal_estimation_report {
 ///   without normals.
 Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estimation_options& options = {});
 
+/// \brief Flips `normals` (one per point, any signs, for example from CGAL's
+/// pca_estimate_normals or jet_estimate_normals) into one consistent, outward
+/// orientation, as Orientation::mst does after the estimate; orients every
+/// point. Returns the number of components of the k-neighbour graph.
+/// \throws Error when the sizes differ, k < 1, or there are not more than k points.
+std::size_t orient_normals(const std::vector<Point_3>& points, std::vector<Vector_3>& normals, int k = 12);
+
 /// Angles between estimated normals and reference ones, in degrees.
 struct Normal_comparison {
   double mean = 0, median = 0, p95 = 0;  ///< of the angle, 0..180

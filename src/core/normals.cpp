@@ -173,6 +173,17 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
   return report;
 }
 
+std::size_t orient_normals(const std::vector<Point_3>& points, std::vector<Vector_3>& normals, int k) {
+  if (normals.size() != points.size())
+    throw Error(std::to_string(points.size()) + " points but " + std::to_string(normals.size()) +
+                " normals to orient; give one per point");
+  if (k < 1) throw Error("normal orientation needs k of at least 1, got " + std::to_string(k));
+  if (points.size() <= std::size_t(k))
+    throw Error("normal orientation with k = " + std::to_string(k) + " needs more than " + std::to_string(k) +
+                " points, got " + std::to_string(points.size()));
+  return orient_along_tree(points, normals, k);
+}
+
 Normal_comparison compare_normals(const std::vector<Vector_3>& estimated, const std::vector<Vector_3>& reference) {
   if (estimated.empty() || estimated.size() != reference.size())
     throw Error("comparing normals needs two non-empty lists of equal size");
