@@ -1,5 +1,5 @@
 add_library(mlsurf
-  io/read_off.cpp io/read_obj.cpp io/read_xyz.cpp io/read_ply.cpp io/read_points.cpp io/write_files.cpp io/write_grid.cpp
+  io/read_off.cpp io/read_obj.cpp io/read_xyz.cpp io/read_ply.cpp io/read_points.cpp io/write_files.cpp io/unfinished_outputs.cpp io/write_grid.cpp
   core/point_cloud.cpp core/point_index.cpp core/statistics.cpp core/scale_estimation.cpp core/outliers.cpp core/weights.cpp core/constraints.cpp
   core/mls_implicit_function.cpp core/shapes.cpp core/grid.cpp core/grid_values.cpp core/narrow_band.cpp
   core/normals.cpp core/exterior_votes.cpp core/robust_fits.cpp core/site_kernel_dispatch.cpp core/cell_index.cpp core/hilbert_order.cpp core/mesh_sampling.cpp core/virtual_scan.cpp core/far_field_pockets.cpp core/winding_number.cpp core/marching_cubes.cpp core/mesh_topology.cpp core/post_process.cpp core/reconstruct.cpp core/poisson.cpp core/metrics.cpp core/peak_memory.cpp

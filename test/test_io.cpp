@@ -10,6 +10,11 @@
 #include <fstream>
 #include <random>
 
+#include <csignal>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 using namespace mlsurf;
 using mlsurf::test::temp_dir;
 using mlsurf::test::write_temp;
@@ -281,4 +286,34 @@ TEST(Io, PlyVertexElementsAndCoordinatesThatCannotBePoints) {
                     "ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\nproperty float y\n"
                     "property float z\nend_header\n1 0.5 0 0\n",
                     "vertex property 'x' is a list");
+}
+
+TEST(Io, ASignalDuringAWriteLeavesNeitherTheTemporaryNorAPartialFile) {
+  // The child's write blocks in opening its temporary, made a FIFO with no
+  // reader: the signal arrives while the write is in progress, every time.
+  for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+    const std::string path = temp_dir() + "/signalled-" + std::to_string(signal_number) + ".ply";
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      remove_unfinished_outputs_on_signals();
+      const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+      if (::mkfifo(temporary.c_str(), 0600) != 0) ::_exit(3);
+      try {
+        write_mesh(path, tetrahedron());
+      } catch (...) {
+      }
+      ::_exit(4);  // not reached: the open blocks until the signal
+    }
+    const std::string temporary = path + ".tmp" + std::to_string(child);
+    for (int wait = 0; wait < 500 && !std::filesystem::exists(temporary); ++wait) ::usleep(10000);
+    ASSERT_TRUE(std::filesystem::exists(temporary));
+    ::usleep(50000);  // into the blocked open
+    ::kill(child, signal_number);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal_number) << "status " << status;
+    EXPECT_FALSE(std::filesystem::exists(temporary)) << temporary;
+    EXPECT_FALSE(std::filesystem::exists(path)) << path;
+  }
 }

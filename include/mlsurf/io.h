@@ -65,4 +65,15 @@ bool is_point_path(const std::string& path, bool with_colours = false);
 /// \throws Error on I/O failure; the target is then left untouched.
 void write_file_atomically(const std::string& path, const std::string& content);
 
+/// \brief Deletes the temporary files of the writes in progress (every
+/// writer here goes through write_file_atomically()). Async-signal-safe:
+/// for a signal handler that then ends the process.
+void remove_unfinished_outputs() noexcept;
+
+/// \brief For programs: on SIGINT, SIGTERM and SIGHUP, remove_unfinished_outputs()
+/// and then end as the signal would have (default action, same signal). So
+/// a stopped run leaves no partial file behind, and the files it finished
+/// are whole. The library itself leaves signals alone; `mlsurf` calls this.
+void remove_unfinished_outputs_on_signals();
+
 }  // namespace mlsurf

@@ -1,5 +1,6 @@
 // mlsurf: the command-line tool. Each subcommand lives in its own file.
 #include <mlsurf/error.h>
+#include <mlsurf/io.h>
 
 #include "../core/site_kernel_table.h"
 #include "commands.h"
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
     }
   }
   mlsurf::cli::use_huge_pages(argv);
+  mlsurf::remove_unfinished_outputs_on_signals();  // Ctrl-C or a kill leaves no partial file
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
     std::fputs(usage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;

@@ -1,6 +1,7 @@
 // mlsurf-view: the viewer's own program, which `mlsurf view` starts (see
 // viewer_process.h for why it is not part of mlsurf).
 #include <mlsurf/error.h>
+#include <mlsurf/io.h>
 
 #include "commands.h"
 
@@ -8,6 +9,7 @@
 #include <new>
 
 int main(int argc, char** argv) {
+  mlsurf::remove_unfinished_outputs_on_signals();  // no half-written screenshot
   try {
     return mlsurf::cli::view_command(argc - 1, argv + 1);
   } catch (const mlsurf::Error& e) {

@@ -3,6 +3,7 @@
 #include <mlsurf/io.h>
 
 #include "raw_geometry.h"
+#include "unfinished_outputs.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -129,6 +130,7 @@ std::string points_as_xyz(const Triangle_mesh& cloud) {
 
 void write_file_atomically(const std::string& path, const std::string& content) {
   const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  const internal::Unfinished_output unfinished(temporary);  // a signal from here on removes it
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw Error(path + ": cannot create the file (" + std::strerror(errno) + "); is the folder writable?");
