@@ -317,3 +317,34 @@ TEST(Io, ASignalDuringAWriteLeavesNeitherTheTemporaryNorAPartialFile) {
     EXPECT_FALSE(std::filesystem::exists(path)) << path;
   }
 }
+
+TEST(Io, BinaryPlyTakesDoubleWhereFloatWouldLoseThePoints) {
+  // A tetrahedron of side 1e-3 a million units from the origin (a
+  // georeferenced scan), one beyond float's range, one below its normal
+  // range: each comes back within a millionth of its extent, where float
+  // would have merged vertices or written inf. An ordinary one stays float.
+  struct Case {
+    double offset, size;
+    bool doubles;
+  };
+  for (const Case& c : {Case{0, 1, false}, Case{1e6, 1e-3, true}, Case{0, 1e39, true}, Case{0, 1e-36, true}, Case{0, 1e35, false}}) {
+    Triangle_mesh m = tetrahedron();
+    for (Point_3& p : m.vertices) p = Point_3(c.offset + p.x() * c.size, p.y() * c.size, p.z() * c.size);
+    const std::string path = temp_dir() + "/precision.ply";
+    write_mesh(path, m);
+    std::ifstream in(path, std::ios::binary);
+    std::string header;
+    std::getline(in, header, 'e');  // enough to see the first property's type
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text.find("property double x") != std::string::npos, c.doubles) << c.offset << " " << c.size;
+    const Triangle_mesh back = read_mesh(path);
+    ASSERT_EQ(back.vertices.size(), m.vertices.size());
+    for (std::size_t i = 0; i < m.vertices.size(); ++i)
+      EXPECT_LE(std::sqrt(CGAL::squared_distance(back.vertices[i], m.vertices[i])), 1e-6 * c.size)
+          << c.offset << " " << c.size;
+    write_points(path, m.vertices);
+    const Point_cloud points = read_points(path);
+    for (std::size_t i = 0; i < m.vertices.size(); ++i)
+      EXPECT_LE(std::sqrt(CGAL::squared_distance(points.points[i], m.vertices[i])), 1e-6 * c.size);
+  }
+}

@@ -222,6 +222,39 @@ TEST(Reconstruct, RefusesCloudsWithoutASurface) {
   }
 }
 
+TEST(Reconstruct, TheMeshFollowsTheScale) {
+  // From 1e-30 to 1e30 the mesh is the unit-scale one scaled: the same
+  // topology and triangles, the vertices within 1e-9 of the extent. Beyond
+  // the extents mlsurf takes, a clear error instead of inf or denormals.
+  const Point_cloud unit = sample_shape(*make_torus(), {5000, 17});
+  const Reconstruction reference = reconstruct_surface(unit);
+  const double extent = 2 * 1.25;  // the torus's
+  for (double scale : {1e-30, 1e-12, 1e12, 1e30}) {
+    Point_cloud scaled = unit;
+    for (Point_3& p : scaled.points) p = Point_3(p.x() * scale, p.y() * scale, p.z() * scale);
+    const Reconstruction r = reconstruct_surface(scaled);
+    ASSERT_EQ(r.mesh.triangles, reference.mesh.triangles) << "scale " << scale;
+    EXPECT_EQ(r.report.topology.genus(), 1);
+    double worst = 0;
+    for (std::size_t i = 0; i < r.mesh.vertices.size(); ++i) {
+      const Point_3& v = r.mesh.vertices[i];
+      const Point_3 back(v.x() / scale, v.y() / scale, v.z() / scale);
+      worst = std::max(worst, std::sqrt(CGAL::squared_distance(back, reference.mesh.vertices[i])));
+    }
+    EXPECT_LT(worst, 1e-9 * extent) << "scale " << scale;
+  }
+  for (double scale : {1e-40, 1e40}) {
+    Point_cloud scaled = unit;
+    for (Point_3& p : scaled.points) p = Point_3(p.x() * scale, p.y() * scale, p.z() * scale);
+    try {
+      reconstruct_surface(scaled);
+      ADD_FAILURE() << "scale " << scale << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("scale the points"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Reconstruct, AssignmentFilesGiveOneClosedManifoldComponent) {
   // Default parameters, no per-file tuning. Not asserted: luigi's genus, and
   // hound's, whose mesh is six overlapping shells (body, head, jaw, eyes),

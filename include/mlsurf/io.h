@@ -30,7 +30,10 @@ namespace mlsurf {
 Point_cloud read_points(const std::string& path);
 
 /// \brief Writes a triangle mesh; `.off`, `.obj` or `.ply` by extension.
-/// PLY is binary little-endian unless `ascii` is set. Vertex normals are
+/// PLY is binary little-endian unless `ascii` is set, with float coordinates
+/// where float holds them to a millionth of the mesh's extent and double
+/// where it does not (a mesh far from the origin for its size, or beyond
+/// float's range); text formats carry 17 digits. Vertex normals are
 /// written when the mesh has them (NOFF, `vn`, PLY nx/ny/nz).
 /// The file is written to a temporary name and renamed when complete, so a
 /// failure never leaves a partial file behind.
@@ -47,8 +50,8 @@ bool is_mesh_path(const std::string& path);
 Triangle_mesh read_mesh(const std::string& path);
 
 /// \brief Writes points in the format of the extension: binary PLY (.ply,
-/// with optional normals, colours and scan view ids (an `int view`
-/// property), each either empty or one per point), "x y z [nx ny nz]" lines
+/// float or double as write_mesh() chooses, with optional normals, colours
+/// and scan view ids (an `int view` property), each either empty or one per point), "x y z [nx ny nz]" lines
 /// (.xyz, .pts, .txt) or an OFF without faces (.off, NOFF with normals);
 /// colours and view ids need .ply. Written whole or not at all.
 /// \throws Error on an unknown extension, size mismatches or I/O failure.

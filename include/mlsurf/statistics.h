@@ -41,10 +41,15 @@ Cloud_statistics compute_statistics(const Point_cloud& cloud, const Point_index&
 /// neighbour search, so they can be found while the index is being built.
 Cloud_statistics compute_shape_statistics(const Point_cloud& cloud);
 
+/// The extents (bounding-box diagonals) mlsurf reconstructs; see
+/// require_reconstructible().
+inline constexpr double smallest_extent = 1e-31, largest_extent = 1e31;
+
 /// \brief Refuses a cloud no closed surface can come from, with a message
 /// that says why and what to do: fewer than `minimum_points` distinct points,
-/// all points identical, collinear or coplanar, or (when `needs_normals`)
-/// missing or invalid normals.
+/// an extent outside [smallest_extent, largest_extent], all points
+/// identical, collinear or coplanar, or (when `needs_normals`) missing or
+/// invalid normals.
 /// \throws Error
 void require_reconstructible(const Point_cloud& cloud, const Cloud_statistics& stats, bool needs_normals,
                              std::size_t minimum_points = 10);

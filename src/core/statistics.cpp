@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace mlsurf {
 
@@ -64,6 +66,16 @@ void require_reconstructible(const Point_cloud& cloud, const Cloud_statistics& s
   if (distinct < minimum_points)
     throw Error("only " + std::to_string(distinct) + " distinct points; a surface needs at least " +
                 std::to_string(minimum_points));
+  // The grid holds f as float, and the fits form powers of lengths up to the
+  // eighth: far beyond these extents they overflow to inf or sink into
+  // denormals, which merge vertices. Within them the mesh follows the scale
+  // (test/test_reconstruct.cpp, Reconstruct.TheMeshFollowsTheScale).
+  if (stats.diagonal > 0 && !(stats.diagonal >= smallest_extent && stats.diagonal <= largest_extent)) {
+    char text[200];
+    std::snprintf(text, sizeof text, "the points span %.3g (bounding-box diagonal); mlsurf reconstructs extents "
+                  "from %g to %g", stats.diagonal, smallest_extent, largest_extent);
+    throw Error(std::string(text) + ": scale the points into that range, for example to metres or millimetres");
+  }
   const auto& v = stats.principal.variances;
   // Relative to the largest variance, so the test is scale-free; 1e-12 is far
   // above double rounding of float input yet below any real thin shape.
@@ -74,8 +86,8 @@ void require_reconstructible(const Point_cloud& cloud, const Cloud_statistics& s
     throw Error("the points lie in a plane; a closed surface needs points spread over a 3D shape "
                 "(an open patch cannot be made watertight)");
   if (needs_normals && !cloud.has_normals())
-    throw Error("the input has no normals; estimate them first (mlsurf normals, or "
-                "mlsurf reconstruct --estimate-normals once available) or give a file with normals");
+    throw Error("the input has no normals; estimate them first (mlsurf normals, mlsurf reconstruct "
+                "--estimate-normals, or estimate_normals()) or give a file with normals");
   if (needs_normals && cloud.normals.size() != cloud.size())
     throw Error("the cloud has " + std::to_string(cloud.normals.size()) + " normals for " +
                 std::to_string(cloud.size()) + " points; give one normal per point");

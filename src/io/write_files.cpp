@@ -5,7 +5,10 @@
 #include "raw_geometry.h"
 #include "unfinished_outputs.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -18,7 +21,7 @@ namespace {
 
 template <class T>
 void put(std::string& out, T value) {
-  static_assert(sizeof(T) == 4 || sizeof(T) == 1, "PLY writer stores 32-bit and 8-bit values");
+  static_assert(sizeof(T) == 8 || sizeof(T) == 4 || sizeof(T) == 1, "PLY writer stores 64-, 32- and 8-bit values");
   char bytes[sizeof(T)];
   std::memcpy(bytes, &value, sizeof(T));  // x86 and arm64 Linux are little-endian, as the header says
   out.append(bytes, sizeof(T));
@@ -76,6 +79,32 @@ std::string ply_header(const char* format, std::size_t n_vertices, bool normals,
   return s.str();
 }
 
+// Whether binary PLY's float holds these points faithfully: to 2^-24 of
+// each coordinate's magnitude, which is a millionth of their extent or
+// better where no coordinate exceeds 16 extents (data far from the origin
+// for its size, such as georeferenced scans, needs double), and in float's
+// normal range (beyond it: inf, or denormals that merge vertices).
+bool float_holds(const std::vector<Point_3>& points) {
+  if (points.empty()) return true;
+  double lo[3], hi[3], largest = 0;
+  for (int c = 0; c < 3; ++c) lo[c] = hi[c] = points[0][c];
+  for (const Point_3& p : points)
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
+      largest = std::max(largest, std::abs(p[c]));
+    }
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  if (largest == 0) return true;
+  return largest <= double(std::numeric_limits<float>::max()) / 2 && largest <= 16 * extent &&
+         extent >= 1e6 * double(std::numeric_limits<float>::min());
+}
+
+// Binary coordinates: float where it holds the points, else double.
+template <class Value>
+void put_coordinates(std::string& out, const Point_3& p) {
+  for (int c = 0; c < 3; ++c) put(out, Value(p[c]));
+}
+
 std::string mesh_as_ply(const Triangle_mesh& m, bool ascii) {
   const bool normals = !m.normals.empty();
   if (ascii) {
@@ -85,11 +114,18 @@ std::string mesh_as_ply(const Triangle_mesh& m, bool ascii) {
     put_text_body(s, m);
     return s.str();
   }
+  const bool doubles = !float_holds(m.vertices);
   std::string out = ply_header("binary_little_endian", m.vertices.size(), normals, false, m.triangles.size(), true,
-                               "float");
-  out.reserve(out.size() + m.vertices.size() * 24 + m.triangles.size() * 13);
+                               doubles ? "double" : "float");
+  out.reserve(out.size() + m.vertices.size() * (doubles ? 48 : 24) + m.triangles.size() * 13);
   for (std::size_t i = 0; i < m.vertices.size(); ++i) {
-    for (int c = 0; c < 3; ++c) put(out, float(m.vertices[i][c]));
+    if (doubles) {
+      put_coordinates<double>(out, m.vertices[i]);
+      if (normals)
+        for (int c = 0; c < 3; ++c) put(out, double(m.normals[i][c]));
+      continue;
+    }
+    put_coordinates<float>(out, m.vertices[i]);
     if (normals)
       for (int c = 0; c < 3; ++c) put(out, float(m.normals[i][c]));
   }
@@ -104,13 +140,19 @@ std::string mesh_as_ply(const Triangle_mesh& m, bool ascii) {
 // and view ids where given.
 std::string points_as_ply(const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
                           const std::vector<Rgb>& colors, const std::vector<std::int32_t>& view_ids) {
+  const bool doubles = !float_holds(points);
   std::string out = ply_header("binary_little_endian", points.size(), !normals.empty(), !colors.empty(), 0, false,
-                               "float", !view_ids.empty());
-  out.reserve(out.size() + points.size() * (normals.empty() ? 12 : 24) + colors.size() * 3 + view_ids.size() * 4);
+                               doubles ? "double" : "float", !view_ids.empty());
+  out.reserve(out.size() + points.size() * (normals.empty() ? 12 : 24) * (doubles ? 2 : 1) + colors.size() * 3 +
+              view_ids.size() * 4);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    for (int c = 0; c < 3; ++c) put(out, float(points[i][c]));
+    if (doubles) put_coordinates<double>(out, points[i]);
+    else put_coordinates<float>(out, points[i]);
     if (!normals.empty())
-      for (int c = 0; c < 3; ++c) put(out, float(normals[i][c]));
+      for (int c = 0; c < 3; ++c) {
+        if (doubles) put(out, double(normals[i][c]));
+        else put(out, float(normals[i][c]));
+      }
     if (!colors.empty())
       for (std::uint8_t c : colors[i]) put(out, c);
     if (!view_ids.empty()) put(out, view_ids[i]);
