@@ -66,6 +66,20 @@ if(MLSURF_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)
 endif()
 
+# The API reference of the public headers (Debian's doxygen; scripts/setup
+# installs it): `cmake --build build --target doc` makes build/doc/api/html,
+# and ctest api_reference fails on any Doxygen warning.
+find_program(MLSURF_DOXYGEN doxygen)
+if(MLSURF_DOXYGEN)
+  set(MLSURF_DOC_OUTPUT ${PROJECT_BINARY_DIR}/doc/api)
+  configure_file(doc/Doxyfile.in ${PROJECT_BINARY_DIR}/doc/Doxyfile @ONLY)
+  add_custom_target(doc COMMAND ${MLSURF_DOXYGEN} ${PROJECT_BINARY_DIR}/doc/Doxyfile
+                    COMMENT "API reference in ${MLSURF_DOC_OUTPUT}/html" VERBATIM)
+  if(MLSURF_BUILD_TESTS)
+    add_test(NAME api_reference COMMAND ${MLSURF_DOXYGEN} ${PROJECT_BINARY_DIR}/doc/Doxyfile)
+  endif()
+endif()
+
 # Installed CMake package: find_package(mlsurf) + mlsurf::mlsurf.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/mlsurf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -32,6 +32,7 @@ set(site_kernel_flags_avx512 -mavx2 -mfma -mavx512f -mavx512vl -mavx512dq -mpref
 foreach(set IN LISTS site_kernel_sets)
   add_library(mlsurf_site_kernels_${set} OBJECT core/site_kernels.cpp)
   target_compile_definitions(mlsurf_site_kernels_${set} PRIVATE MLSURF_SITE_KERNELS_ISA=${set})
+  target_include_directories(mlsurf_site_kernels_${set} PRIVATE ${PROJECT_SOURCE_DIR}/include)
   target_compile_options(mlsurf_site_kernels_${set} PRIVATE -Wall -Wextra -fno-math-errno -fno-rounding-math
                          ${site_kernel_flags_${set}})
   if(NOT set STREQUAL "baseline")
@@ -64,6 +65,7 @@ if(MLSURF_BUILD_VIEWER)
   add_library(mlsurf_viewer STATIC viewer/pipeline.cpp viewer/background_worker.cpp viewer/scene.cpp
     viewer/camera.cpp viewer/renderer.cpp viewer/gl_context.cpp viewer/picture.cpp viewer/viewer_app.cpp)
   target_link_libraries(mlsurf_viewer PUBLIC mlsurf Eigen3::Eigen PkgConfig::MLSURF_VIEWER_DEPS Threads::Threads)
+  target_include_directories(mlsurf_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})  # "viewer/scene.h", for its tests
   target_compile_options(mlsurf_viewer PRIVATE -Wall -Wextra)
   add_executable(mlsurf_view_cli cli/view_main.cpp cli/view.cpp)
   set_target_properties(mlsurf_view_cli PROPERTIES OUTPUT_NAME mlsurf-view)

@@ -1,6 +1,6 @@
 // Cell_index (the sites' support queries) against brute force: random and
 // degenerate clouds, queries inside and far outside, every cell size.
-#include "../src/core/cell_index.h"
+#include <mlsurf/internal/cell_index.h>
 
 #include <gtest/gtest.h>
 

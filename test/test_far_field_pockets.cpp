@@ -1,6 +1,6 @@
 // Far-field pockets: sign changes out of the sites' reach are turned, the
 // surface near the sites is left alone.
-#include <mlsurf/far_field_pockets.h>
+#include <mlsurf/internal/far_field_pockets.h>
 
 #include "test_support.h"
 

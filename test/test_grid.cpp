@@ -3,7 +3,7 @@
 #include <mlsurf/grid.h>
 #include <mlsurf/io.h>
 #include <mlsurf/shapes.h>
-#include <mlsurf/statistics.h>
+#include <mlsurf/internal/statistics.h>
 
 #include "test_support.h"
 

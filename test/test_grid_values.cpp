@@ -1,5 +1,5 @@
 // Brick evaluation: what the octree's proofs may interpolate, and what not.
-#include <mlsurf/grid_values.h>
+#include <mlsurf/internal/grid_values.h>
 
 #include "test_support.h"
 

@@ -1,6 +1,6 @@
 // hilbert_order() against CGAL::hilbert_sort: the same permutation, on one
 // thread and on a team's tasks, for clouds with duplicates and flat parts.
-#include "../src/core/hilbert_order.h"
+#include <mlsurf/internal/hilbert_order.h>
 
 #include <CGAL/Spatial_sort_traits_adapter_3.h>
 #include <CGAL/hilbert_sort.h>

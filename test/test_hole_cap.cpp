@@ -2,8 +2,8 @@
 // cap it gives the MLS function: open ends closed near their rim, outliers'
 // phantom shells gone, outside pockets inside the solid filled, closed
 // samples unchanged.
-#include "../src/core/threads.h"
-#include "../src/core/winding_number.h"
+#include <mlsurf/internal/threads.h>
+#include <mlsurf/internal/winding_number.h>
 
 #include <mlsurf/mls_implicit_function.h>
 #include <mlsurf/reconstruct.h>

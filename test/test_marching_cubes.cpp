@@ -1,7 +1,7 @@
 // Marching cubes: closed, manifold, oriented output on random fields and SDFs.
 #include <mlsurf/marching_cubes.h>
 #include <mlsurf/mesh_topology.h>
-#include <mlsurf/post_process.h>
+#include <mlsurf/internal/post_process.h>
 #include <mlsurf/shapes.h>
 
 #include "test_support.h"

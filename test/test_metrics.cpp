@@ -3,7 +3,7 @@
 #include <mlsurf/error.h>
 #include <mlsurf/io.h>
 #include <mlsurf/metrics.h>
-#include <mlsurf/peak_memory.h>
+#include <mlsurf/internal/peak_memory.h>
 
 #include "test_support.h"
 

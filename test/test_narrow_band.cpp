@@ -1,8 +1,8 @@
 // The narrow band: which bricks are evaluated, and the signs of the rest.
-#include <mlsurf/narrow_band.h>
+#include <mlsurf/internal/narrow_band.h>
 #include <mlsurf/shapes.h>
 
-#include "../src/core/threads.h"
+#include <mlsurf/internal/threads.h>
 #include "test_support.h"
 
 #include <algorithm>

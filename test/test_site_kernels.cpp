@@ -2,9 +2,9 @@
 // this build holds and this CPU runs: which sites are in support and which
 // nearest (the far field reads its k nearest input points off the sites in
 // support), their weights and moments.
-#include "../src/core/candidate_sites.h"
-#include "../src/core/site_kernel_table.h"
-#include "../src/core/support_sites.h"
+#include <mlsurf/internal/candidate_sites.h>
+#include <mlsurf/internal/site_kernel_table.h>
+#include <mlsurf/internal/support_sites.h>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Small_ldlt against Eigen's pivoted LDLT: the same solutions of positive
 // definite systems, and ill-posed ones refused.
-#include "../src/core/small_ldlt.h"
+#include <mlsurf/internal/small_ldlt.h>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>

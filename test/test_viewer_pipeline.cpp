@@ -1,6 +1,6 @@
 // The viewer's stages, worker thread and colouring, without a display.
-#include "../src/viewer/background_worker.h"
-#include "../src/viewer/scene.h"
+#include "viewer/background_worker.h"
+#include "viewer/scene.h"
 
 #include <mlsurf/error.h>
 #include <mlsurf/shapes.h>

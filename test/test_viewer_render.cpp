@@ -1,7 +1,7 @@
 // Pictures without a screen: every view of a built-in sample rendered
 // offscreen (ctest runs this under xvfb-run), checked for size and coverage.
-#include "../src/viewer/picture.h"
-#include "../src/viewer/viewer_app.h"
+#include "viewer/picture.h"
+#include "viewer/viewer_app.h"
 
 #include <mlsurf/error.h>
 #include <mlsurf/shapes.h>

@@ -30,6 +30,8 @@ struct Constraint_set {
 /// \param cloud points with valid unit normals
 /// \param index Point_index over cloud.points
 /// \param epsilon initial offset length (absolute), > 0
+/// \param max_halvings how often an offset may be halved until its point is
+///   the nearest to it; past that the offset is dropped
 Constraint_set build_constraints(const Point_cloud& cloud, const Point_index& index, double epsilon,
                                  int max_halvings = 30);
 

@@ -1,6 +1,6 @@
 // mlsurf: a topologically consistent marching cubes on sparse grid values.
 #pragma once
-#include <mlsurf/grid_values.h>
+#include <mlsurf/internal/grid_values.h>
 #include <mlsurf/types.h>
 
 namespace mlsurf {

@@ -206,7 +206,7 @@ class Mls_implicit_function_3 {
 
   FT operator()(const Point_3& x) const noexcept { return value_and_gradient(x, nullptr); }
   /// f at a point of any other CGAL kernel (Simple_cartesian<double>, ...).
-  template <class Other_point, class = std::enable_if_t<!std::is_same_v<Other_point, Point_3>>>
+  template <class Other_point, class = std::enable_if_t<!std::is_convertible_v<const Other_point&, Point_3>>>
   FT operator()(const Other_point& x) const noexcept {
     return (*this)(Point_3(CGAL::to_double(x.x()), CGAL::to_double(x.y()), CGAL::to_double(x.z())));
   }

@@ -23,6 +23,7 @@ class Point_index {
   enum class Search { kd_tree, brute_force };
 
   /// \param points the indexed points (copied). Must not be empty.
+  /// \param search the kd-tree, or the brute-force scan that tests it
   explicit Point_index(std::vector<Point_3> points, Search search = Search::kd_tree);
 
   Search search() const { return tree_ ? Search::kd_tree : Search::brute_force; }

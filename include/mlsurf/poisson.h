@@ -21,7 +21,7 @@ struct Poisson_options {
 /// CGAL 5.5's Poisson can abort on small or flat inputs (a precondition in
 /// Triangulation_utils_3.h fails on the 642-point sphere.off). So it runs in a
 /// child process: a crash there becomes an Error for this method, and the
-/// caller carries on. Reconstruction::function and ::values stay null.
+/// caller carries on. Reconstruction::function and Reconstruction::values stay null.
 /// \throws Error when the cloud cannot be reconstructed or CGAL fails.
 Reconstruction reconstruct_poisson(const Point_cloud& cloud, const Poisson_options& options = {});
 

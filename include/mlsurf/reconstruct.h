@@ -1,7 +1,7 @@
 // mlsurf: the whole pipeline, points to watertight mesh, behind one call.
 #pragma once
 #include <mlsurf/grid.h>
-#include <mlsurf/grid_values.h>
+#include <mlsurf/internal/grid_values.h>
 #include <mlsurf/mesh_topology.h>
 #include <mlsurf/mls_implicit_function.h>
 #include <mlsurf/outliers.h>

@@ -1,6 +1,6 @@
 #include <mlsurf/point_index.h>
 #include <mlsurf/scale_estimation.h>
-#include <mlsurf/statistics.h>
+#include <mlsurf/internal/statistics.h>
 
 #include "arguments.h"
 #include "commands.h"

@@ -2,7 +2,7 @@
 #include <mlsurf/error.h>
 #include <mlsurf/io.h>
 
-#include "../core/site_kernel_table.h"
+#include <mlsurf/internal/site_kernel_table.h>
 #include "commands.h"
 #include "huge_pages.h"
 #include "viewer_process.h"

@@ -1,4 +1,4 @@
-#include "cell_index.h"
+#include <mlsurf/internal/cell_index.h>
 
 #include <algorithm>
 #include <cmath>

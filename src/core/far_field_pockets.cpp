@@ -1,5 +1,5 @@
 // Removing far-field zero crossings beyond every site's support.
-#include <mlsurf/far_field_pockets.h>
+#include <mlsurf/internal/far_field_pockets.h>
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 #include <limits>
 #include <unordered_set>
 
-#include "threads.h"
+#include <mlsurf/internal/threads.h>
 
 namespace mlsurf {
 

@@ -1,6 +1,6 @@
 #include <mlsurf/error.h>
 #include <mlsurf/grid.h>
-#include <mlsurf/statistics.h>
+#include <mlsurf/internal/statistics.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 #include <mlsurf/error.h>
-#include <mlsurf/grid_values.h>
+#include <mlsurf/internal/grid_values.h>
 
 #include <algorithm>
 #include <array>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "threads.h"
+#include <mlsurf/internal/threads.h>
 
 namespace mlsurf {
 

@@ -1,4 +1,4 @@
-#include "hilbert_order.h"
+#include <mlsurf/internal/hilbert_order.h>
 
 #include <CGAL/Hilbert_sort_median_3.h>
 #include <CGAL/Spatial_sort_traits_adapter_3.h>

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "threads.h"
+#include <mlsurf/internal/threads.h>
 
 namespace mlsurf {
 

@@ -5,7 +5,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "threads.h"
+#include <mlsurf/internal/threads.h>
 
 namespace mlsurf {
 

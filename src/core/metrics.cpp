@@ -18,7 +18,7 @@
 #include <iterator>
 #include <sstream>
 
-#include "threads.h"
+#include <mlsurf/internal/threads.h>
 
 namespace mlsurf {
 

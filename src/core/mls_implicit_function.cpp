@@ -1,14 +1,14 @@
 // Mls_implicit_function_3: the local weighted least-squares fit and its gradient.
 #include <mlsurf/error.h>
 #include <mlsurf/mls_implicit_function.h>
-#include <mlsurf/statistics.h>
+#include <mlsurf/internal/statistics.h>
 
-#include "candidate_sites.h"
-#include "cell_index.h"
-#include "hilbert_order.h"
-#include "small_ldlt.h"
-#include "support_sites.h"
-#include "winding_number.h"
+#include <mlsurf/internal/candidate_sites.h>
+#include <mlsurf/internal/cell_index.h>
+#include <mlsurf/internal/hilbert_order.h>
+#include <mlsurf/internal/small_ldlt.h>
+#include <mlsurf/internal/support_sites.h>
+#include <mlsurf/internal/winding_number.h>
 
 #include <Eigen/Dense>
 
@@ -18,7 +18,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "threads.h"
+#include <mlsurf/internal/threads.h>
 
 namespace mlsurf {
 

@@ -1,4 +1,4 @@
-#include <mlsurf/narrow_band.h>
+#include <mlsurf/internal/narrow_band.h>
 
 #include <algorithm>
 #include <cmath>

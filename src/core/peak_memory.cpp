@@ -1,4 +1,4 @@
-#include <mlsurf/peak_memory.h>
+#include <mlsurf/internal/peak_memory.h>
 
 #include <malloc.h>
 

@@ -1,8 +1,8 @@
 // CGAL's Poisson reconstruction in a child process, returning a mesh and report.
 #include <mlsurf/error.h>
-#include <mlsurf/peak_memory.h>
+#include <mlsurf/internal/peak_memory.h>
 #include <mlsurf/poisson.h>
-#include <mlsurf/statistics.h>
+#include <mlsurf/internal/statistics.h>
 
 #include <CGAL/Complex_2_in_triangulation_3.h>
 #include <CGAL/IO/facets_in_complex_2_to_triangle_mesh.h>

@@ -1,10 +1,10 @@
-#include <mlsurf/post_process.h>
+#include <mlsurf/internal/post_process.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "threads.h"
+#include <mlsurf/internal/threads.h>
 
 namespace mlsurf {
 

@@ -1,10 +1,10 @@
 #include <mlsurf/error.h>
-#include <mlsurf/far_field_pockets.h>
+#include <mlsurf/internal/far_field_pockets.h>
 #include <mlsurf/marching_cubes.h>
-#include <mlsurf/narrow_band.h>
+#include <mlsurf/internal/narrow_band.h>
 #include <mlsurf/outliers.h>
-#include <mlsurf/peak_memory.h>
-#include <mlsurf/post_process.h>
+#include <mlsurf/internal/peak_memory.h>
+#include <mlsurf/internal/post_process.h>
 #include <mlsurf/reconstruct.h>
 
 #include <algorithm>
@@ -13,7 +13,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "threads.h"
+#include <mlsurf/internal/threads.h>
 
 namespace mlsurf {
 

@@ -1,5 +1,5 @@
 // The point-based fits RIMLS and APSS, on the sites in support.
-#include "support_sites.h"
+#include <mlsurf/internal/support_sites.h>
 
 #include <cmath>
 #include <cstddef>

@@ -3,9 +3,9 @@
 // library at large is built for the baseline of its target, so that it runs
 // wherever a consumer's program does; only the kernels, where vector width
 // pays, come in wider versions (doc/performance.md).
-#include "candidate_sites.h"
-#include "site_kernel_table.h"
-#include "support_sites.h"
+#include <mlsurf/internal/candidate_sites.h>
+#include <mlsurf/internal/site_kernel_table.h>
+#include <mlsurf/internal/support_sites.h>
 
 namespace mlsurf::internal {
 

@@ -12,9 +12,9 @@
 // (-fno-implicit-templates). It includes no CGAL header and is built without
 // CGAL's -frounding-math, under which GCC treats a square root as a call
 // that may touch memory and vectorises no loop that takes one.
-#include "candidate_sites.h"
-#include "site_kernel_table.h"
-#include "support_sites.h"
+#include <mlsurf/internal/candidate_sites.h>
+#include <mlsurf/internal/site_kernel_table.h>
+#include <mlsurf/internal/support_sites.h>
 
 #include <cmath>
 #include <cstdint>

@@ -1,5 +1,5 @@
 #include <mlsurf/error.h>
-#include <mlsurf/statistics.h>
+#include <mlsurf/internal/statistics.h>
 
 #include <Eigen/Dense>
 

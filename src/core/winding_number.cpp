@@ -1,5 +1,5 @@
 // The generalised winding number of an oriented point cloud (winding_number.h).
-#include "winding_number.h"
+#include <mlsurf/internal/winding_number.h>
 
 #include "target_clones.h"
 

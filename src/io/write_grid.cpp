@@ -1,5 +1,5 @@
 #include <mlsurf/error.h>
-#include <mlsurf/grid_io.h>
+#include <mlsurf/internal/grid_io.h>
 #include <mlsurf/io.h>
 
 #include <algorithm>

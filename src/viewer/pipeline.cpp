@@ -1,7 +1,7 @@
 #include "pipeline.h"
 
 #include <mlsurf/error.h>
-#include <mlsurf/peak_memory.h>
+#include <mlsurf/internal/peak_memory.h>
 
 #include <chrono>
 

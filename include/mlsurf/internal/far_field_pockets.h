@@ -1,6 +1,6 @@
 // mlsurf: zero crossings of the far field beyond the support of every site.
 #pragma once
-#include <mlsurf/grid_values.h>
+#include <mlsurf/internal/grid_values.h>
 
 #include <cstdint>
 #include <functional>

@@ -4,8 +4,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "default_init_allocator.h"
-#include "support_sites.h"
+#include <mlsurf/internal/default_init_allocator.h>
+#include <mlsurf/internal/support_sites.h>
 
 namespace mlsurf::internal {
 

@@ -1,6 +1,6 @@
 // mlsurf: which bricks of a grid to evaluate, and the signs of everything else.
 #pragma once
-#include <mlsurf/grid_values.h>
+#include <mlsurf/internal/grid_values.h>
 
 #include <functional>
 #include <vector>

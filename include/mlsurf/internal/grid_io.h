@@ -1,6 +1,6 @@
 // mlsurf: writing sampled grids for inspection (MeshLab, ParaView).
 #pragma once
-#include <mlsurf/grid_values.h>
+#include <mlsurf/internal/grid_values.h>
 
 #include <functional>
 #include <string>

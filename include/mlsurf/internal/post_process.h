@@ -1,6 +1,6 @@
 // mlsurf: clean-up after marching cubes.
 #pragma once
-#include <mlsurf/grid_values.h>
+#include <mlsurf/internal/grid_values.h>
 #include <mlsurf/types.h>
 
 #include <functional>
