@@ -69,13 +69,15 @@ endif()
 add_test(NAME cli COMMAND ${CMAKE_COMMAND} -DMLSURF=$<TARGET_FILE:mlsurf_cli> -DDATA=${MLSURF_SHARED_DATA}
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
 
-# cmake --install into a temporary prefix, then build an outside project
-# against it, and run its mixed CGAL/mlsurf program under valgrind
-# (scripts/setup installs it; without it the program runs plain).
+# cmake --install into a temporary prefix, then build outside projects
+# against it: a consumer, and the examples, each run on a small input; and a
+# mixed CGAL/mlsurf program under valgrind (scripts/setup installs it;
+# without it the program runs plain).
 find_program(MLSURF_VALGRIND valgrind)
 add_test(NAME install_and_consume COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
          -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_work
-         -DVALGRIND=${MLSURF_VALGRIND} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+         -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -DVALGRIND=${MLSURF_VALGRIND}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)
 
 # Each public header compiles alone with plain flags.

@@ -153,7 +153,17 @@ expect_text("${out}" "resolution")
 run(FAIL out reconstruct builtin:sphere -o "${WORK}/x.ply" --memory-limit 2X)
 expect_text("${out}" "bad --memory-limit")
 run(FAIL out reconstruct builtin:sphere -o "${WORK}/x.ply" --resolution 300 --memory-limit 1M)
-expect_text("${out}" "over the memory limit of 1 MiB; try --resolution [0-9]+")
+expect_text("${out}" "over the memory limit of 1.0 MiB; try --resolution [0-9]+")
+# A limit below what any grid needs says so, rather than suggest a resolution
+# that fails again; a fraction of a byte is refused, not read as "no limit".
+run(FAIL out reconstruct builtin:sphere -o "${WORK}/x.ply" --memory-limit 1K)
+expect_text("${out}" "over the memory limit of 1.0 KiB; even resolution 2 needs [0-9.]+ KiB: raise --memory-limit")
+run(FAIL out reconstruct builtin:sphere -o "${WORK}/x.ply" --memory-limit 0.5)
+expect_text("${out}" "less than one byte")
+# A device sends without end: refused at once.
+file(CREATE_LINK /dev/urandom "${WORK}/random.xyz" SYMBOLIC)
+run(FAIL out info "${WORK}/random.xyz")
+expect_text("${out}" "is a device or a socket")
 run(FAIL out reconstruct builtin:sphere -o "${WORK}/x.ply" --bogus)
 expect_text("${out}" "unknown option '--bogus'")
 run(FAIL out reconstruct builtin:sphere)

@@ -112,6 +112,17 @@ TEST(CgalEntryPoints, APointCloudKeepsItsRules) {
   EXPECT_EQ(c.normals[2], CGAL::NULL_VECTOR);
   EXPECT_EQ(c.invalid_normals, 2u);
   EXPECT_THROW(make_point_cloud({Point_3(0, 0, 0), Point_3(1, 0, 0)}, {Vector_3(0, 0, 1)}), Error);
+  // Duplicates merge into the first, with the mean normal; where the
+  // normals cancel, the first one's.
+  Point_cloud d = make_point_cloud({Point_3(1, 0, 0), Point_3(0, 0, 0), Point_3(1, 0, 0), Point_3(0, 0, 0)},
+                                   {Vector_3(1, 0, 0), Vector_3(0, 0, 1), Vector_3(0, 1, 0), Vector_3(0, 0, -1)});
+  EXPECT_EQ(merge_duplicate_points(d), 2u);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d.points[0], Point_3(1, 0, 0));
+  EXPECT_NEAR(d.normals[0].x(), std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(d.normals[0].y(), std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(d.normals[1], Vector_3(0, 0, 1));
+  EXPECT_EQ(merge_duplicate_points(d), 0u);
   const double inf = std::numeric_limits<double>::infinity();
   EXPECT_THROW(make_point_cloud({Point_3(0, 0, 0), Point_3(inf, 0, 0)}), Error);
   // The entry points refuse what reconstruct_surface() refuses.

@@ -1,5 +1,6 @@
 // Reading and writing: round trips, the shared assignment files, malformed input.
 #include <mlsurf/error.h>
+#include <mlsurf/internal/unfinished_outputs.h>
 #include <mlsurf/io.h>
 
 #include "test_support.h"
@@ -10,7 +11,9 @@
 #include <fstream>
 #include <random>
 
+#include <atomic>
 #include <csignal>
+#include <thread>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -289,33 +292,55 @@ TEST(Io, PlyVertexElementsAndCoordinatesThatCannotBePoints) {
 }
 
 TEST(Io, ASignalDuringAWriteLeavesNeitherTheTemporaryNorAPartialFile) {
-  // The child's write blocks in opening its temporary, made a FIFO with no
-  // reader: the signal arrives while the write is in progress, every time.
+  // A child holds an unfinished output, registered as write_file_atomically()
+  // registers its temporary, and waits; each signal must remove the file and
+  // then end the child as the signal would.
   for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
-    const std::string path = temp_dir() + "/signalled-" + std::to_string(signal_number) + ".ply";
+    const std::string temporary = temp_dir() + "/signalled-" + std::to_string(signal_number) + ".ply.tmp";
+    const std::string ready = temporary + ".ready";
     const pid_t child = ::fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
       remove_unfinished_outputs_on_signals();
-      const std::string temporary = path + ".tmp" + std::to_string(::getpid());
-      if (::mkfifo(temporary.c_str(), 0600) != 0) ::_exit(3);
-      try {
-        write_mesh(path, tetrahedron());
-      } catch (...) {
-      }
-      ::_exit(4);  // not reached: the open blocks until the signal
+      const internal::Unfinished_output unfinished(temporary);
+      std::ofstream(temporary) << "half a mesh";
+      std::ofstream(ready) << "1";
+      for (;;) ::pause();
     }
-    const std::string temporary = path + ".tmp" + std::to_string(child);
-    for (int wait = 0; wait < 500 && !std::filesystem::exists(temporary); ++wait) ::usleep(10000);
+    for (int wait = 0; wait < 500 && !std::filesystem::exists(ready); ++wait) ::usleep(10000);
     ASSERT_TRUE(std::filesystem::exists(temporary));
-    ::usleep(50000);  // into the blocked open
     ::kill(child, signal_number);
     int status = 0;
     ASSERT_EQ(::waitpid(child, &status, 0), child);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal_number) << "status " << status;
     EXPECT_FALSE(std::filesystem::exists(temporary)) << temporary;
-    EXPECT_FALSE(std::filesystem::exists(path)) << path;
+    std::filesystem::remove(ready);
   }
+  // Without the registration the file stays: the test can fail.
+  const std::string kept = temp_dir() + "/kept.tmp";
+  std::ofstream(kept) << "x";
+  remove_unfinished_outputs();
+  EXPECT_TRUE(std::filesystem::exists(kept));
+}
+
+TEST(Io, ConcurrentWritesToOnePathEachSucceedWhole) {
+  // Every call has its own temporary; the last rename wins, whole.
+  const std::string path = temp_dir() + "/concurrent.off";
+  std::atomic<int> failures{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t)
+    threads.emplace_back([&] {
+      for (int i = 0; i < 25; ++i) try {
+          write_mesh(path, tetrahedron());
+        } catch (const Error&) {
+          ++failures;
+        }
+    });
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(failures.load(), 0);
+  EXPECT_EQ(read_mesh(path).triangles.size(), tetrahedron().triangles.size());
+  for (const auto& entry : std::filesystem::directory_iterator(temp_dir()))
+    EXPECT_EQ(entry.path().string().find("concurrent.off.tmp"), std::string::npos) << entry.path();
 }
 
 TEST(Io, BinaryPlyTakesDoubleWhereFloatWouldLoseThePoints) {

@@ -222,6 +222,22 @@ TEST(Reconstruct, RefusesCloudsWithoutASurface) {
   }
 }
 
+TEST(Reconstruct, RepeatedPointsAreMergedFirst) {
+  // Each point ten times over: the mean nearest-neighbour distance fell to a
+  // tenth, the radius with it, and no surface came out. Merged, the mesh is
+  // the single copy's, bit for bit.
+  const Point_cloud once = sample_shape(*make_torus(), {2000, 3});
+  Point_cloud repeated;
+  for (int copy = 0; copy < 10; ++copy)
+    for (std::size_t i = 0; i < once.size(); ++i)
+      repeated.points.push_back(once.points[i]), repeated.normals.push_back(once.normals[i]);
+  const Reconstruction r = reconstruct_surface(repeated);
+  EXPECT_EQ(r.report.merged_duplicates, 9 * once.size());
+  EXPECT_EQ(r.report.points, once.size());
+  EXPECT_EQ(r.mesh.vertices, reconstruct_surface(once).mesh.vertices);
+  EXPECT_NE(r.report.to_json().find("\"merged_duplicates\": 18000"), std::string::npos);
+}
+
 TEST(Reconstruct, TheMeshFollowsTheScale) {
   // From 1e-30 to 1e30 the mesh is the unit-scale one scaled: the same
   // topology and triangles, the vertices within 1e-9 of the extent. Beyond

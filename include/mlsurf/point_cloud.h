@@ -18,6 +18,14 @@ namespace mlsurf {
 ///   neither empty nor one per point.
 Point_cloud make_point_cloud(std::vector<Point_3> points, std::vector<Vector_3> normals = {});
 
+/// \brief Merges points at exactly the same position into one, keeping the
+/// first one's place: its normal becomes the normalised mean of theirs
+/// (unchanged where they all agree, the first's where they cancel). Returns how many
+/// points went. Duplicates carry no information and break the data-relative
+/// scales: a cloud whose points are each repeated 10 times has a mean
+/// nearest-neighbour distance of a tenth of its spacing.
+std::size_t merge_duplicate_points(Point_cloud& cloud);
+
 /// \brief The points (and normals) of [first, beyond) read through CGAL
 /// property maps, of any CGAL kernel: for example
 /// `CGAL::First_of_pair_property_map` and `CGAL::Second_of_pair_property_map`

@@ -84,6 +84,7 @@ struct Reconstruction_report {
   std::size_t band_bricks = 0;
   std::size_t hole_front_bricks = 0;  ///< of band_bricks, those that close holes wider than the band
   std::size_t grid_memory_bytes = 0;
+  std::size_t merged_duplicates = 0;   ///< points merged into another at the same position (merge_duplicate_points)
   std::size_t removed_outliers = 0;    ///< points removed before the fit (remove_outliers)
   std::size_t removed_components = 0;
   /// Far-field pockets beyond every site's support whose sign was turned

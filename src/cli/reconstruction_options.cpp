@@ -35,6 +35,9 @@ std::size_t parse_bytes(const std::string& text) {
   else if (unit == "G" || unit == "GiB") scale = 1073741824.0;
   if (used == 0 || scale == 0 || !(value > 0) || !std::isfinite(value))
     throw Error("bad --memory-limit '" + text + "'; give a size such as 512M or 2G");
+  if (value * scale < 1)  // would round to 0, which means no limit
+    throw Error("bad --memory-limit '" + text + "': less than one byte; give a size such as 512M or 2G");
+  if (value * scale > 1e18) throw Error("bad --memory-limit '" + text + "': more than any machine has");
   return std::size_t(value * scale);
 }
 

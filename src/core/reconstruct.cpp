@@ -5,6 +5,8 @@
 #include <mlsurf/outliers.h>
 #include <mlsurf/internal/peak_memory.h>
 #include <mlsurf/internal/post_process.h>
+#include <mlsurf/internal/statistics.h>
+#include <mlsurf/point_cloud.h>
 #include <mlsurf/reconstruct.h>
 
 #include <algorithm>
@@ -48,7 +50,7 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks
     << ",\n  \"hole_front_bricks\": " << hole_front_bricks
     << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
-    << ",\n  \"removed_outliers\": " << removed_outliers << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
+    << ",\n  \"merged_duplicates\": " << merged_duplicates << ",\n  \"removed_outliers\": " << removed_outliers << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
     << ",\n  \"peak_memory_bytes\": " << peak_memory_bytes
     << ",\n  \"stages\": {";
   for (std::size_t i = 0; i < stages.size(); ++i)
@@ -112,6 +114,16 @@ std::size_t grid_memory(const Grid_3& grid, const Point_cloud& cloud, const Mls_
   return bytes;
 }
 
+// "12.3 MiB", "512 KiB", "80 B": a size in the unit that shows it.
+std::string byte_size(std::size_t bytes) {
+  char text[32];
+  if (bytes >= (std::size_t(1) << 30)) std::snprintf(text, sizeof text, "%.1f GiB", double(bytes) / 1073741824.0);
+  else if (bytes >= (std::size_t(1) << 20)) std::snprintf(text, sizeof text, "%.1f MiB", double(bytes) / 1048576.0);
+  else if (bytes >= 1024) std::snprintf(text, sizeof text, "%.1f KiB", double(bytes) / 1024.0);
+  else std::snprintf(text, sizeof text, "%zu B", bytes);
+  return text;
+}
+
 // Throws when `bytes` exceed the limit, naming a resolution that fits: from
 // memory ∝ resolution³ (the band is as wide as the support in space, so its
 // thickness in cells grows with the resolution), checked and lowered until
@@ -129,18 +141,19 @@ void require_memory(std::size_t bytes, const Grid_3& grid, const Point_cloud& cl
   Grid_options smaller = options.grid;
   smaller.cell_size = 0;
   int fits = std::max(2, int(resolution * std::cbrt(double(limit) / double(bytes)) * 0.95));
-  for (int attempt = 0; attempt < 30 && fits > 2; ++attempt) {
+  std::size_t fitted_bytes = bytes;
+  for (int attempt = 0; attempt < 30; ++attempt) {
     smaller.resolution = {fits, 0, 0};
-    const Grid_3 candidate = grid_for(cloud, function, smaller);
-    if (grid_memory(candidate, cloud, function, options.dense, nullptr) <= limit) break;
+    fitted_bytes = grid_memory(grid_for(cloud, function, smaller), cloud, function, options.dense, nullptr);
+    if (fitted_bytes <= limit || fits == 2) break;
     fits = std::max(2, std::min(fits - 1, int(fits * 0.9)));
   }
-  char message[256];
-  std::snprintf(message, sizeof message,
-                "the grid needs %.0f MiB at resolution %d (%d cells along its longest side), over the memory "
-                "limit of %.0f MiB; try --resolution %d or less, or raise --memory-limit",
-                double(bytes) / 1048576.0, resolution, longest, double(limit) / 1048576.0, fits);
-  throw Error(message);
+  const std::string needs = "the grid needs " + byte_size(bytes) + " at resolution " + std::to_string(resolution) +
+                            " (" + std::to_string(longest) + " cells along its longest side), over the memory limit of " +
+                            byte_size(limit);
+  if (fitted_bytes > limit)  // not even the coarsest grid fits
+    throw Error(needs + "; even resolution 2 needs " + byte_size(fitted_bytes) + ": raise --memory-limit to at least that");
+  throw Error(needs + "; try --resolution " + std::to_string(fits) + " or less, or raise --memory-limit");
 }
 
 class Stopwatch {
@@ -282,11 +295,19 @@ Reconstruction reconstruct_surface(const Point_cloud& input, const Reconstructio
   Reconstruction result;
   Point_cloud cleaned;
   const Point_cloud* points = &input;
+  Stopwatch watch(result.report);
+  if (count_duplicates(input.points) > 0) {  // copy only a cloud that needs merging
+    cleaned = input;
+    result.report.merged_duplicates = merge_duplicate_points(cleaned);
+    points = &cleaned;
+    if (cleaned.size() < 4)
+      throw Error("only " + std::to_string(cleaned.size()) + " distinct points; a surface needs at least 4");
+  }
+  watch.lap("duplicates");
   if (options.remove_outliers) {
     options.validate();
-    Stopwatch watch(result.report);
-    if (may_have_outliers(input, options.outliers)) {  // copy only a cloud that needs cleaning
-      cleaned = input;
+    if (may_have_outliers(*points, options.outliers)) {  // copy only a cloud that needs cleaning
+      if (points != &cleaned) cleaned = input;
       Outlier_options screened = options.outliers;
       screened.screen_samples = 0;  // the screen has run
       result.report.removed_outliers = remove_outliers(cleaned, screened);

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+
 
 namespace mlsurf {
 
@@ -22,13 +22,24 @@ std::string read_whole_file(const std::string& path) {
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::status(path, error);
   if (std::filesystem::is_directory(status)) throw Error(path + ": is a directory, not a file");
+  // A device or a socket can send without end (/dev/urandom, /dev/zero);
+  // a pipe is read, up to a bound.
+  if (std::filesystem::is_character_file(status) || std::filesystem::is_block_file(status) ||
+      std::filesystem::is_socket(status))
+    throw Error(path + ": is a device or a socket, not a file; save the points to a file first");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open the file (does it exist, and is it readable?)");
   if (!std::filesystem::is_regular_file(status)) {
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
+    constexpr std::size_t most_from_a_stream = std::size_t(4) << 30;
+    std::string text;
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+      text.append(chunk, std::size_t(in.gcount()));
+      if (text.size() > most_from_a_stream)
+        throw Error(path + ": the stream sent more than 4 GiB without ending; save the points to a file first");
+    }
     if (in.bad()) throw Error(path + ": read error");
-    return buffer.str();
+    return text;
   }
   const std::uintmax_t size = std::filesystem::file_size(path, error);
   if (error) throw Error(path + ": cannot tell the file's size: " + error.message());

@@ -3,7 +3,7 @@
 // unlink(), which are async-signal-safe.
 #include <mlsurf/io.h>
 
-#include "unfinished_outputs.h"
+#include <mlsurf/internal/unfinished_outputs.h>
 
 #include <atomic>
 #include <csignal>

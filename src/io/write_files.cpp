@@ -3,9 +3,10 @@
 #include <mlsurf/io.h>
 
 #include "raw_geometry.h"
-#include "unfinished_outputs.h"
+#include <mlsurf/internal/unfinished_outputs.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <limits>
@@ -171,7 +172,10 @@ std::string points_as_xyz(const Triangle_mesh& cloud) {
 }  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  // Unique per call, not only per process: threads may write one path at once
+  // (the last rename wins, and each file is whole).
+  static std::atomic<unsigned long> calls{0};
+  const std::string temporary = path + ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(calls++);
   const internal::Unfinished_output unfinished(temporary);  // a signal from here on removes it
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
