@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -236,6 +237,22 @@ TEST(Reconstruct, RepeatedPointsAreMergedFirst) {
   EXPECT_EQ(r.report.points, once.size());
   EXPECT_EQ(r.mesh.vertices, reconstruct_surface(once).mesh.vertices);
   EXPECT_NE(r.report.to_json().find("\"merged_duplicates\": 18000"), std::string::npos);
+}
+
+TEST(Reconstruct, InconsistentNormalsAreMeasured) {
+  // Half the normals flipped at random: an inside-out mesh in places, which
+  // the report must show; consistent normals, thin parts included, must not.
+  Point_cloud flipped = sample_shape(*make_torus(), {5000, 23});
+  std::mt19937 rng(5);
+  for (Vector_3& n : flipped.normals)
+    if (rng() % 2) n = -n;
+  const double bad = reconstruct_surface(flipped).report.normal_disagreement;
+  EXPECT_GT(bad, 0.3);
+  EXPECT_LT(bad, 0.7);
+  EXPECT_LT(reconstruct_surface(sample_shape(*make_torus(), {5000, 23})).report.normal_disagreement, 0.01);
+  MLSURF_REQUIRE_DATA(path, "assignment/hound.off");  // ears and paws: thin parts with opposite sides close
+  EXPECT_LT(reconstruct_surface(read_points(path)).report.normal_disagreement,
+            Reconstruction_report::inconsistent_normals / 2);
 }
 
 TEST(Reconstruct, TheMeshFollowsTheScale) {

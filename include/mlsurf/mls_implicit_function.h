@@ -239,6 +239,14 @@ class Mls_implicit_function_3 {
   /// wants one for the centre of its bounding sphere.
   Point_3 get_inner_point() const;
 
+  /// \brief How often the normals of neighbours along the surface point
+  /// apart: of the pairs of an input point and one of its 8 nearest whose
+  /// offset lies within 45° of the point's tangent plane (across a thin part
+  /// the offset runs along the normal, and opposite normals are right), the
+  /// share with n_i · n_j < 0, over up to 4000 points. About 0 for
+  /// consistently oriented normals, about ½ for normals of random signs;
+  /// reconstruct_surface() reports it (Reconstruction_report::normal_disagreement).
+  double normal_disagreement() const;
   /// The options as used: Method::automatic replaced by the method chosen.
   const Mls_options& options() const;
   double radius() const;          ///< the base radius h, absolute

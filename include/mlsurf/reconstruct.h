@@ -72,6 +72,10 @@ struct Reconstruction_report {
   /// The noise σ where estimate_noise() found noise, else 0; and how its
   /// scatter grew from 24 to 96 neighbours (0: not estimated).
   double noise = 0, noise_growth = 0;
+  /// Mls_implicit_function_3::normal_disagreement(): above
+  /// inconsistent_normals, the normals look wrongly oriented in places.
+  double normal_disagreement = 0;
+  static constexpr double inconsistent_normals = 0.1;
   std::size_t points = 0;
   std::size_t constraints = 0;        ///< fitted sites (3N − 2·dropped for constraint MLS; N for normal MLS)
   std::size_t dropped_offsets = 0;

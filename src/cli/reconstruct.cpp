@@ -206,6 +206,11 @@ int reconstruct_command(int argc, char** argv) {
   }
   std::string error_json;
   if (!args.has("--quiet")) print_summary(result.report, output);
+  if (result.report.normal_disagreement > Reconstruction_report::inconsistent_normals)
+    std::fprintf(stderr,
+                 "warning: %.0f%% of neighbouring normals along the surface point apart: the normals look "
+                 "inconsistently oriented, and the mesh may be inside out in places; try --estimate-normals\n",
+                 100 * result.report.normal_disagreement);
   if (input.shape) {
     double sum = 0, worst = 0;
     for (const Point_3& v : result.mesh.vertices) {

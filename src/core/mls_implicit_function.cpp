@@ -805,6 +805,25 @@ Point_3 Mls_implicit_function_3::get_inner_point() const {
 const Mls_options& Mls_implicit_function_3::options() const { return state_->options; }
 double Mls_implicit_function_3::radius() const { return state_->h; }
 const Noise_estimate& Mls_implicit_function_3::noise() const { return state_->noise; }
+
+double Mls_implicit_function_3::normal_disagreement() const {
+  const State& s = *state_;
+  const std::size_t n = s.input.size(), stride = std::max<std::size_t>(1, n / 4000);
+  std::size_t pairs = 0, opposed = 0;
+  std::vector<std::size_t> near;
+  for (std::size_t i = 0; i < n; i += stride) {
+    const Point_3& p = s.input.point(i);
+    s.input.k_nearest(p, 9, near);  // the point itself among them
+    for (std::size_t j : near) {
+      const Vector_3 e = s.input.point(j) - p;
+      const double length2 = e.squared_length(), across = s.normals[i] * e;
+      if (j == i || length2 == 0 || across * across > 0.5 * length2) continue;
+      ++pairs;
+      opposed += s.normals[i] * s.normals[j] < 0;
+    }
+  }
+  return pairs ? double(opposed) / double(pairs) : 0.0;
+}
 double Mls_implicit_function_3::support_radius() const { return state_->support; }
 double Mls_implicit_function_3::hole_margin() const { return state_->winding ? state_->hole_margin : 0.0; }
 void Mls_implicit_function_3::negative(const std::vector<Point_3>& xs, std::vector<char>& inside, int threads) const {

@@ -41,7 +41,8 @@ std::string Reconstruction_report::to_json() const {
   std::ostringstream s;
   s.precision(10);
   s << "{\n  \"method\": \"" << method << "\",\n  \"automatic_method\": " << (automatic_method ? "true" : "false")
-    << ",\n  \"noise\": " << noise << ",\n  \"noise_growth\": " << noise_growth << ",\n  \"points\": " << points << ",\n  \"constraints\": " << constraints
+    << ",\n  \"noise\": " << noise << ",\n  \"noise_growth\": " << noise_growth
+    << ",\n  \"normal_disagreement\": " << normal_disagreement << ",\n  \"points\": " << points << ",\n  \"constraints\": " << constraints
     << ",\n  \"dropped_offsets\": " << dropped_offsets << ",\n  \"mean_spacing\": " << mean_spacing
     << ",\n  \"diagonal\": " << diagonal << ",\n  \"radius\": " << radius << ",\n  \"support\": " << support
     << ",\n  \"hole_margin\": " << hole_margin
@@ -189,6 +190,7 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
   report.automatic_method = options.mls.method == Mls_options::Method::automatic;
   report.noise = function->noise().is_noise() ? function->noise().sigma : 0;
   report.noise_growth = function->noise().growth();
+  report.normal_disagreement = function->normal_disagreement();
   report.points = cloud.size();
   report.constraints = function->site_count();
   report.dropped_offsets = function->constraints() ? function->constraints()->dropped_offsets : 0;
