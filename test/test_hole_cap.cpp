@@ -288,13 +288,15 @@ TEST(HoleCap, AnOpeningAtTheDataEdgeClosesFlatThere) {
   for (const Point_3& p : r.mesh.vertices) top = std::max(top, p.z());
   EXPECT_GT(top, 0.8);
   EXPECT_LT(top, 0.8 + r.report.mean_spacing + 2 * cell);
-  // Flat: every vertex above the rim and a cell inside the sphere lies on
-  // the cut, within half a cell of its top (the mirrored nodes' values).
+  // Flat: every vertex near the rim's plane and a cell inside the sphere
+  // lies in a slab from two cells below that plane to the top: on the cut
+  // or, near the rim, where w crosses ½ (the harmonic closure) about the
+  // plane itself.
   std::size_t on_cut = 0;
   for (const Point_3& p : r.mesh.vertices)
-    if (p.z() > 0.8 && (p - CGAL::ORIGIN).squared_length() < (1 - cell) * (1 - cell)) {
+    if (p.z() > 0.7 && (p - CGAL::ORIGIN).squared_length() < (1 - cell) * (1 - cell)) {
       ++on_cut;
-      ASSERT_GT(p.z(), top - 0.5 * cell) << p;
+      ASSERT_GT(p.z(), 0.8 - 2 * cell) << p;
     }
   EXPECT_GT(on_cut, 100u);
 }

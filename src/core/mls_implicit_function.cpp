@@ -191,11 +191,41 @@ struct Mls_implicit_function_3::State {
   double hole_margin = 0;     // δ: nothing nearer than this to an input point is capped
   bool fill_pockets = true;  // Mls_options::fill_pockets
   double smallest_support = 0;  // of any site
-  // τ: the cap's winding number. At ½ (where a Poisson indicator would close
-  // a hole) it cut into hound.off's sparse stretches, where the fit is right
-  // and w, from rough areas, is not (genus 5, 10 stray components); at ¼ the
-  // meshes of the closed samples stay as they were.
+  // τ: the cap's winding number near the data. At ½ (where a Poisson
+  // indicator would close a hole) it cut into hound.off's sparse stretches,
+  // where the fit is right and w, from rough areas, is not (genus 5, 10 stray
+  // components); at ¼ the meshes of the closed samples stay as they were.
   static constexpr double hole_level = 0.25;
+  // Far from the data no fit speaks, and τ moves towards the harmonic
+  // closure's ½, so an unseen region closes about where the surface around
+  // it points rather than a fraction of its width beyond the rim. The pocket
+  // fill's level stops at 0.4 (w > 0.6), since w reads high on the solid's
+  // side of a gap (about 1.2 inside a regular sample). The move runs from
+  // half a support radius to one and a half, beyond hound's sparse stretches.
+  static constexpr double far_cap_level = 0.5, far_fill_level = 0.4;
+  double level_ramp_start = 0, level_ramp_end = 0;  // distances: ½ and 1½ supports
+  // The level at distance d from the data, and its derivative in d.
+  double hole_level_at(double d, bool fill, double* derivative = nullptr) const {
+    const double far = fill ? far_fill_level : far_cap_level;
+    const double run = level_ramp_end - level_ramp_start, t = (d - level_ramp_start) / run;
+    if (derivative) *derivative = t > 0 && t < 1 ? (far - hole_level) / run : 0.0;
+    return t <= 0 ? hole_level : t >= 1 ? far : hole_level + t * (far - hole_level);
+  }
+  // The solid's term of the cap, d(τ(d) − o)/τ₀, o the other side's winding
+  // number and τ₀ = ¼ its level near the data: d(1 − 4o) there, as steep in
+  // o farther out, so that a node deep in the solid (o near 1) is far from
+  // the cap's reach and needs no nearest-point search.
+  double cap_solid(double d, double outside, bool fill) const {
+    return d * (hole_level_at(d, fill) - outside) / hole_level;
+  }
+  // An upper bound of cap_solid() over every distance from d on (+∞ where it
+  // grows without bound). On each piece of τ(d) it is convex in d (τ is
+  // linear there), so its largest value lies at an end of a piece.
+  double cap_solid_bound(double d, double outside, bool fill) const {
+    if (!(outside > (fill ? far_fill_level : far_cap_level))) return std::numeric_limits<double>::infinity();
+    return std::max({cap_solid(d, outside, fill), cap_solid(std::max(d, level_ramp_start), outside, fill),
+                     cap_solid(std::max(d, level_ramp_end), outside, fill)});
+  }
   // A site of value 0 is an input point (the built-in constraints, and the
   // point-based methods, whose sites are the points): then the nearest such
   // site in support bounds the distance to the data without a search.
@@ -349,7 +379,7 @@ struct Mls_implicit_function_3::State {
   }
 
   // The winding-number cap (Mls_options::cap_holes), d the distance to the
-  // nearest input point, w the winding number, τ its level:
+  // nearest input point, w the winding number, τ its level (hole_level_at(d)):
   // - where f < 0, g = max(f, min(d − δ, d(1 − w/τ))): positive only farther
   //   than δ from the data where w < τ, across holes in the sample;
   // - with fill_pockets, where f > 0, g = min(f, −min(d − δ, d(w − (1 − τ))/τ)):
@@ -390,20 +420,24 @@ struct Mls_implicit_function_3::State {
     const bool fill = query.f > 0;  // the mirror image: work on −f and −g
     const double h = fill ? -query.f : query.f;
     const double outside = fill ? 1 - w : w;  // the winding number of the other side
-    const double slope = 1 - outside / hole_level;
-    // With slope < 0, min(d − δ, d·slope) ≤ d·slope only falls as d grows
-    // (rounding too is monotone), so a lower bound that keeps g = f is enough.
-    if (!query.exact && slope < 0 && query.d * slope <= h) return query.f;
+    // min(d − δ, cap_solid) ≤ cap_solid, so a bound of it over every distance
+    // from the lower bound on that keeps g = f is enough.
+    if (!query.exact && cap_solid_bound(query.d, outside, fill) <= h) return query.f;
     Cap_query q = query;
     if (!q.exact) q.d = nearest_point(q.x, q.offset);
     const double d = q.d;
-    const double solid = d * slope;  // of h's sign where outside > τ, |·| = d at outside = 0
+    double level_derivative = 0;
+    const double level = hole_level_at(d, fill, &level_derivative);
+    // of h's sign where outside > τ(d); d·τ(d)/τ₀ at outside = 0
+    const double solid = d * (level - outside) / hole_level;
     const double capped = std::min(d - hole_margin, solid);
     if (capped <= h) return q.f;
     if (gradient) {
       const Vector_3 unit = d > 0 ? q.offset / d : CGAL::NULL_VECTOR;
       const Vector_3 grad_outside = fill ? -grad_w : grad_w;
-      const Vector_3 g = d - hole_margin <= solid ? unit : slope * unit - (d / hole_level) * grad_outside;
+      // ∇(d(τ(d) − o)/τ₀) = ((τ − o + d·τ′)∇d − d∇o)/τ₀
+      const double along = (level - outside + d * level_derivative) / hole_level;
+      const Vector_3 g = d - hole_margin <= solid ? unit : along * unit - (d / hole_level) * grad_outside;
       *gradient = fill ? -g : g;
     }
     return fill ? -capped : capped;
@@ -660,6 +694,8 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   if (options.cap_holes) {
     state->winding = std::make_unique<internal::Winding_number>(cloud.points, state->normals, distances.kth);
     state->hole_margin = options.hole_margin.resolve(state->stats.mean_spacing, state->stats.diagonal);
+    state->level_ramp_start = 0.5 * state->support;
+    state->level_ramp_end = 1.5 * state->support;
     state->fill_pockets = options.fill_pockets;
   }
   state_ = std::move(state);
@@ -830,8 +866,8 @@ void Mls_implicit_function_3::negative(const std::vector<Point_3>& xs, std::vect
   inside.assign(xs.size(), 0);
   constexpr std::size_t chunk = 64;  // nearby queries share the winding tree's traversal
   const std::ptrdiff_t chunks = std::ptrdiff_t((xs.size() + chunk - 1) / chunk);
-  // Beyond the support f < 0 only where w > τ (the cap makes f > 0 wherever
-  // w < τ, and the pocket fill needs w > 1 − τ).
+  // Beyond the support f < 0 only where w > ¼, the least level (the cap makes
+  // f > 0 wherever w < τ(d), and the pocket fill needs w > 1 − τ(d) ≥ 0.6).
   const bool settle_by_w = state_->winding != nullptr;
 #pragma omp parallel num_threads(team_size(threads))
   {
