@@ -5,9 +5,12 @@
 #include <mlsurf/internal/threads.h>
 #include <mlsurf/internal/winding_number.h>
 
+#include <mlsurf/io.h>
+#include <mlsurf/metrics.h>
 #include <mlsurf/mls_implicit_function.h>
 #include <mlsurf/reconstruct.h>
 #include <mlsurf/shapes.h>
+#include <mlsurf/virtual_scan.h>
 
 #include "test_support.h"
 
@@ -288,15 +291,13 @@ TEST(HoleCap, AnOpeningAtTheDataEdgeClosesFlatThere) {
   for (const Point_3& p : r.mesh.vertices) top = std::max(top, p.z());
   EXPECT_GT(top, 0.8);
   EXPECT_LT(top, 0.8 + r.report.mean_spacing + 2 * cell);
-  // Flat: every vertex near the rim's plane and a cell inside the sphere
-  // lies in a slab from two cells below that plane to the top: on the cut
-  // or, near the rim, where w crosses ½ (the harmonic closure) about the
-  // plane itself.
+  // Flat: every vertex above the rim and a cell inside the sphere lies on
+  // the cut, within half a cell of its top (the mirrored nodes' values).
   std::size_t on_cut = 0;
   for (const Point_3& p : r.mesh.vertices)
-    if (p.z() > 0.7 && (p - CGAL::ORIGIN).squared_length() < (1 - cell) * (1 - cell)) {
+    if (p.z() > 0.8 && (p - CGAL::ORIGIN).squared_length() < (1 - cell) * (1 - cell)) {
       ++on_cut;
-      ASSERT_GT(p.z(), 0.8 - 2 * cell) << p;
+      ASSERT_GT(p.z(), top - 0.5 * cell) << p;
     }
   EXPECT_GT(on_cut, 100u);
 }
@@ -406,4 +407,25 @@ TEST(HoleCap, GradientMatchesCentralDifferencesWhereItFills) {
     expect_gradient_near_central_differences(f, p);
   }
   EXPECT_GT(filled, 3);
+}
+
+TEST(HoleCap, AScansUnseenConcaveRegionsAreFilledNotDented) {
+  // Five views of the bunny leave the underside and the hollow behind the
+  // hind leg unseen. There the far field's tangent planes from the rims meet
+  // inside the solid and carve a dent 0.6% of the diagonal deep, where w is
+  // 0.6 to 0.75; the pocket fill's far level (w > 0.6 beyond 1½ supports)
+  // fills it. With the fill at w > ¾ everywhere the mesh's precision at 1%
+  // of the size was 0.9910.
+  MLSURF_REQUIRE_DATA(path, "meshes/bunny.off");
+  const Triangle_mesh bunny = read_mesh(path);
+  Scan_options scan;
+  scan.views = 5;
+  const Reconstruction r = reconstruct_surface(scan_mesh(bunny, scan).cloud, {});
+  ASSERT_TRUE(r.report.topology.watertight()) << r.report.topology.summary();
+  EXPECT_EQ(r.report.topology.genus(), 0) << r.report.topology.summary();
+  Metric_options metrics;
+  metrics.samples = 50000;
+  const F_score f = compare_meshes(r.mesh, bunny, metrics).f_score_at(0.01);
+  EXPECT_GT(f.precision, 0.9935);
+  EXPECT_GT(f.recall, 0.995);
 }

@@ -91,13 +91,12 @@ struct Mls_options {
   /// 0 gives the textbook fit everywhere.
   double far_field_weight = 0.1;
   /// Cap holes in the sample (unsampled ends, gaps, outliers' stray
-  /// fits): where f < 0, f becomes g = max(f, min(d − δ, d·(1 − w/τ(d)))), d
-  /// the distance to the nearest input point, δ = hole_margin and w the
-  /// points' generalised winding number (Barill et al. 2018), about 1 inside
-  /// a closed sample and 0 outside. Across a hole the fit carries the
-  /// surface around it on by up to a support radius; g closes it where w
-  /// falls below τ(d): ¼ up to half a support radius from the data, rising
-  /// to the harmonic closure's ½ at one and a half. g = f wherever f ≥ 0
+  /// fits): where f < 0, f becomes g = max(f, min(d − δ, d·(1 − 4w))), d the
+  /// distance to the nearest input point, δ = hole_margin and w the points'
+  /// generalised winding number (Barill et al. 2018), about 1 inside a closed
+  /// sample and 0 outside. Across a hole the fit carries the surface around
+  /// it on by up to a support radius; g closes it where w falls to ¼, about
+  /// 0.6 hole radii beyond the rim. g = f wherever f ≥ 0
   /// (but see fill_pockets) or f ≥ d − δ (inside, within about δ/2 of the
   /// surface); elsewhere g keeps f's sign or turns it positive. Holes wider
   /// than the band around the points (about two supports) close too: there
@@ -107,11 +106,12 @@ struct Mls_options {
   bool cap_holes = true;
   /// With cap_holes, also its mirror image: where f > 0 (the fit says
   /// outside) farther than δ from the data but w > 1 − τ(d), g = min(f,
-  /// −min(d − δ, d(w − (1 − τ(d)))/τ(d))) turns it negative, τ(d) rising from
-  /// ¼ near the data to 0.4 far from it. It fills the outside pockets that
-  /// overlapping shells grow inside the solid, about a support from the data
-  /// (hound.off's head and jaw), and dents in unseen regions, for a
-  /// winding-number query at most nodes outside.
+  /// −min(d − δ, 4d(w − (1 − τ(d))))) turns it negative, τ(d) rising from ¼
+  /// within half a support radius of the data to 0.4 beyond one and a half.
+  /// It fills the outside pockets that overlapping shells grow inside the
+  /// solid, about a support from the data (hound.off's head and jaw), and the
+  /// dents a scan's unseen concave regions leave, for a winding-number query
+  /// at most nodes outside.
   bool fill_pockets = true;
   /// δ of cap_holes and fill_pockets: no point nearer than this to an input
   /// point is capped (filled) unless f puts it deeper inside (farther

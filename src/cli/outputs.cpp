@@ -1,5 +1,6 @@
-// Checking outputs before any work: the point cloud's path and format, and
-// that no output would overwrite an input or another output.
+// Checking outputs before any work: the point cloud's path and format, that
+// each output's folder exists and takes files, and that no output would
+// overwrite an input or another output.
 #include <mlsurf/error.h>
 #include <mlsurf/io.h>
 
@@ -7,8 +8,11 @@
 
 #include "commands.h"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <sys/stat.h>
+#include <unistd.h>
 
 namespace mlsurf::cli {
 
@@ -40,6 +44,20 @@ bool same_file(const File_identity& a, const File_identity& b) {
   return a.canonical == b.canonical;
 }
 
+// A bad folder is said before the computation, not after it.
+void require_writable_folder(const std::string& what, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (fs::is_directory(path, error)) throw Error(what + " " + path + " is a folder; give a file name");
+  const fs::path parent = fs::path(path).parent_path();
+  const fs::path folder = parent.empty() ? fs::path(".") : parent;
+  if (!fs::is_directory(folder, error))
+    throw Error(what + " " + path + ": the folder " + folder.string() + " does not exist; create it first");
+  if (::access(folder.c_str(), W_OK | X_OK) != 0)
+    throw Error(what + " " + path + ": cannot write into the folder " + folder.string() + " (" +
+                std::strerror(errno) + ")");
+}
+
 }  // namespace
 
 std::string point_cloud_output(const Arguments& args) {
@@ -54,6 +72,7 @@ void require_distinct_files(const std::vector<std::pair<std::string, std::string
   std::vector<File_identity> seen;
   for (const auto& [what, path] : inputs) seen.push_back(identify(path));
   for (std::size_t o = 0; o < outputs.size(); ++o) {
+    require_writable_folder(outputs[o].first, outputs[o].second);
     const File_identity id = identify(outputs[o].second);
     for (std::size_t i = 0; i < inputs.size(); ++i)
       if (same_file(id, seen[i]))

@@ -196,20 +196,25 @@ struct Mls_implicit_function_3::State {
   // where the fit is right and w, from rough areas, is not (genus 5, 10 stray
   // components); at ¼ the meshes of the closed samples stay as they were.
   static constexpr double hole_level = 0.25;
-  // Far from the data no fit speaks, and τ moves towards the harmonic
-  // closure's ½, so an unseen region closes about where the surface around
-  // it points rather than a fraction of its width beyond the rim. The pocket
-  // fill's level stops at 0.4 (w > 0.6), since w reads high on the solid's
-  // side of a gap (about 1.2 inside a regular sample). The move runs from
-  // half a support radius to one and a half, beyond hound's sparse stretches.
-  static constexpr double far_cap_level = 0.5, far_fill_level = 0.4;
+  // The pocket fill's level, 1 − τ near the data, falls to 0.6 far from it,
+  // where no fit speaks: an unseen concave region of a scan (behind a leg,
+  // under a base) is then filled about where the surface around it points,
+  // not left as a dent. It stops above the harmonic closure's ½ since w
+  // reads high on the solid's side of a gap (1.2 inside a regular sample).
+  // The cap's level stays τ: at ½ it cut flat across holes in curved
+  // surfaces, which the far field closes along their curvature. The fall
+  // runs from half a support radius to one and a half, beyond hound's sparse
+  // stretches.
+  static constexpr double far_fill_level = 0.4;
   double level_ramp_start = 0, level_ramp_end = 0;  // distances: ½ and 1½ supports
-  // The level at distance d from the data, and its derivative in d.
+  // The level at distance d from the data (τ for the cap; for the fill, that
+  // of 1 − w), and its derivative in d.
   double hole_level_at(double d, bool fill, double* derivative = nullptr) const {
-    const double far = fill ? far_fill_level : far_cap_level;
+    if (derivative) *derivative = 0;
+    if (!fill) return hole_level;
     const double run = level_ramp_end - level_ramp_start, t = (d - level_ramp_start) / run;
-    if (derivative) *derivative = t > 0 && t < 1 ? (far - hole_level) / run : 0.0;
-    return t <= 0 ? hole_level : t >= 1 ? far : hole_level + t * (far - hole_level);
+    if (derivative && t > 0 && t < 1) *derivative = (far_fill_level - hole_level) / run;
+    return t <= 0 ? hole_level : t >= 1 ? far_fill_level : hole_level + t * (far_fill_level - hole_level);
   }
   // The solid's term of the cap, d(τ(d) − o)/τ₀, o the other side's winding
   // number and τ₀ = ¼ its level near the data: d(1 − 4o) there, as steep in
@@ -222,7 +227,7 @@ struct Mls_implicit_function_3::State {
   // grows without bound). On each piece of τ(d) it is convex in d (τ is
   // linear there), so its largest value lies at an end of a piece.
   double cap_solid_bound(double d, double outside, bool fill) const {
-    if (!(outside > (fill ? far_fill_level : far_cap_level))) return std::numeric_limits<double>::infinity();
+    if (!(outside > (fill ? far_fill_level : hole_level))) return std::numeric_limits<double>::infinity();
     return std::max({cap_solid(d, outside, fill), cap_solid(std::max(d, level_ramp_start), outside, fill),
                      cap_solid(std::max(d, level_ramp_end), outside, fill)});
   }
@@ -379,11 +384,12 @@ struct Mls_implicit_function_3::State {
   }
 
   // The winding-number cap (Mls_options::cap_holes), d the distance to the
-  // nearest input point, w the winding number, τ its level (hole_level_at(d)):
+  // nearest input point, w the winding number, τ = ¼ its level:
   // - where f < 0, g = max(f, min(d − δ, d(1 − w/τ))): positive only farther
   //   than δ from the data where w < τ, across holes in the sample;
-  // - with fill_pockets, where f > 0, g = min(f, −min(d − δ, d(w − (1 − τ))/τ)):
-  //   negative only farther than δ from the data where w > 1 − τ, the fit's
+  // - with fill_pockets, where f > 0, g = min(f, −min(d − δ, d(w − (1 − τ(d)))/τ)),
+  //   τ(d) = hole_level_at(d, true): negative only farther than δ from the
+  //   data where w > 1 − τ(d), the fit's
   //   outside pockets inside the solid (overlapping shells grow them).
   // Elsewhere g = f. g is continuous except on f = 0 where the cap is
   // positive (the fill negative), a removed sheet, and there it keeps that
@@ -866,8 +872,8 @@ void Mls_implicit_function_3::negative(const std::vector<Point_3>& xs, std::vect
   inside.assign(xs.size(), 0);
   constexpr std::size_t chunk = 64;  // nearby queries share the winding tree's traversal
   const std::ptrdiff_t chunks = std::ptrdiff_t((xs.size() + chunk - 1) / chunk);
-  // Beyond the support f < 0 only where w > ¼, the least level (the cap makes
-  // f > 0 wherever w < τ(d), and the pocket fill needs w > 1 − τ(d) ≥ 0.6).
+  // Beyond the support f < 0 only where w > τ (the cap makes f > 0 wherever
+  // w < τ, and the pocket fill needs w > 1 − τ(d) ≥ 0.6).
   const bool settle_by_w = state_->winding != nullptr;
 #pragma omp parallel num_threads(team_size(threads))
   {

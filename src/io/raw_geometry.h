@@ -1,5 +1,6 @@
 // What a format reader hands back before validation and normalisation.
 #pragma once
+#include <mlsurf/io.h>
 #include <mlsurf/types.h>
 
 #include <string>
@@ -20,6 +21,15 @@ Raw_geometry read_off(const std::string& path, std::string_view text);
 Raw_geometry read_obj(const std::string& path, std::string_view text);
 Raw_geometry read_xyz(const std::string& path, std::string_view text);
 Raw_geometry read_ply(const std::string& path, std::string_view text);
+
+/// What read_points() and read_mesh() make of a whole file held in memory,
+/// its format taken from `path`'s extension: the reader's geometry with
+/// finite coordinates and at least one point (parse_geometry), a valid
+/// Point_cloud (parse_points), or a mesh whose faces use existing vertices
+/// (parse_mesh). They throw Error; the fuzz targets (test/fuzz) call them.
+Raw_geometry parse_geometry(const std::string& path, std::string_view text);
+Point_cloud parse_points(const std::string& path, std::string_view text);
+Triangle_mesh parse_mesh(const std::string& path, std::string_view text);
 
 /// The file extension of `path`, lower-cased, without the dot ("" if none).
 std::string lower_extension(const std::string& path);

@@ -34,10 +34,10 @@ Raw_geometry read_obj(const std::string& path, std::string_view text) {
       for (std::string_view token = next_token(line); !token.empty(); token = next_token(line)) {
         long long id = 0;
         std::string_view index = token.substr(0, token.find('/'));
-        if (!parse_number(index, id) || id == 0) reader.fail("bad face index '" + std::string(token) + "'");
+        if (!parse_number(index, id) || id == 0) reader.fail("bad face index " + excerpt(token));
         // Negative indices count back from the last vertex read so far.
         long long resolved = id > 0 ? id - 1 : static_cast<long long>(g.points.size()) + id;
-        if (resolved < 0) reader.fail("face index '" + std::string(token) + "' is before the first vertex");
+        if (resolved < 0) reader.fail("face index " + excerpt(token) + " is before the first vertex");
         ids.push_back(static_cast<std::uint32_t>(resolved));
       }
       append_fan(ids.data(), ids.size(), g.triangles);

@@ -13,7 +13,7 @@ std::size_t read_doubles(std::string_view line, std::array<double, N>& out, cons
   for (; n < N; ++n) {
     std::string_view token = next_token(line);
     if (token.empty()) break;
-    if (!parse_number(token, out[n])) reader.fail("'" + std::string(token) + "' is not a number");
+    if (!parse_number(token, out[n])) reader.fail(excerpt(token) + " is not a number");
   }
   return n;
 }
@@ -30,7 +30,7 @@ Raw_geometry read_off(const std::string& path, std::string_view text) {
   if (header == "NOFF" || header == "CNOFF" || header == "NCOFF") {
     has_normals = true;
   } else if (header != "OFF" && header != "COFF") {
-    reader.fail("expected an OFF, NOFF, COFF or CNOFF header, found '" + std::string(header) + "'");
+    reader.fail("expected an OFF, NOFF, COFF or CNOFF header, found " + excerpt(header));
   }
   // The counts stand on the header line or on the next line with content.
   if (Text_reader::trim(line).empty() && !reader.next(line)) reader.fail("missing the vertex and face counts");
@@ -38,7 +38,7 @@ Raw_geometry read_off(const std::string& path, std::string_view text) {
   for (int i = 0; i < 2; ++i) {
     std::string_view token = next_token(line);
     if (!parse_number(token, counts[i]))
-      reader.fail("expected the vertex and face counts, found '" + std::string(token) + "'");
+      reader.fail("expected the vertex and face counts, found " + excerpt(token));
   }
   const std::size_t n_vertices = counts[0], n_faces = counts[1];
   const std::size_t left = text.size() - reader.offset();

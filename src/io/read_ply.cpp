@@ -69,7 +69,7 @@ class Body_reader {
     index_ = index;
     if (encoding_ != Encoding::ascii) return;
     if (!lines_.next(line_))
-      fail("truncated: the header announces more " + std::string(element) + " records than the file holds");
+      fail("truncated: the header announces more " + excerpt(element) + " records than the file holds");
   }
 
   double read(Ply_type t) {
@@ -77,7 +77,7 @@ class Body_reader {
       std::string_view token = next_token(line_);
       double v = 0;
       if (token.empty()) fail("too few values");
-      if (!parse_number(token, v)) fail("'" + std::string(token) + "' is not a number");
+      if (!parse_number(token, v)) fail(excerpt(token) + " is not a number");
       return v;
     }
     std::size_t n = size_of(t);
@@ -140,7 +140,7 @@ Raw_geometry read_ply(const std::string& path, std::string_view text) {
       if (f == "ascii") encoding = Encoding::ascii;
       else if (f == "binary_little_endian") encoding = Encoding::little;
       else if (f == "binary_big_endian") encoding = Encoding::big;
-      else header.fail("unknown PLY format '" + std::string(f) + "'");
+      else header.fail("unknown PLY format " + excerpt(f));
       have_format = true;
     } else if (keyword == "element") {
       Element e;
@@ -156,11 +156,11 @@ Raw_geometry read_ply(const std::string& path, std::string_view text) {
         if (!parse_type(next_token(line), p.count_type)) header.fail("unknown list count type");
         type = next_token(line);
       }
-      if (!parse_type(type, p.type)) header.fail("unknown property type '" + std::string(type) + "'");
+      if (!parse_type(type, p.type)) header.fail("unknown property type " + excerpt(type));
       p.name = std::string(next_token(line));
       elements.back().properties.push_back(std::move(p));
     } else {
-      header.fail("unexpected header line starting with '" + std::string(keyword) + "'");
+      header.fail("unexpected header line starting with " + excerpt(keyword));
     }
   }
   if (!have_format) header.fail("the header has no 'format' line");
@@ -170,7 +170,7 @@ Raw_geometry read_ply(const std::string& path, std::string_view text) {
   bool found_vertices = false;
   for (const Element& e : elements) {
     const std::size_t min_bytes = body.ascii() ? 2 : std::max<std::size_t>(1, e.min_record_bytes());
-    check_count_fits(path, header.line_number(), (e.name + " records").c_str(), e.count, min_bytes,
+    check_count_fits(path, header.line_number(), (excerpt(e.name) + " records").c_str(), e.count, min_bytes,
                      body.bytes_left());
     const bool is_vertex = e.name == "vertex";
     const bool is_face = e.name == "face";
@@ -189,8 +189,8 @@ Raw_geometry read_ply(const std::string& path, std::string_view text) {
       if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0) throw Error(path + ": the vertex element lacks x, y or z");
       for (const int k : {xyz[0], xyz[1], xyz[2], nxyz[0], nxyz[1], nxyz[2]})
         if (k >= 0 && e.properties[std::size_t(k)].is_list)
-          throw Error(path + ": vertex property '" + e.properties[std::size_t(k)].name +
-                      "' is a list; a coordinate or normal component must be a scalar (float or double)");
+          throw Error(path + ": vertex property " + excerpt(e.properties[std::size_t(k)].name) +
+                      " is a list; a coordinate or normal component must be a scalar (float or double)");
       found_vertices = true;
       g.points.reserve(e.count);
     }

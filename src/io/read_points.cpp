@@ -48,18 +48,24 @@ std::string read_whole_file(const std::string& path) {
   return text;
 }
 
-internal::Raw_geometry read_raw(const std::string& path) {
+using Reader = internal::Raw_geometry (*)(const std::string&, std::string_view);
+
+// The reader of path's format, before anything is read from it.
+Reader reader_for(const std::string& path) {
   const std::string ext = internal::lower_extension(path);
-  using Reader = internal::Raw_geometry (*)(const std::string&, std::string_view);
-  Reader reader = nullptr;
-  if (ext == "off") reader = internal::read_off;
-  else if (ext == "obj") reader = internal::read_obj;
-  else if (ext == "ply") reader = internal::read_ply;
-  else if (ext == "xyz" || ext == "pts" || ext == "txt") reader = internal::read_xyz;
-  else
-    throw Error(path + ": unknown format '." + ext + "'; mlsurf reads .off, .obj, .ply and .xyz (.pts, .txt)");
-  const std::string text = read_whole_file(path);
-  internal::Raw_geometry g = reader(path, text);
+  if (ext == "off") return internal::read_off;
+  if (ext == "obj") return internal::read_obj;
+  if (ext == "ply") return internal::read_ply;
+  if (ext == "xyz" || ext == "pts" || ext == "txt") return internal::read_xyz;
+  throw Error(path + ": unknown format '." + ext + "'; mlsurf reads .off, .obj, .ply and .xyz (.pts, .txt)");
+}
+
+}  // namespace
+
+namespace internal {
+
+Raw_geometry parse_geometry(const std::string& path, std::string_view text) {
+  Raw_geometry g = reader_for(path)(path, text);
   if (g.points.empty()) throw Error(path + ": the file holds no points");
   for (std::size_t i = 0; i < g.points.size(); ++i) {
     const Point_3& p = g.points[i];
@@ -69,15 +75,13 @@ internal::Raw_geometry read_raw(const std::string& path) {
   return g;
 }
 
-}  // namespace
-
-Point_cloud read_points(const std::string& path) {
-  internal::Raw_geometry g = read_raw(path);  // finite coordinates, normals one per point or none
+Point_cloud parse_points(const std::string& path, std::string_view text) {
+  Raw_geometry g = parse_geometry(path, text);  // finite coordinates, normals one per point or none
   return make_point_cloud(std::move(g.points), std::move(g.normals));
 }
 
-Triangle_mesh read_mesh(const std::string& path) {
-  internal::Raw_geometry g = read_raw(path);
+Triangle_mesh parse_mesh(const std::string& path, std::string_view text) {
+  Raw_geometry g = parse_geometry(path, text);
   for (const auto& t : g.triangles)
     for (std::uint32_t v : t)
       if (v >= g.points.size())
@@ -87,6 +91,18 @@ Triangle_mesh read_mesh(const std::string& path) {
   mesh.vertices = std::move(g.points);
   mesh.triangles = std::move(g.triangles);
   return mesh;
+}
+
+}  // namespace internal
+
+Point_cloud read_points(const std::string& path) {
+  reader_for(path);  // an unknown format is refused before the file is read
+  return internal::parse_points(path, read_whole_file(path));
+}
+
+Triangle_mesh read_mesh(const std::string& path) {
+  reader_for(path);
+  return internal::parse_mesh(path, read_whole_file(path));
 }
 
 namespace internal {

@@ -14,7 +14,7 @@ Raw_geometry read_xyz(const std::string& path, std::string_view text) {
     std::size_t n = 0;
     for (std::string_view token = next_token(line); !token.empty(); token = next_token(line)) {
       if (n == 6) reader.fail("more than 6 columns; expected 'x y z' or 'x y z nx ny nz'");
-      if (!parse_number(token, v[n++])) reader.fail("'" + std::string(token) + "' is not a number");
+      if (!parse_number(token, v[n++])) reader.fail(excerpt(token) + " is not a number");
     }
     if (n != 3 && n != 6) reader.fail(std::to_string(n) + " columns; expected 'x y z' or 'x y z nx ny nz'");
     if (columns == 0) columns = n;

@@ -61,6 +61,27 @@ class Text_reader {
   std::size_t line_number_ = 0;
 };
 
+/// `text` in single quotes for an error message: at most 24 characters,
+/// each byte outside printable ASCII as \xNN, so that a binary file's bytes
+/// never reach the terminal raw.
+inline std::string excerpt(std::string_view text) {
+  constexpr std::size_t most = 24;
+  static const char* const hex = "0123456789abcdef";
+  std::string out = "'";
+  for (std::size_t i = 0; i < text.size() && i < most; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += char(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  if (text.size() > most) out += "...";
+  return out + "'";
+}
+
 /// Splits off the next whitespace-separated token; empty at the end.
 inline std::string_view next_token(std::string_view& s) {
   while (!s.empty() && Text_reader::is_blank(s.front())) s.remove_prefix(1);
