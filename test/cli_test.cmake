@@ -194,6 +194,15 @@ run(0 out info "${WORK}/box_sample.xyz")
 expect_text("${out}" "points: +300")
 run(FAIL out normals "${WORK}/box_sample.xyz" -o "${WORK}/x.las")
 expect_text("${out}" "^mlsurf normals: error: .*x.las: unknown point format")
+# A bad output folder is refused before the work, and a folder as an output.
+run(FAIL out reconstruct builtin:sphere:500 -o "${WORK}/no/such/folder/m.ply")
+expect_text("${out}" "the folder .*no/such/folder does not exist; create it first")
+expect_text("${out}" "^mlsurf reconstruct: error")  # nothing printed before: no work done
+run(FAIL out reconstruct builtin:sphere:500 -o "${WORK}/m.ply" --report "${WORK}/missing/r.json")
+expect_text("${out}" "^mlsurf reconstruct: error: --report .*missing/r.json: the folder")
+file(MAKE_DIRECTORY "${WORK}/a_folder.ply")
+run(FAIL out sample "${WORK}/box.off" -n 100 -o "${WORK}/a_folder.ply")
+expect_text("${out}" "a_folder.ply is a folder; give a file name")
 # An output is never an input, nor another output, under any name.
 file(SIZE "${WORK}/box_sample.ply" size_before)
 run(FAIL out reconstruct "${WORK}/box_sample.ply" -o "${WORK}/box_sample.ply")

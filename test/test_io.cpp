@@ -196,6 +196,21 @@ TEST(Io, ObjPairsByOrderAndReportsMismatch) {
   expect_read_error("mismatch.obj", "v 0 0 0\nv 1 0 0\nvn 0 0 1\n", "counts must match");
 }
 
+TEST(Io, ErrorsQuoteAFewPrintableCharactersOnly) {
+  // A binary file read as text: the message shows a short, escaped excerpt.
+  const std::string junk = std::string("OFF\n\x1b[2J\x07\x01\xff", 12) + std::string(200, 'z') + " 0 0\n";
+  const std::string path = write_temp("junk.off", junk);
+  try {
+    read_points(path);
+    ADD_FAILURE() << "no error for junk.off";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    for (const char c : message) EXPECT_FALSE(static_cast<unsigned char>(c) < 0x20 || c == 0x7f) << message;
+    EXPECT_NE(message.find("\\x1b[2J\\x07\\x01\\xff"), std::string::npos) << message;
+    EXPECT_LT(message.size(), path.size() + 120) << message;
+  }
+}
+
 TEST(Io, MalformedFilesGiveClearErrors) {
   expect_read_error("empty.off", "", "empty file");
   expect_read_error("header.off", "OFFX\n1 0 0\n0 0 0\n", "expected an OFF");
