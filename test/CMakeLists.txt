@@ -69,6 +69,11 @@ endif()
 add_test(NAME cli COMMAND ${CMAKE_COMMAND} -DMLSURF=$<TARGET_FILE:mlsurf_cli> -DDATA=${MLSURF_SHARED_DATA}
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
 
+# Hostile files, geometry, options, outputs, signals and concurrent runs,
+# across every command: exit code, message, nothing left behind.
+add_test(NAME bad_input_table COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_table.sh $<TARGET_FILE:mlsurf_cli>
+         ${CMAKE_CURRENT_BINARY_DIR}/bad_input_work)
+
 # cmake --install into a temporary prefix, then build outside projects
 # against it: a consumer, and the examples, each run on a small input; and a
 # mixed CGAL/mlsurf program under valgrind (scripts/setup installs it;

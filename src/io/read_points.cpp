@@ -52,7 +52,11 @@ using Reader = internal::Raw_geometry (*)(const std::string&, std::string_view);
 
 // The reader of path's format, before anything is read from it.
 Reader reader_for(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw Error(path + ": is a directory, not a file");
   const std::string ext = internal::lower_extension(path);
+  if (ext.empty())
+    throw Error(path + ": no file extension to tell the format; mlsurf reads .off, .obj, .ply and .xyz (.pts, .txt)");
   if (ext == "off") return internal::read_off;
   if (ext == "obj") return internal::read_obj;
   if (ext == "ply") return internal::read_ply;
