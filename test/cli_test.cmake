@@ -157,7 +157,7 @@ expect_text("${out}" "over the memory limit of 1.0 MiB; try --resolution [0-9]+"
 # A limit below what any grid needs says so, rather than suggest a resolution
 # that fails again; a fraction of a byte is refused, not read as "no limit".
 run(FAIL out reconstruct builtin:sphere -o "${WORK}/x.ply" --memory-limit 1K)
-expect_text("${out}" "over the memory limit of 1.0 KiB; even resolution 2 needs [0-9.]+ KiB: raise --memory-limit")
+expect_text("${out}" "over the memory limit of 1.0 KiB; no coarser grid fits either [(]the least any needs is [0-9.]+ KiB[)]: raise --memory-limit")
 run(FAIL out reconstruct builtin:sphere -o "${WORK}/x.ply" --memory-limit 0.5)
 expect_text("${out}" "less than one byte")
 # A device sends without end: refused at once.

@@ -142,10 +142,11 @@ void require_memory(std::size_t bytes, const Grid_3& grid, const Point_cloud& cl
   Grid_options smaller = options.grid;
   smaller.cell_size = 0;
   int fits = std::max(2, int(resolution * std::cbrt(double(limit) / double(bytes)) * 0.95));
-  std::size_t fitted_bytes = bytes;
+  std::size_t fitted_bytes = bytes, least_bytes = bytes;  // a coarse grid's floor can exceed a finer one's need
   for (int attempt = 0; attempt < 30; ++attempt) {
     smaller.resolution = {fits, 0, 0};
     fitted_bytes = grid_memory(grid_for(cloud, function, smaller), cloud, function, options.dense, nullptr);
+    least_bytes = std::min(least_bytes, fitted_bytes);
     if (fitted_bytes <= limit || fits == 2) break;
     fits = std::max(2, std::min(fits - 1, int(fits * 0.9)));
   }
@@ -153,7 +154,8 @@ void require_memory(std::size_t bytes, const Grid_3& grid, const Point_cloud& cl
                             " (" + std::to_string(longest) + " cells along its longest side), over the memory limit of " +
                             byte_size(limit);
   if (fitted_bytes > limit)  // not even the coarsest grid fits
-    throw Error(needs + "; even resolution 2 needs " + byte_size(fitted_bytes) + ": raise --memory-limit to at least that");
+    throw Error(needs + "; no coarser grid fits either (the least any needs is " + byte_size(least_bytes) +
+                "): raise --memory-limit to at least that");
   throw Error(needs + "; try --resolution " + std::to_string(fits) + " or less, or raise --memory-limit");
 }
 
