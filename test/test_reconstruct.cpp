@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <thread>
+#include <vector>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -108,6 +110,25 @@ TEST(Reconstruct, SameMeshWithOneAndTwoThreads) {
     EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
     ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size());
     for (std::size_t i = 0; i < a.mesh.vertices.size(); ++i) EXPECT_EQ(a.mesh.vertices[i], b.mesh.vertices[i]);
+  }
+}
+
+TEST(Reconstruct, ConcurrentCallsFromSeveralThreadsGiveTheSerialMesh) {
+  // A library user's threads each reconstruct at once, each with a team of
+  // two: nothing is shared between calls, so each gets the mesh of a call
+  // made alone (scripts/tsan runs this under ThreadSanitizer).
+  const Point_cloud torus = sample_shape(*make_torus(), {5000, 34});
+  Reconstruction_options options;
+  options.threads = 2;
+  const Reconstruction alone = reconstruct_surface(torus, options);
+  std::vector<Triangle_mesh> meshes(3);
+  std::vector<std::thread> callers;
+  for (Triangle_mesh& mesh : meshes)
+    callers.emplace_back([&torus, &options, &mesh] { mesh = reconstruct_surface(torus, options).mesh; });
+  for (std::thread& caller : callers) caller.join();
+  for (const Triangle_mesh& mesh : meshes) {
+    EXPECT_EQ(mesh.triangles, alone.mesh.triangles);
+    EXPECT_EQ(mesh.vertices, alone.mesh.vertices);
   }
 }
 
