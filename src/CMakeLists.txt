@@ -22,8 +22,10 @@ target_compile_options(mlsurf PRIVATE -Wall -Wextra -fno-math-errno -Wno-psabi)
 # their own (-fno-implicit-templates), so no wider code can stand in for
 # another object's copy of an inline function. Only optimised builds get the
 # wider versions: at -O0 even trivial inline functions are emitted out of line.
+# So do GCC's only: other compilers lack -fno-implicit-inline-templates.
 set(site_kernel_sets baseline)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug"
+   AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND site_kernel_sets avx2 avx512)
 endif()
 set(site_kernel_flags_baseline -Wno-psabi)  # its four-double vectors never cross a file's boundary

@@ -144,7 +144,7 @@ Raw_geometry read_ply(const std::string& path, std::string_view text) {
       have_format = true;
     } else if (keyword == "element") {
       Element e;
-      e.name = std::string(next_token(line));
+      e.name = printable(next_token(line));  // names reach error messages
       if (!parse_number(next_token(line), e.count)) header.fail("bad element count");
       elements.push_back(std::move(e));
     } else if (keyword == "property") {
@@ -157,7 +157,7 @@ Raw_geometry read_ply(const std::string& path, std::string_view text) {
         type = next_token(line);
       }
       if (!parse_type(type, p.type)) header.fail("unknown property type " + excerpt(type));
-      p.name = std::string(next_token(line));
+      p.name = printable(next_token(line));
       elements.back().properties.push_back(std::move(p));
     } else {
       header.fail("unexpected header line starting with " + excerpt(keyword));

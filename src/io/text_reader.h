@@ -61,13 +61,13 @@ class Text_reader {
   std::size_t line_number_ = 0;
 };
 
-/// `text` in single quotes for an error message: at most 24 characters,
-/// each byte outside printable ASCII as \xNN, so that a binary file's bytes
-/// never reach the terminal raw.
-inline std::string excerpt(std::string_view text) {
+/// `text` as an error message may show it: at most 24 characters, each byte
+/// outside printable ASCII as \xNN, so that a binary file's bytes never
+/// reach the terminal raw.
+inline std::string printable(std::string_view text) {
   constexpr std::size_t most = 24;
   static const char* const hex = "0123456789abcdef";
-  std::string out = "'";
+  std::string out;
   for (std::size_t i = 0; i < text.size() && i < most; ++i) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c >= 0x20 && c < 0x7f) {
@@ -79,8 +79,11 @@ inline std::string excerpt(std::string_view text) {
     }
   }
   if (text.size() > most) out += "...";
-  return out + "'";
+  return out;
 }
+
+/// printable(text) in single quotes.
+inline std::string excerpt(std::string_view text) { return "'" + printable(text) + "'"; }
 
 /// Splits off the next whitespace-separated token; empty at the end.
 inline std::string_view next_token(std::string_view& s) {

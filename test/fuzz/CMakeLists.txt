@@ -1,11 +1,13 @@
-# libFuzzer targets for mlsurf's readers, a project of its own since it needs
-# clang (Debian's clang, with its libFuzzer runtime):
+# mlsurf's readers and writers under AddressSanitizer and
+# UndefinedBehaviorSanitizer: a libFuzzer target per reader, and the I/O test
+# suite. A project of its own since it needs clang (Debian's clang, with its
+# libFuzzer runtime):
 #   cmake -S test/fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++
 #   cmake --build build-fuzz && (cd build-fuzz && ctest)
-# ctest runs every target once over its seed corpus (corpus/FORMAT), as a
-# regression test; scripts/fuzz runs them for a given time. Each target
-# compiles the readers' sources itself, with AddressSanitizer and
-# UndefinedBehaviorSanitizer, so nothing else of mlsurf is built.
+# ctest runs every fuzz target once over its seed corpus (corpus/FORMAT), as
+# a regression test, and the I/O suite; scripts/fuzz fuzzes for a given time.
+# The targets compile the I/O sources themselves, so nothing else of mlsurf
+# is built.
 cmake_minimum_required(VERSION 3.16)
 project(mlsurf_fuzz CXX)
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -42,3 +44,21 @@ foreach(format off obj ply xyz)
            COMMAND fuzz_${format} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${format})
   set_tests_properties(fuzz_${format}_corpus PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
 endforeach()
+
+# The I/O suite (test/test_io.cpp) under AddressSanitizer and
+# UndefinedBehaviorSanitizer, on the same sources: the writers, the
+# signal-safe outputs and the readers' tests, without the rest of the library.
+find_package(GTest REQUIRED)
+add_executable(test_io_sanitized ${mlsurf_root}/test/test_io.cpp ${mlsurf_root}/test/test_support.cpp
+               ${mlsurf_root}/src/io/write_files.cpp ${mlsurf_root}/src/io/write_grid.cpp
+               ${mlsurf_root}/src/io/unfinished_outputs.cpp ${mlsurf_root}/src/core/shapes.cpp
+               ${mlsurf_root}/src/core/grid_values.cpp
+               $<TARGET_OBJECTS:mlsurf_fuzz_readers>)
+set(plain_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+target_include_directories(test_io_sanitized PRIVATE ${mlsurf_root}/include ${mlsurf_root}/src)
+target_compile_definitions(test_io_sanitized PRIVATE MLSURF_SHARED_DATA="${mlsurf_root}/../shared/data")
+target_compile_options(test_io_sanitized PRIVATE ${plain_sanitizers})
+target_link_options(test_io_sanitized PRIVATE ${plain_sanitizers})
+target_link_libraries(test_io_sanitized PRIVATE CGAL::CGAL GTest::gtest_main)
+add_test(NAME io_sanitized COMMAND test_io_sanitized)
+set_tests_properties(io_sanitized PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1;UBSAN_OPTIONS=print_stacktrace=1")
