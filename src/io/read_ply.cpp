@@ -3,6 +3,7 @@
 #include "text_reader.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 namespace mlsurf::internal {
@@ -207,12 +208,14 @@ Raw_geometry read_ply(const std::string& path, std::string_view text) {
           continue;
         }
         double count = body.read(p.count_type);
-        if (count < 0 || count > 1e6) body.fail("bad list length");
+        // a whole number (a float type can hold NaN or 2.5) in 0..1e6
+        if (!(count >= 0 && count <= 1e6) || count != std::floor(count)) body.fail("bad list length");
         ids.clear();
         for (std::size_t j = 0; j < std::size_t(count); ++j) {
           double id = body.read(p.type);
           if (is_face && int(k) == indices) {
             if (id < 0) body.fail("negative vertex index");
+            if (!(id < 4294967296.0) || id != std::floor(id)) body.fail("a vertex index that is no whole number below 2^32");
             ids.push_back(std::uint32_t(id));
           }
         }
