@@ -12,7 +12,6 @@ option(MLSURF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${MLSURF_TO
 # `mlsurf view` and the pictures in `mlsurf compare` reports; built when GLFW,
 # Dear ImGui, libepoxy and stb are found (scripts/setup installs them).
 option(MLSURF_BUILD_VIEWER "Build the interactive viewer (mlsurf view)" ${MLSURF_TOP_LEVEL})
-option(MLSURF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # The library is built for its target's baseline, so that it runs wherever a
 # consumer's program does and lends no wider code to it; the site kernels
 # come in AVX2 and AVX-512 versions chosen at run time (src/CMakeLists.txt).
@@ -28,10 +27,6 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 if(MLSURF_NATIVE)
   add_compile_options(-march=native -mno-avx512f)  # GCC 12 warns throughout Eigen's AVX-512 code
-endif()
-if(MLSURF_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(CGAL 5.5 REQUIRED)

@@ -91,18 +91,23 @@ printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty floa
 printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 1 1\n' > "$in/ply_two_vertex.ply"
 mkdir -p "$in/folder.ply"
 ln -sf /dev/zero "$in/zero.xyz"
-# Clouds from mlsurf itself: a sphere sample, scaled, shifted, duplicated,
-# with flipped normals, and two clusters far apart.
+# Clouds from mlsurf itself: a sample of the tetrahedron, scaled, shifted,
+# duplicated, with flipped normals, and two clusters apart.
 "$mlsurf" sample "$in/tet.off" -n 2000 --seed 3 -o "$in/tet_sample.xyz" > /dev/null
-awk '{ printf "%.17g %.17g %.17g %s %s %s\n", $1 * 1e40, $2 * 1e40, $3 * 1e40, $4, $5, $6 }' "$in/tet_sample.xyz" > "$in/huge.xyz"
-awk '{ printf "%.17g %.17g %.17g %s %s %s\n", $1 * 1e-40, $2 * 1e-40, $3 * 1e-40, $4, $5, $6 }' "$in/tet_sample.xyz" > "$in/tiny.xyz"
-awk '{ printf "%.17g %.17g %.17g %s %s %s\n", $1 * 1e-20, $2 * 1e-20, $3 * 1e-20, $4, $5, $6 }' "$in/tet_sample.xyz" > "$in/small.xyz"
-awk '{ printf "%.17g %.17g %.17g %s %s %s\n", $1 + 1e12, $2, $3, $4, $5, $6 }' "$in/tet_sample.xyz" > "$in/far_origin.xyz"
+# moved SCALE SHIFT: the sample scaled by SCALE, then shifted by SHIFT along x
+moved() {
+  awk -v s="$1" -v t="$2" '{ printf "%.17g %.17g %.17g %s %s %s\n", $1 * s + t, $2 * s, $3 * s, $4, $5, $6 }' \
+    "$in/tet_sample.xyz"
+}
+moved 1e40 0 > "$in/huge.xyz"
+moved 1e-40 0 > "$in/tiny.xyz"
+moved 1e-20 0 > "$in/small.xyz"
+moved 1 1e12 > "$in/far_origin.xyz"
 cat "$in/tet_sample.xyz" "$in/tet_sample.xyz" > "$in/doubled.xyz"
 awk 'NR % 2 { $4 = -$4; $5 = -$5; $6 = -$6 } { print }' "$in/tet_sample.xyz" > "$in/half_flipped.xyz"
 awk '{ print $1, $2, $3, 0, 0, 0 }' "$in/tet_sample.xyz" > "$in/zero_normals.xyz"
 awk '{ print $1, $2, $3, $4 * 10, $5 * 10, $6 * 10 }' "$in/tet_sample.xyz" > "$in/long_normals.xyz"
-{ cat "$in/tet_sample.xyz"; awk '{ printf "%.17g %s %s %s %s %s\n", $1 + 20, $2, $3, $4, $5, $6 }' "$in/tet_sample.xyz"; } > "$in/far_clusters.xyz"
+{ cat "$in/tet_sample.xyz"; moved 1 20; } > "$in/far_clusters.xyz"
 awk '{ print $1, $2, $3 }' "$in/tet_sample.xyz" > "$in/no_normals.xyz"
 
 # --- malformed files ----------------------------------------------------

@@ -24,8 +24,9 @@ int view_command(int argc, char** argv);  ///< in mlsurf-view, not in mlsurf
 
 /// \brief Refuses, before any work, an output (label, path) that is a
 /// folder or whose folder is missing or takes no files, and one that is the
-/// same file as an input or as an earlier output: by device and inode where both exist (links and
-/// other spellings of a name too), by canonical path where one does not yet.
+/// same file as an input or as an earlier output: by device and inode where
+/// both exist (links and other spellings of a name too), by canonical path
+/// where one does not yet.
 /// \throws Error naming both.
 void require_distinct_files(const std::vector<std::pair<std::string, std::string>>& inputs,
                             const std::vector<std::pair<std::string, std::string>>& outputs);

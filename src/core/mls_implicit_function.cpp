@@ -224,10 +224,12 @@ struct Mls_implicit_function_3::State {
     return d * (hole_level_at(d, fill) - outside) / hole_level;
   }
   // An upper bound of cap_solid() over every distance from d on (+∞ where it
-  // grows without bound). On each piece of τ(d) it is convex in d (τ is
-  // linear there), so its largest value lies at an end of a piece.
+  // grows without bound). The cap's falls with d; the fill's is convex in d
+  // on each piece of τ(d) (τ is linear there), so its largest value lies at
+  // an end of a piece.
   double cap_solid_bound(double d, double outside, bool fill) const {
     if (!(outside > (fill ? far_fill_level : hole_level))) return std::numeric_limits<double>::infinity();
+    if (!fill) return cap_solid(d, outside, false);
     return std::max({cap_solid(d, outside, fill), cap_solid(std::max(d, level_ramp_start), outside, fill),
                      cap_solid(std::max(d, level_ramp_end), outside, fill)});
   }

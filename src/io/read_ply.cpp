@@ -215,7 +215,8 @@ Raw_geometry read_ply(const std::string& path, std::string_view text) {
           double id = body.read(p.type);
           if (is_face && int(k) == indices) {
             if (id < 0) body.fail("negative vertex index");
-            if (!(id < 4294967296.0) || id != std::floor(id)) body.fail("a vertex index that is no whole number below 2^32");
+            if (!(id < 4294967296.0) || id != std::floor(id))
+              body.fail("a vertex index that is no whole number below 2^32");
             ids.push_back(std::uint32_t(id));
           }
         }

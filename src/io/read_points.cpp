@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 
-
 namespace mlsurf {
 
 namespace {
@@ -21,7 +20,6 @@ namespace {
 std::string read_whole_file(const std::string& path) {
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::status(path, error);
-  if (std::filesystem::is_directory(status)) throw Error(path + ": is a directory, not a file");
   // A device or a socket can send without end (/dev/urandom, /dev/zero);
   // a pipe is read, up to a bound.
   if (std::filesystem::is_character_file(status) || std::filesystem::is_block_file(status) ||
@@ -50,10 +48,8 @@ std::string read_whole_file(const std::string& path) {
 
 using Reader = internal::Raw_geometry (*)(const std::string&, std::string_view);
 
-// The reader of path's format, before anything is read from it.
+// The reader of path's format, from its name alone.
 Reader reader_for(const std::string& path) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw Error(path + ": is a directory, not a file");
   const std::string ext = internal::lower_extension(path);
   if (ext.empty())
     throw Error(path + ": no file extension to tell the format; mlsurf reads .off, .obj, .ply and .xyz (.pts, .txt)");
@@ -99,15 +95,21 @@ Triangle_mesh parse_mesh(const std::string& path, std::string_view text) {
 
 }  // namespace internal
 
-Point_cloud read_points(const std::string& path) {
+namespace {
+
+// The whole file, once it is known to be a file of a format mlsurf reads.
+std::string read_input(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw Error(path + ": is a directory, not a file");
   reader_for(path);  // an unknown format is refused before the file is read
-  return internal::parse_points(path, read_whole_file(path));
+  return read_whole_file(path);
 }
 
-Triangle_mesh read_mesh(const std::string& path) {
-  reader_for(path);
-  return internal::parse_mesh(path, read_whole_file(path));
-}
+}  // namespace
+
+Point_cloud read_points(const std::string& path) { return internal::parse_points(path, read_input(path)); }
+
+Triangle_mesh read_mesh(const std::string& path) { return internal::parse_mesh(path, read_input(path)); }
 
 namespace internal {
 
