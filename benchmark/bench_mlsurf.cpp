@@ -28,12 +28,12 @@ const Point_cloud& input() {
 }
 
 // Evaluation points near the surface, where the full fit runs.
-std::vector<Point_3> near_surface(const Point_cloud& cloud, double offset, std::size_t n) {
+std::vector<Point> near_surface(const Point_cloud& cloud, double offset, std::size_t n) {
   std::mt19937 rng(1);
   std::uniform_int_distribution<std::size_t> pick(0, cloud.size() - 1);
   std::uniform_real_distribution<double> u(-offset, offset);
-  std::vector<Point_3> xs;
-  for (std::size_t i = 0; i < n; ++i) xs.push_back(cloud.points[pick(rng)] + Vector_3(u(rng), u(rng), u(rng)));
+  std::vector<Point> xs;
+  for (std::size_t i = 0; i < n; ++i) xs.push_back(cloud.points[pick(rng)] + Vector(u(rng), u(rng), u(rng)));
   return xs;
 }
 
@@ -138,18 +138,18 @@ void BM_mls_evaluate_brick(benchmark::State& state) {
   const Mls_options o = benchmark_options(state);
   const Mls_implicit_function_3 f(input(), o);
   const double cell = f.mean_spacing();
-  std::vector<std::vector<Point_3>> bricks;
-  for (const Point_3& centre : near_surface(input(), 0, 16)) {
-    std::vector<Point_3> nodes;
+  std::vector<std::vector<Point>> bricks;
+  for (const Point& centre : near_surface(input(), 0, 16)) {
+    std::vector<Point> nodes;
     for (int k = 0; k < 8; ++k)
       for (int j = 0; j < 8; ++j)
-        for (int i = 0; i < 8; ++i) nodes.push_back(centre + cell * Vector_3(i - 3.5, j - 3.5, k - 3.5));
+        for (int i = 0; i < 8; ++i) nodes.push_back(centre + cell * Vector(i - 3.5, j - 3.5, k - 3.5));
     bricks.push_back(std::move(nodes));
   }
   std::vector<double> values(bricks[0].size());
   std::size_t b = 0;
   for (auto _ : state) {
-    const std::vector<Point_3>& nodes = bricks[b++ % bricks.size()];
+    const std::vector<Point>& nodes = bricks[b++ % bricks.size()];
     f.evaluate_cluster(nodes.data(), nodes.size(), values.data());
     benchmark::DoNotOptimize(values.data());
   }
@@ -165,7 +165,7 @@ BENCHMARK(BM_mls_evaluate_brick)
 void BM_marching_cubes(benchmark::State& state) {
   const int n = int(state.range(0));
   Grid_3 grid;
-  grid.origin = Point_3(-1, -1, -1);
+  grid.origin = Point(-1, -1, -1);
   grid.cell_size = {2.0 / n, 2.0 / n, 2.0 / n};
   grid.cells = {n, n, n};
   Grid_values values(grid);

@@ -1,8 +1,20 @@
+# src/core reads as the pipeline: points (the cloud, its indexes and scales),
+# normals, fit (the implicit functions), grid (the band and its values),
+# mesh (marching cubes and clean-up), pipeline (reconstruct, Poisson); then
+# evaluation (metrics) and synthetic (shapes, the virtual scanner).
 add_library(mlsurf
   io/read_off.cpp io/read_obj.cpp io/read_xyz.cpp io/read_ply.cpp io/read_points.cpp io/write_files.cpp io/unfinished_outputs.cpp io/write_grid.cpp
-  core/point_cloud.cpp core/point_index.cpp core/statistics.cpp core/scale_estimation.cpp core/outliers.cpp core/weights.cpp core/constraints.cpp
-  core/mls_implicit_function.cpp core/shapes.cpp core/grid.cpp core/grid_values.cpp core/narrow_band.cpp
-  core/normals.cpp core/exterior_votes.cpp core/robust_fits.cpp core/site_kernel_dispatch.cpp core/cell_index.cpp core/hilbert_order.cpp core/mesh_sampling.cpp core/virtual_scan.cpp core/far_field_pockets.cpp core/winding_number.cpp core/marching_cubes.cpp core/mesh_topology.cpp core/post_process.cpp core/reconstruct.cpp core/poisson.cpp core/metrics.cpp core/peak_memory.cpp
+  core/points/point_cloud.cpp core/points/point_index.cpp core/points/cell_index.cpp core/points/hilbert_order.cpp
+  core/points/statistics.cpp core/points/scale_estimation.cpp core/points/outliers.cpp
+  core/normals/normals.cpp core/normals/exterior_votes.cpp core/normals/winding_consistency.cpp
+  core/fit/weights.cpp core/fit/constraints.cpp core/fit/mls_options.cpp core/fit/mls_construction.cpp
+  core/fit/local_fit.cpp core/fit/far_field.cpp core/fit/hole_cap.cpp core/fit/mls_implicit_function.cpp
+  core/fit/robust_fits.cpp core/fit/site_kernel_dispatch.cpp core/fit/winding_number.cpp
+  core/grid/grid.cpp core/grid/grid_values.cpp core/grid/narrow_band.cpp core/grid/far_field_pockets.cpp
+  core/mesh/marching_cubes.cpp core/mesh/mesh_topology.cpp core/mesh/post_process.cpp
+  core/pipeline/reconstruct.cpp core/pipeline/poisson.cpp core/pipeline/peak_memory.cpp
+  core/evaluation/metrics.cpp core/evaluation/mesh_sampling.cpp
+  core/synthetic/shapes.cpp core/synthetic/virtual_scan.cpp
 )
 add_library(mlsurf::mlsurf ALIAS mlsurf)
 target_include_directories(mlsurf PUBLIC
@@ -16,8 +28,8 @@ target_link_libraries(mlsurf PUBLIC CGAL::CGAL PRIVATE Eigen3::Eigen OpenMP::Ope
 # -Wno-psabi: vectors of four doubles pass between functions of one file only.
 target_compile_options(mlsurf PRIVATE -Wall -Wextra -fno-math-errno -Wno-psabi)
 
-# The site kernels (core/site_kernels.cpp), once per instruction set, each in
-# its own namespace; core/site_kernel_dispatch.cpp picks the widest the CPU
+# The site kernels (core/fit/site_kernels.cpp), once per instruction set, each in
+# its own namespace; core/fit/site_kernel_dispatch.cpp picks the widest the CPU
 # runs. Without CGAL's -frounding-math, and without template instances of
 # their own (-fno-implicit-templates), so no wider code can stand in for
 # another object's copy of an inline function. Only optimised builds get the
@@ -32,7 +44,7 @@ set(site_kernel_flags_baseline -Wno-psabi)  # its four-double vectors never cros
 set(site_kernel_flags_avx2 -mavx2 -mfma)
 set(site_kernel_flags_avx512 -mavx2 -mfma -mavx512f -mavx512vl -mavx512dq -mprefer-vector-width=512)
 foreach(set IN LISTS site_kernel_sets)
-  add_library(mlsurf_site_kernels_${set} OBJECT core/site_kernels.cpp)
+  add_library(mlsurf_site_kernels_${set} OBJECT core/fit/site_kernels.cpp)
   target_compile_definitions(mlsurf_site_kernels_${set} PRIVATE MLSURF_SITE_KERNELS_ISA=${set})
   target_include_directories(mlsurf_site_kernels_${set} PRIVATE ${PROJECT_SOURCE_DIR}/include)
   target_compile_options(mlsurf_site_kernels_${set} PRIVATE -Wall -Wextra -fno-math-errno -fno-rounding-math
@@ -50,7 +62,7 @@ install(TARGETS mlsurf EXPORT mlsurfTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # What mlsurf and mlsurf-view share: argument parsing, inputs, options.
-add_library(mlsurf_cli_common STATIC cli/arguments.cpp cli/outputs.cpp cli/input.cpp cli/reconstruction_options.cpp cli/normals.cpp)
+add_library(mlsurf_cli_common STATIC cli/arguments.cpp cli/outputs.cpp cli/input.cpp cli/run_options.cpp cli/normals.cpp)
 target_link_libraries(mlsurf_cli_common PUBLIC mlsurf)
 target_compile_options(mlsurf_cli_common PRIVATE -Wall -Wextra)
 
@@ -66,7 +78,7 @@ install(TARGETS mlsurf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(MLSURF_BUILD_VIEWER)
   add_library(mlsurf_viewer STATIC viewer/pipeline.cpp viewer/background_worker.cpp viewer/scene.cpp
     viewer/camera.cpp viewer/renderer.cpp viewer/gl_context.cpp viewer/picture.cpp viewer/viewer_app.cpp)
-  target_link_libraries(mlsurf_viewer PUBLIC mlsurf Eigen3::Eigen PkgConfig::MLSURF_VIEWER_DEPS Threads::Threads)
+  target_link_libraries(mlsurf_viewer PUBLIC mlsurf_cli_common Eigen3::Eigen PkgConfig::MLSURF_VIEWER_DEPS Threads::Threads)
   target_include_directories(mlsurf_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})  # "viewer/scene.h", for its tests
   target_compile_options(mlsurf_viewer PRIVATE -Wall -Wextra)
   add_executable(mlsurf_view_cli cli/view_main.cpp cli/view.cpp)

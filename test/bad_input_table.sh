@@ -108,6 +108,7 @@ awk 'NR % 2 { $4 = -$4; $5 = -$5; $6 = -$6 } { print }' "$in/tet_sample.xyz" > "
 awk '{ print $1, $2, $3, 0, 0, 0 }' "$in/tet_sample.xyz" > "$in/zero_normals.xyz"
 awk '{ print $1, $2, $3, $4 * 10, $5 * 10, $6 * 10 }' "$in/tet_sample.xyz" > "$in/long_normals.xyz"
 { cat "$in/tet_sample.xyz"; moved 1 20; } > "$in/far_clusters.xyz"
+{ cat "$in/tet_sample.xyz"; moved 1 1e7; } > "$in/very_far_clusters.xyz"
 awk '{ print $1, $2, $3 }' "$in/tet_sample.xyz" > "$in/no_normals.xyz"
 
 # --- malformed files ----------------------------------------------------
@@ -156,6 +157,7 @@ row half_flipped_normals 0 "warning: .*inconsistently oriented.*--estimate-norma
 row zero_normals fail "normal" -- reconstruct "$in/zero_normals.xyz" -o m.ply
 row long_normals 0 "genus 0" -- reconstruct "$in/long_normals.xyz" -o m.ply
 row far_clusters 0 "2 components" -- reconstruct "$in/far_clusters.xyz" -o m.ply
+row very_far_clusters fail "lie on a line .*clusters farther apart" -- reconstruct "$in/very_far_clusters.xyz" -o m.ply
 row no_normals fail "estimate-normals" -- reconstruct "$in/no_normals.xyz" -o m.ply
 row normals_too_few fail "needs more than 12 points" -- normals "$in/one.xyz" -o n.ply
 

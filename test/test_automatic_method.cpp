@@ -32,7 +32,7 @@ TEST(AutomaticMethod, ExactSamplesGetConstraintMlsUnchanged) {
   constraint.method = Method::constraint;
   const Mls_implicit_function_3 explicit_constraint(cloud, constraint);
   EXPECT_EQ(automatic.radius(), explicit_constraint.radius()) << "no noise, no larger radius";
-  for (const Point_3& x : {Point_3(1.4, 0, 0), Point_3(0.3, 0.9, 0.1), Point_3(0, 0, 0)})
+  for (const Point& x : {Point(1.4, 0, 0), Point(0.3, 0.9, 0.1), Point(0, 0, 0)})
     EXPECT_EQ(automatic(x), explicit_constraint(x)) << "the same function, bit for bit";
 }
 

@@ -12,17 +12,17 @@ using internal::Cell_index;
 
 namespace {
 
-std::vector<Point_3> random_points(std::size_t n, unsigned seed, double scale = 1) {
+std::vector<Point> random_points(std::size_t n, unsigned seed, double scale = 1) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-scale, scale);
-  std::vector<Point_3> p;
+  std::vector<Point> p;
   for (std::size_t i = 0; i < n; ++i) p.emplace_back(u(rng), u(rng), u(rng));
   return p;
 }
 
 // Every query's result is the brute-force ball, as indices of the index's
 // own order, ascending; any_within agrees; order() is a permutation.
-void expect_brute_force(const std::vector<Point_3>& points, double cell, const std::vector<Point_3>& queries,
+void expect_brute_force(const std::vector<Point>& points, double cell, const std::vector<Point>& queries,
                         double r) {
   for (bool scan : {false, true}) {
     const Cell_index index(points, cell, scan);
@@ -32,7 +32,7 @@ void expect_brute_force(const std::vector<Point_3>& points, double cell, const s
     std::sort(order.begin(), order.end());
     for (std::size_t i = 0; i < order.size(); ++i) ASSERT_EQ(order[i], i);
     std::vector<std::size_t> found;
-    for (const Point_3& q : queries) {
+    for (const Point& q : queries) {
       std::vector<std::size_t> expected;
       for (std::size_t i = 0; i < index.size(); ++i)
         if (CGAL::squared_distance(index.point(i), q) < r * r) expected.push_back(i);
@@ -48,14 +48,14 @@ void expect_brute_force(const std::vector<Point_3>& points, double cell, const s
 TEST(CellIndex, MatchesBruteForceAtEveryCellSize) {
   const auto points = random_points(3000, 1);
   auto queries = random_points(200, 2, 1.3);  // some outside the points' box
-  queries.push_back(Point_3(10, -10, 5));     // far outside
+  queries.push_back(Point(10, -10, 5));     // far outside
   for (double cell : {0.01, 0.1, 0.35, 1.0, 5.0}) expect_brute_force(points, cell, queries, 0.2);
 }
 
 TEST(CellIndex, DegenerateClouds) {
   const auto queries = random_points(100, 3, 0.6);
-  std::vector<Point_3> planar, line, same(50, Point_3(0.25, 0.25, 0.25));
-  for (const Point_3& p : random_points(1000, 4, 0.5)) planar.emplace_back(p.x(), p.y(), 0.0), line.emplace_back(p.x(), 0.0, 0.0);
+  std::vector<Point> planar, line, same(50, Point(0.25, 0.25, 0.25));
+  for (const Point& p : random_points(1000, 4, 0.5)) planar.emplace_back(p.x(), p.y(), 0.0), line.emplace_back(p.x(), 0.0, 0.0);
   for (const auto* cloud : {&planar, &line, &same}) {
     expect_brute_force(*cloud, 0.05, queries, 0.3);
     expect_brute_force(*cloud, 0.0, queries, 0.3);  // no usable cell size: one cell

@@ -46,11 +46,11 @@ void expect_same_mesh(const Mesh& mesh, const Triangle_mesh& reference) {
 
 TEST(CgalEntryPoints, PairsWithPropertyMapsGiveTheSameMeshAndItsNormals) {
   const Reconstruction reference = reconstruct_surface(make_point_cloud(torus().points, torus().normals));
-  using Pair = std::pair<Point_3, Vector_3>;
+  using Pair = std::pair<Point, Vector>;
   std::vector<Pair> points;
   for (std::size_t i = 0; i < torus().size(); ++i) points.emplace_back(torus().points[i], 3.0 * torus().normals[i]);
-  CGAL::Surface_mesh<Point_3> mesh;
-  auto normals = mesh.add_property_map<CGAL::Surface_mesh<Point_3>::Vertex_index, Vector_3>("v:normal").first;
+  CGAL::Surface_mesh<Point> mesh;
+  auto normals = mesh.add_property_map<CGAL::Surface_mesh<Point>::Vertex_index, Vector>("v:normal").first;
   EXPECT_TRUE(mls_surface_reconstruction(points, mesh,
                                          CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Pair>())
                                              .normal_map(CGAL::Second_of_pair_property_map<Pair>())
@@ -62,12 +62,12 @@ TEST(CgalEntryPoints, PairsWithPropertyMapsGiveTheSameMeshAndItsNormals) {
 
 TEST(CgalEntryPoints, PointSetWithAndWithoutNormals) {
   const Reconstruction reference = reconstruct_surface(make_point_cloud(torus().points, torus().normals));
-  CGAL::Point_set_3<Point_3, Vector_3> with_normals(true), without_normals;
+  CGAL::Point_set_3<Point, Vector> with_normals(true), without_normals;
   for (std::size_t i = 0; i < torus().size(); ++i) {
     with_normals.insert(torus().points[i], torus().normals[i]);
     without_normals.insert(torus().points[i]);
   }
-  CGAL::Surface_mesh<Point_3> mesh, estimated;
+  CGAL::Surface_mesh<Point> mesh, estimated;
   EXPECT_TRUE(mls_surface_reconstruction(with_normals, mesh));
   expect_same_mesh(mesh, reference.mesh);
   EXPECT_TRUE(mls_surface_reconstruction(without_normals, estimated));  // normals estimated and oriented
@@ -82,8 +82,8 @@ TEST(CgalEntryPoints, SimpleCartesianPointsWithoutAWrapper) {
   using Pair = std::pair<K::Point_3, K::Vector_3>;
   std::vector<Pair> points;
   for (std::size_t i = 0; i < torus().size(); ++i) {
-    const Point_3& p = torus().points[i];
-    const Vector_3& n = torus().normals[i];
+    const Point& p = torus().points[i];
+    const Vector& n = torus().normals[i];
     points.emplace_back(K::Point_3(p.x(), p.y(), p.z()), K::Vector_3(n.x(), n.y(), n.z()));
   }
   const CGAL::First_of_pair_property_map<Pair> point_map;
@@ -94,7 +94,7 @@ TEST(CgalEntryPoints, SimpleCartesianPointsWithoutAWrapper) {
   const Point_cloud given = make_point_cloud(torus().points, torus().normals);
   const Mls_implicit_function_3 reference(given);
   for (const Pair& p : points) {
-    const Point_3 q(p.first.x() + 0.01, p.first.y(), p.first.z());
+    const Point q(p.first.x() + 0.01, p.first.y(), p.first.z());
     ASSERT_EQ(f(K::Point_3(q.x(), q.y(), q.z())), reference(q));  // the same function, any kernel's points
   }
   EXPECT_LT(f(f.get_inner_point()), 0);
@@ -105,31 +105,31 @@ TEST(CgalEntryPoints, SimpleCartesianPointsWithoutAWrapper) {
 }
 
 TEST(CgalEntryPoints, APointCloudKeepsItsRules) {
-  const Point_cloud c = make_point_cloud({Point_3(0, 0, 0), Point_3(1, 0, 0), Point_3(0, 1, 0)},
-                                         {Vector_3(0, 0, 10), Vector_3(0, 0, 0), Vector_3(NAN, 0, 1)});
-  EXPECT_EQ(c.normals[0], Vector_3(0, 0, 1));
+  const Point_cloud c = make_point_cloud({Point(0, 0, 0), Point(1, 0, 0), Point(0, 1, 0)},
+                                         {Vector(0, 0, 10), Vector(0, 0, 0), Vector(NAN, 0, 1)});
+  EXPECT_EQ(c.normals[0], Vector(0, 0, 1));
   EXPECT_EQ(c.normals[1], CGAL::NULL_VECTOR);
   EXPECT_EQ(c.normals[2], CGAL::NULL_VECTOR);
   EXPECT_EQ(c.invalid_normals, 2u);
-  EXPECT_THROW(make_point_cloud({Point_3(0, 0, 0), Point_3(1, 0, 0)}, {Vector_3(0, 0, 1)}), Error);
+  EXPECT_THROW(make_point_cloud({Point(0, 0, 0), Point(1, 0, 0)}, {Vector(0, 0, 1)}), Error);
   // Duplicates merge into the first, with the mean normal; where the
   // normals cancel, the first one's.
-  Point_cloud d = make_point_cloud({Point_3(1, 0, 0), Point_3(0, 0, 0), Point_3(1, 0, 0), Point_3(0, 0, 0)},
-                                   {Vector_3(1, 0, 0), Vector_3(0, 0, 1), Vector_3(0, 1, 0), Vector_3(0, 0, -1)});
+  Point_cloud d = make_point_cloud({Point(1, 0, 0), Point(0, 0, 0), Point(1, 0, 0), Point(0, 0, 0)},
+                                   {Vector(1, 0, 0), Vector(0, 0, 1), Vector(0, 1, 0), Vector(0, 0, -1)});
   EXPECT_EQ(merge_duplicate_points(d), 2u);
   ASSERT_EQ(d.size(), 2u);
-  EXPECT_EQ(d.points[0], Point_3(1, 0, 0));
+  EXPECT_EQ(d.points[0], Point(1, 0, 0));
   EXPECT_NEAR(d.normals[0].x(), std::sqrt(0.5), 1e-15);
   EXPECT_NEAR(d.normals[0].y(), std::sqrt(0.5), 1e-15);
-  EXPECT_EQ(d.normals[1], Vector_3(0, 0, 1));
+  EXPECT_EQ(d.normals[1], Vector(0, 0, 1));
   EXPECT_EQ(merge_duplicate_points(d), 0u);
   const double inf = std::numeric_limits<double>::infinity();
-  EXPECT_THROW(make_point_cloud({Point_3(0, 0, 0), Point_3(inf, 0, 0)}), Error);
+  EXPECT_THROW(make_point_cloud({Point(0, 0, 0), Point(inf, 0, 0)}), Error);
   // The entry points refuse what reconstruct_surface() refuses.
-  std::vector<std::pair<Point_3, Vector_3>> two = {{Point_3(0, 0, 0), Vector_3(0, 0, 1)},
-                                                   {Point_3(1, 0, 0), Vector_3(0, 0, 1)}};
-  CGAL::Surface_mesh<Point_3> mesh;
-  using Pair = std::pair<Point_3, Vector_3>;
+  std::vector<std::pair<Point, Vector>> two = {{Point(0, 0, 0), Vector(0, 0, 1)},
+                                                   {Point(1, 0, 0), Vector(0, 0, 1)}};
+  CGAL::Surface_mesh<Point> mesh;
+  using Pair = std::pair<Point, Vector>;
   EXPECT_THROW(mls_surface_reconstruction(two, mesh,
                                           CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Pair>())
                                               .normal_map(CGAL::Second_of_pair_property_map<Pair>())),

@@ -31,7 +31,7 @@ TEST(CgalMesher, MeshesTheMlsSphereClosedAndClose) {
   const CGAL::Surface_mesh_default_criteria_3<Tr> criteria(30.0, 0.1, 0.01);
   CGAL::make_surface_mesh(complex, surface, criteria, CGAL::Manifold_tag());
 
-  CGAL::Surface_mesh<Point_3> sm;
+  CGAL::Surface_mesh<Point> sm;
   CGAL::facets_in_complex_2_to_triangle_mesh(complex, sm);
   Triangle_mesh mesh;
   for (auto v : sm.vertices()) mesh.vertices.push_back(sm.point(v));
@@ -46,5 +46,5 @@ TEST(CgalMesher, MeshesTheMlsSphereClosedAndClose) {
   EXPECT_TRUE(topology.closed()) << topology.summary();
   EXPECT_TRUE(topology.manifold()) << topology.summary();
   EXPECT_EQ(topology.genus(), 0);
-  for (const Point_3& p : mesh.vertices) EXPECT_NEAR(std::sqrt((p - CGAL::ORIGIN).squared_length()), 1.0, 0.01);
+  for (const Point& p : mesh.vertices) EXPECT_NEAR(std::sqrt((p - CGAL::ORIGIN).squared_length()), 1.0, 0.01);
 }

@@ -12,12 +12,12 @@ using mlsurf::test::cube_grid;
 
 namespace {
 
-double length(const Point_3& x) { return std::sqrt((x - CGAL::ORIGIN).squared_length()); }
+double length(const Point& x) { return std::sqrt((x - CGAL::ORIGIN).squared_length()); }
 
 // A sphere of radius 0.5 whose sites reach 0.2 from it, with a spurious
 // negative blob of radius `blob` centred 0.85 from the origin, out of reach.
-double sphere_and_blob(const Point_3& x, double blob) {
-  return std::min(length(x) - 0.5, std::sqrt(CGAL::squared_distance(x, Point_3(0.85, 0, 0))) - blob);
+double sphere_and_blob(const Point& x, double blob) {
+  return std::min(length(x) - 0.5, std::sqrt(CGAL::squared_distance(x, Point(0.85, 0, 0))) - blob);
 }
 
 Grid_values sphere_with_blob(double blob) {
@@ -30,7 +30,7 @@ Grid_values sphere_with_blob(double blob) {
   return values;
 }
 
-bool out_of_reach(const Point_3& x) { return std::abs(length(x) - 0.5) >= 0.2; }
+bool out_of_reach(const Point& x) { return std::abs(length(x) - 0.5) >= 0.2; }
 
 }  // namespace
 
@@ -47,7 +47,7 @@ TEST(FarFieldPockets, ABlobOutOfReachIsTurnedAndTheSurfaceKept) {
       for (int i = 0; i <= 48; ++i) {
         float v, w;
         values.value(i, j, k, v), before.value(i, j, k, w);
-        const Point_3 x = grid.node(i, j, k);
+        const Point x = grid.node(i, j, k);
         if (!out_of_reach(x)) EXPECT_EQ(v, w) << "changed near the sites";
         else EXPECT_EQ(v < 0, length(x) < 0.5) << "a sign out of reach is not the sphere's";
       }
@@ -82,7 +82,7 @@ TEST(FarFieldPockets, KeptBricksAreLeftAlone) {
   for (int k = 0; k <= 48; ++k)  // the bricks of the nodes within a cell of the blob
     for (int j = 0; j <= 48; ++j)
       for (int i = 0; i <= 48; ++i)
-        if (CGAL::squared_distance(grid.node(i, j, k), Point_3(0.85, 0, 0)) < 0.15 * 0.15)
+        if (CGAL::squared_distance(grid.node(i, j, k), Point(0.85, 0, 0)) < 0.15 * 0.15)
           kept.push_back(Grid_values::brick_key(i / Grid_values::brick, j / Grid_values::brick, k / Grid_values::brick));
   ASSERT_FALSE(kept.empty());
   std::sort(kept.begin(), kept.end());
@@ -101,7 +101,7 @@ TEST(FarFieldPockets, BordersWithinReachGetExactEnds) {
   // sign change. With every magnitude scrambled (as the octree leaves the
   // nodes it interpolates), the evaluator gives both ends of each such edge
   // their exact values, the turned end negated, as on the exact grid.
-  const auto evaluate = [](const Point_3* xs, std::size_t n, double* out) {
+  const auto evaluate = [](const Point* xs, std::size_t n, double* out) {
     for (std::size_t i = 0; i < n; ++i) out[i] = sphere_and_blob(xs[i], 0.2);
   };
   Grid_values exact = sphere_with_blob(0.2), scrambled = exact;

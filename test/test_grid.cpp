@@ -14,8 +14,8 @@ using namespace mlsurf;
 namespace {
 
 // Every point lies at least `margin` inside the grid's box.
-void expect_inside(const Grid_3& grid, const std::vector<Point_3>& points, double margin) {
-  for (const Point_3& p : points) {
+void expect_inside(const Grid_3& grid, const std::vector<Point>& points, double margin) {
+  for (const Point& p : points) {
     const auto g = grid.to_grid(p);
     for (int a = 0; a < 3; ++a) {
       EXPECT_GE(g[a] * grid.cell_size[a], margin - 1e-9);
@@ -36,7 +36,7 @@ TEST(Grid, AxisAlignedWithResolutionAlongLongestSide) {
   EXPECT_EQ(grid.cell_size[0], grid.cell_size[1]);
   EXPECT_EQ(grid.cells[0], 42);  // plus one padding cell each side
   expect_inside(grid, cloud.points, 0.3);
-  EXPECT_EQ(grid.node(2, 3, 4), grid.origin + Vector_3(2 * grid.cell_size[0], 3 * grid.cell_size[1], 4 * grid.cell_size[2]));
+  EXPECT_EQ(grid.node(2, 3, 4), grid.origin + Vector(2 * grid.cell_size[0], 3 * grid.cell_size[1], 4 * grid.cell_size[2]));
 }
 
 TEST(Grid, PerAxisAndCellSize) {
@@ -58,14 +58,14 @@ TEST(Grid, PcaFrameIsRightHandedAndTight) {
   // A long thin box, rotated: the PCA frame follows it.
   const Point_cloud box = sample_shape(*make_box(3, 1, 0.3), {3000, 3});
   const double c = std::cos(0.6), s = std::sin(0.6);
-  std::vector<Point_3> rotated;
-  for (const Point_3& p : box.points) rotated.emplace_back(c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z());
+  std::vector<Point> rotated;
+  for (const Point& p : box.points) rotated.emplace_back(c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z());
   Grid_options o;
   o.alignment = Grid_options::Alignment::pca;
   o.resolution = {64, 0, 0};
   const Grid_3 grid = make_grid(rotated, o, 0.1, 0.05);
   EXPECT_NEAR(CGAL::cross_product(grid.axes[0], grid.axes[1]) * grid.axes[2], 1.0, 1e-12);
-  EXPECT_NEAR(std::abs(grid.axes[0] * Vector_3(c, s, 0)), 1.0, 1e-3);
+  EXPECT_NEAR(std::abs(grid.axes[0] * Vector(c, s, 0)), 1.0, 1e-3);
   expect_inside(grid, rotated, 0.1);
   Grid_options axis = o;
   axis.alignment = Grid_options::Alignment::axis;
@@ -100,7 +100,7 @@ TEST(Grid, ReachCropsToTheDataOnTheSameLattice) {
   const double margin = 0.3, reach = 0.04;
   const Grid_3 full = make_grid(cloud.points, o, margin, 0.05), cropped = make_grid(cloud.points, o, margin, 0.05, reach);
   std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (const Point_3& p : cloud.points) {
+  for (const Point& p : cloud.points) {
     const auto g = cropped.to_grid(p);
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], g[a]), hi[a] = std::max(hi[a], g[a]);
   }

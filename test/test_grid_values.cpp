@@ -13,7 +13,7 @@ using mlsurf::test::cube_grid;
 namespace {
 
 // f = slope · (|x| − 0.7): a sphere whose |∇f| is `slope`.
-double steep_sphere(const Point_3& x, double slope) {
+double steep_sphere(const Point& x, double slope) {
   return slope * (std::sqrt((x - CGAL::ORIGIN).squared_length()) - 0.7);
 }
 
@@ -28,7 +28,7 @@ TEST(GridValues, EdgesThatChangeSignHaveExactEnds) {
   Grid_values values(grid);
   values.allocate_all();
   std::atomic<std::size_t> calls{0};
-  const Cluster_evaluator evaluate = [&](const Point_3* xs, std::size_t n, double* out) {
+  const Cluster_evaluator evaluate = [&](const Point* xs, std::size_t n, double* out) {
     calls += n;
     for (std::size_t i = 0; i < n; ++i) out[i] = steep_sphere(xs[i], slope);
   };
@@ -58,7 +58,7 @@ TEST(GridValues, EdgesThatChangeSignHaveExactEnds) {
 
 TEST(GridValues, SameValuesWithOneAndTwoThreads) {
   const Grid_3 grid = cube_grid(1.0, 40);
-  const Cluster_evaluator evaluate = [](const Point_3* xs, std::size_t n, double* out) {
+  const Cluster_evaluator evaluate = [](const Point* xs, std::size_t n, double* out) {
     for (std::size_t i = 0; i < n; ++i) out[i] = steep_sphere(xs[i], 3);
   };
   Grid_values one(grid), two(grid);

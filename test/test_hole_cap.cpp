@@ -25,14 +25,14 @@ using namespace mlsurf;
 namespace {
 
 // w(x) as the plain sum over every point (areas from the same 8th neighbour).
-double brute_force_winding(const Point_cloud& cloud, const Point_3& x) {
+double brute_force_winding(const Point_cloud& cloud, const Point& x) {
   const Point_index index(cloud.points, Point_index::Search::brute_force);
   double w = 0;
   std::vector<std::size_t> nn;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     index.k_nearest(cloud.points[i], 9, nn);
     const double area = M_PI * CGAL::squared_distance(cloud.points[i], cloud.points[nn.back()]) / 8;
-    const Vector_3 r = cloud.points[i] - x;
+    const Vector r = cloud.points[i] - x;
     const double rho = r.squared_length() + area / M_PI;
     w += area * (r * cloud.normals[i]) / (4 * M_PI * rho * std::sqrt(rho));
   }
@@ -81,20 +81,20 @@ Mls_options no_cap() {
 }
 
 // ∇f(x) against central differences of f, step 1e-6.
-void expect_gradient_near_central_differences(const Mls_implicit_function_3& f, const Point_3& x) {
-  Vector_3 g;
+void expect_gradient_near_central_differences(const Mls_implicit_function_3& f, const Point& x) {
+  Vector g;
   f.value_and_gradient(x, &g);
   const double e = 1e-6;
   for (int a = 0; a < 3; ++a) {
-    const Vector_3 step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
+    const Vector step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
     EXPECT_NEAR(g[a], (f(x + step) - f(x - step)) / (2 * e), 0.02 + 0.02 * std::abs(g[a])) << x << " axis " << a;
   }
 }
 
 // The vertices with |z| below `z`, sorted.
-std::vector<Point_3> vertices_below(const Triangle_mesh& mesh, double z) {
-  std::vector<Point_3> out;
-  for (const Point_3& p : mesh.vertices)
+std::vector<Point> vertices_below(const Triangle_mesh& mesh, double z) {
+  std::vector<Point> out;
+  for (const Point& p : mesh.vertices)
     if (std::abs(p.z()) < z) out.push_back(p);
   std::sort(out.begin(), out.end());
   return out;
@@ -111,7 +111,7 @@ Point_cloud sphere_open_above(double top) {
 
 double max_abs_z(const Triangle_mesh& mesh) {
   double z = 0;
-  for (const Point_3& p : mesh.vertices) z = std::max(z, std::abs(p.z()));
+  for (const Point& p : mesh.vertices) z = std::max(z, std::abs(p.z()));
   return z;
 }
 
@@ -127,14 +127,14 @@ TEST(WindingNumber, InsideOneOutsideZeroAndNearBruteForce) {
   const auto sphere = make_sphere();
   const Point_cloud cloud = sample_shape(*sphere, {4000, 3});
   const internal::Winding_number w = winding_number(cloud);
-  EXPECT_NEAR(w(Point_3(0, 0, 0)), 1.0, 0.25);
-  EXPECT_NEAR(w(Point_3(0.3, -0.2, 0.4)), 1.0, 0.25);
-  EXPECT_NEAR(w(Point_3(2, 1, 0)), 0.0, 0.02);
-  EXPECT_NEAR(w(Point_3(0, 0, -1.3)), 0.0, 0.05);
+  EXPECT_NEAR(w(Point(0, 0, 0)), 1.0, 0.25);
+  EXPECT_NEAR(w(Point(0.3, -0.2, 0.4)), 1.0, 0.25);
+  EXPECT_NEAR(w(Point(2, 1, 0)), 0.0, 0.02);
+  EXPECT_NEAR(w(Point(0, 0, -1.3)), 0.0, 0.05);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1.6, 1.6);
   for (int q = 0; q < 40; ++q) {
-    const Point_3 x(u(rng), u(rng), u(rng));
+    const Point x(u(rng), u(rng), u(rng));
     EXPECT_NEAR(w(x), brute_force_winding(cloud, x), 0.08) << x;
   }
 }
@@ -148,13 +148,13 @@ TEST(WindingNumber, ABatchHasTheBitsOfSingleQueries) {
   const internal::Winding_number w = winding_number(cloud);
   std::mt19937 rng(6);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
-  std::vector<Point_3> xs;
+  std::vector<Point> xs;
   for (int q = 0; q < 37; ++q) xs.emplace_back(u(rng), u(rng), 0.3 * u(rng));
   std::vector<double> batch(xs.size());
-  std::vector<Vector_3> gradients(xs.size());
+  std::vector<Vector> gradients(xs.size());
   w.evaluate(xs.data(), xs.size(), batch.data(), gradients.data());
   for (std::size_t q = 0; q < xs.size(); ++q) {
-    Vector_3 g;
+    Vector g;
     EXPECT_EQ(batch[q], w(xs[q], &g)) << xs[q];
     EXPECT_EQ(gradients[q], g) << xs[q];
     std::vector<double> rest(xs.size() - q);  // the same query in another lane
@@ -166,7 +166,7 @@ TEST(WindingNumber, ABatchHasTheBitsOfSingleQueries) {
 TEST(WindingNumber, SameBitsAtAnyThreadCount) {
   const auto torus = make_torus();
   const Point_cloud cloud = sample_shape(*torus, {20000, 7});
-  std::vector<Point_3> probes;
+  std::vector<Point> probes;
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> u(-1.8, 1.8);
   for (int q = 0; q < 200; ++q) probes.emplace_back(u(rng), u(rng), u(rng) / 3);
@@ -175,7 +175,7 @@ TEST(WindingNumber, SameBitsAtAnyThreadCount) {
     const Scoped_team_size team(threads);
     const internal::Winding_number w = winding_number(cloud);
     std::vector<double> values;
-    for (const Point_3& x : probes) values.push_back(w(x));
+    for (const Point& x : probes) values.push_back(w(x));
     if (first.empty()) first = values;
     for (std::size_t q = 0; q < probes.size(); ++q) ASSERT_EQ(values[q], first[q]) << threads << " threads, " << probes[q];
   }
@@ -188,12 +188,12 @@ TEST(WindingNumber, GradientMatchesCentralDifferences) {
   std::mt19937 rng(6);
   std::uniform_real_distribution<double> u(-1.8, 1.8);
   for (int q = 0; q < 40; ++q) {
-    const Point_3 x(u(rng), u(rng), u(rng) / 3);
-    Vector_3 g;
+    const Point x(u(rng), u(rng), u(rng) / 3);
+    Vector g;
     w(x, &g);
     const double e = 1e-6;
     for (int a = 0; a < 3; ++a) {
-      const Vector_3 step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
+      const Vector step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
       // The traversal is fixed per point, so tiny steps can switch a node
       // between its expansion and its points: a loose tolerance.
       EXPECT_NEAR(g[a], (w(x + step) - w(x - step)) / (2 * e), 1e-3 + 0.02 * std::abs(g[a])) << x << " axis " << a;
@@ -214,7 +214,7 @@ TEST(HoleCap, ClosesAnOpenTubeNearItsEnds) {
     const auto ball = make_sphere(0.05);
     const Point_cloud samples = sample_shape(*ball, {200, 9});
     for (std::size_t i = 0; i < samples.size(); ++i) {
-      tube.points.push_back(samples.points[i] + Vector_3(0.6, 0, end));
+      tube.points.push_back(samples.points[i] + Vector(0.6, 0, end));
       tube.normals.push_back(samples.normals[i]);
     }
   }
@@ -235,8 +235,8 @@ TEST(HoleCap, ClosesAnOpenTubeNearItsEnds) {
   auto error = [&](const Triangle_mesh& mesh, double& worst) {
     double sum = 0;
     worst = 0;
-    const std::vector<Point_3> walls = vertices_below(mesh, 1.3);
-    for (const Point_3& p : walls) {
+    const std::vector<Point> walls = vertices_below(mesh, 1.3);
+    for (const Point& p : walls) {
       sum += std::abs(box->signed_distance(p));
       worst = std::max(worst, std::abs(box->signed_distance(p)));
     }
@@ -245,8 +245,8 @@ TEST(HoleCap, ClosesAnOpenTubeNearItsEnds) {
   double worst_with = 0, worst_without = 0;
   EXPECT_LE(error(with.mesh, worst_with), error(without.mesh, worst_without));
   EXPECT_LE(worst_with, worst_without);
-  const std::vector<Point_3> a = vertices_below(with.mesh, 1.3), b = vertices_below(without.mesh, 1.3);
-  std::vector<Point_3> moved;
+  const std::vector<Point> a = vertices_below(with.mesh, 1.3), b = vertices_below(without.mesh, 1.3);
+  std::vector<Point> moved;
   std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(moved));
   EXPECT_LT(moved.size(), a.size() / 1000);
 }
@@ -270,7 +270,7 @@ TEST(HoleCap, ClosesHolesWiderThanTheBand) {
   const double ball = 4 * M_PI / 3;
   EXPECT_GT(test::signed_volume(r.mesh), 0.95 * ball);
   EXPECT_LT(test::signed_volume(r.mesh), 1.05 * ball);
-  for (const Point_3& p : r.mesh.vertices) {
+  for (const Point& p : r.mesh.vertices) {
     const double radial = std::sqrt((p - CGAL::ORIGIN).squared_length());
     if (p.z() < 0.7) ASSERT_LT(std::abs(radial - 1), 0.02) << p;  // where sampled: the sphere
     ASSERT_LT(p.z(), 1.3) << p;
@@ -288,13 +288,13 @@ TEST(HoleCap, AnOpeningAtTheDataEdgeClosesFlatThere) {
   ASSERT_TRUE(r.report.topology.watertight()) << r.report.topology.summary();
   const double cell = r.values->grid().cell_size[2];
   double top = -1;
-  for (const Point_3& p : r.mesh.vertices) top = std::max(top, p.z());
+  for (const Point& p : r.mesh.vertices) top = std::max(top, p.z());
   EXPECT_GT(top, 0.8);
   EXPECT_LT(top, 0.8 + r.report.mean_spacing + 2 * cell);
   // Flat: every vertex above the rim and a cell inside the sphere lies on
   // the cut, within half a cell of its top (the mirrored nodes' values).
   std::size_t on_cut = 0;
-  for (const Point_3& p : r.mesh.vertices)
+  for (const Point& p : r.mesh.vertices)
     if (p.z() > 0.8 && (p - CGAL::ORIGIN).squared_length() < (1 - cell) * (1 - cell)) {
       ++on_cut;
       ASSERT_GT(p.z(), top - 0.5 * cell) << p;
@@ -314,7 +314,7 @@ TEST(HoleCap, OutliersGrowNoPhantomShells) {
   const Reconstruction r = reconstruct_surface(cloud, o);
   EXPECT_EQ(r.report.topology.genus(), 0) << r.report.topology.summary();
   double worst = 0;
-  for (const Point_3& p : r.mesh.vertices) worst = std::max(worst, std::abs(sphere->signed_distance(p)));
+  for (const Point& p : r.mesh.vertices) worst = std::max(worst, std::abs(sphere->signed_distance(p)));
   EXPECT_LT(worst, 0.05);
 }
 
@@ -337,7 +337,7 @@ TEST(HoleCap, GradientMatchesCentralDifferencesWhereItCaps) {
   const Mls_implicit_function_3 fit(tube, open);
   int capped = 0;
   for (double z = 1.52; z < 1.8; z += 0.02) {
-    const Point_3 x(0.02, -0.01, z);  // near the axis, away from the walls' extension (f = 0)
+    const Point x(0.02, -0.01, z);  // near the axis, away from the walls' extension (f = 0)
     if (f(x) == fit(x)) continue;
     ++capped;
     EXPECT_GT(f(x), fit(x));
@@ -355,7 +355,7 @@ TEST(HoleCap, NegativeGivesTheSignsOfTheFunction) {
   const Mls_implicit_function_3 f(tube);
   std::mt19937 random(12);
   std::uniform_real_distribution<double> across(-0.6, 0.6), along(-2.5, 2.5);
-  std::vector<Point_3> xs;
+  std::vector<Point> xs;
   for (int i = 0; i < 4000; ++i) xs.emplace_back(across(random), across(random), along(random));
   std::vector<char> inside;
   f.negative(xs, inside);
@@ -381,16 +381,16 @@ TEST(HoleCap, FillsOutsidePocketsInsideTheSolid) {
   ASSERT_GT(margin, 0);
   int pocket = 0;
   for (double x = 1.5 * margin; x < 0.5; x += 0.02) {
-    const Point_3 p(x, 0.01, -0.01);
+    const Point p(x, 0.01, -0.01);
     pocket += fit(p) > 0;
     EXPECT_LT(f(p), 0) << p;
   }
   EXPECT_GT(pocket, 3);  // the fit did grow the pocket
   const Mls_implicit_function_3 cap_only(cloud, cap_without_fill());  // the hole cap alone leaves it
-  EXPECT_EQ(cap_only(Point_3(0.3, 0.01, -0.01)), fit(Point_3(0.3, 0.01, -0.01)));
+  EXPECT_EQ(cap_only(Point(0.3, 0.01, -0.01)), fit(Point(0.3, 0.01, -0.01)));
   // Near the data nothing changes: the disc's own zero set stays.
   for (double x = -0.3 * margin; x <= 0.3 * margin; x += 0.1 * margin) {
-    const Point_3 p(x, 0.02, 0.01);
+    const Point p(x, 0.02, 0.01);
     EXPECT_EQ(f(p), fit(p)) << p;
   }
 }
@@ -400,7 +400,7 @@ TEST(HoleCap, GradientMatchesCentralDifferencesWhereItFills) {
   const Mls_implicit_function_3 f(cloud), fit(cloud, no_cap());
   int filled = 0;
   for (double x = 0.15; x < 0.5; x += 0.03) {
-    const Point_3 p(x, 0.013, -0.007);
+    const Point p(x, 0.013, -0.007);
     if (f(p) == fit(p)) continue;
     ++filled;
     EXPECT_LT(f(p), fit(p));

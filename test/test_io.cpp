@@ -31,7 +31,7 @@ Point_cloud random_cloud(std::size_t n, bool normals) {
   for (std::size_t i = 0; i < n; ++i) {
     c.points.emplace_back(u(rng), u(rng), u(rng));
     if (normals) {
-      Vector_3 v(u(rng), u(rng), u(rng) + 10);
+      Vector v(u(rng), u(rng), u(rng) + 10);
       c.normals.push_back(v / std::sqrt(v.squared_length()));
     }
   }
@@ -40,7 +40,7 @@ Point_cloud random_cloud(std::size_t n, bool normals) {
 
 Triangle_mesh tetrahedron() {
   Triangle_mesh m;
-  m.vertices = {Point_3(0, 0, 0), Point_3(1, 0, 0), Point_3(0, 1, 0), Point_3(0, 0, 1)};
+  m.vertices = {Point(0, 0, 0), Point(1, 0, 0), Point(0, 1, 0), Point(0, 0, 1)};
   m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   return m;
 }
@@ -121,8 +121,8 @@ TEST(Io, PointWriterRejectsWhatItCannotWrite) {
 
 TEST(Io, MeshRoundTripEveryFormat) {
   Triangle_mesh m = tetrahedron();
-  for (const Point_3& p : m.vertices) m.normals.push_back((p - CGAL::ORIGIN) + Vector_3(1, 1, 1));
-  for (Vector_3& n : m.normals) n = n / std::sqrt(n.squared_length());
+  for (const Point& p : m.vertices) m.normals.push_back((p - CGAL::ORIGIN) + Vector(1, 1, 1));
+  for (Vector& n : m.normals) n = n / std::sqrt(n.squared_length());
   for (std::string ext : {"off", "obj", "ply"})
     for (bool ascii : {false, true}) {
       const std::string path = temp_dir() + "/tet_" + std::to_string(ascii) + "." + ext;
@@ -165,7 +165,7 @@ TEST(Io, OffVariants) {
 TEST(Io, BinaryBigEndianPlyWithDoubles) {
   const Point_cloud c = read_points(write_temp("be.ply", big_endian_ply()));
   ASSERT_EQ(c.size(), 2u);
-  EXPECT_EQ(c.points[1], Point_3(1.5, -1, 2));
+  EXPECT_EQ(c.points[1], Point(1.5, -1, 2));
   EXPECT_DOUBLE_EQ(c.normals[1].z(), 1.0);
 }
 
@@ -178,7 +178,7 @@ TEST(Io, AsciiPlyWithExtraPropertiesAndFaces) {
   const Point_cloud c = read_points(write_temp("extra.ply", ply));
   ASSERT_EQ(c.size(), 3u);
   EXPECT_EQ(c.invalid_normals, 1u);  // the zero normal is counted, not silently kept
-  EXPECT_EQ(c.normals[2], Vector_3(0, 0, 0));
+  EXPECT_EQ(c.normals[2], Vector(0, 0, 0));
   EXPECT_EQ(read_mesh(write_temp("extra2.ply", ply)).triangles.size(), 1u);
 }
 
@@ -369,7 +369,7 @@ TEST(Io, BinaryPlyTakesDoubleWhereFloatWouldLoseThePoints) {
   };
   for (const Case& c : {Case{0, 1, false}, Case{1e6, 1e-3, true}, Case{0, 1e39, true}, Case{0, 1e-36, true}, Case{0, 1e35, false}}) {
     Triangle_mesh m = tetrahedron();
-    for (Point_3& p : m.vertices) p = Point_3(c.offset + p.x() * c.size, p.y() * c.size, p.z() * c.size);
+    for (Point& p : m.vertices) p = Point(c.offset + p.x() * c.size, p.y() * c.size, p.z() * c.size);
     const std::string path = temp_dir() + "/precision.ply";
     write_mesh(path, m);
     std::ifstream in(path, std::ios::binary);

@@ -19,7 +19,7 @@ namespace {
 
 Grid_values dense_values(int n, double size, const std::function<double(int, int, int)>& value) {
   Grid_3 grid;
-  grid.origin = Point_3(-size / 2, -size / 2, -size / 2);
+  grid.origin = Point(-size / 2, -size / 2, -size / 2);
   grid.cell_size = {size / n, size / n, size / n};
   grid.cells = {n, n, n};
   Grid_values values(grid);
@@ -85,7 +85,7 @@ TEST(MarchingCubes, SphereAndTorusSdf) {
     const int n = 48;
     const double size = 2.0, h = size / n;
     const Grid_values values = dense_values(n, size, [&](int i, int j, int k) {
-      return shape->signed_distance(Point_3(-1 + i * h, -1 + j * h, -1 + k * h));
+      return shape->signed_distance(Point(-1 + i * h, -1 + j * h, -1 + k * h));
     });
     const Triangle_mesh mesh = marching_cubes(values);
     expect_watertight(mesh, shape->name());
@@ -95,7 +95,7 @@ TEST(MarchingCubes, SphereAndTorusSdf) {
     EXPECT_GT(signed_volume(mesh), 0);
     // One vertex per crossing edge, welded across cells.
     EXPECT_EQ(mesh.vertices.size(), crossing_edges(values)) << shape->name();
-    for (const Point_3& p : mesh.vertices) EXPECT_LT(std::abs(shape->signed_distance(p)), 0.05 * h);
+    for (const Point& p : mesh.vertices) EXPECT_LT(std::abs(shape->signed_distance(p)), 0.05 * h);
   }
 }
 
@@ -109,7 +109,7 @@ TEST(MarchingCubes, CellsWithMissingCornersAreSkipped) {
       for (int i = 0; i < 8; ++i) values.set(i, j, k, float(i) - 3.5f);
   const Triangle_mesh mesh = marching_cubes(values);
   EXPECT_FALSE(mesh.triangles.empty());
-  for (const Point_3& p : mesh.vertices) EXPECT_NEAR(p.x(), 3.5, 1e-6);
+  for (const Point& p : mesh.vertices) EXPECT_NEAR(p.x(), 3.5, 1e-6);
 }
 
 TEST(MarchingCubes, SameMeshOnOneAndTwoThreads) {
@@ -146,7 +146,7 @@ TEST(GridNormals, FollowTheFieldsGradientOnASphere) {
   compute_grid_normals(mesh, values, 2);
   ASSERT_EQ(mesh.normals.size(), mesh.vertices.size());
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-    const Vector_3 out = mesh.vertices[v] - CGAL::ORIGIN, radial = out / std::sqrt(out.squared_length());
+    const Vector out = mesh.vertices[v] - CGAL::ORIGIN, radial = out / std::sqrt(out.squared_length());
     EXPECT_NEAR(std::sqrt(mesh.normals[v].squared_length()), 1.0, 1e-12);
     EXPECT_GT(mesh.normals[v] * radial, std::cos(0.05)) << "vertex " << v;
   }
@@ -165,9 +165,9 @@ TEST(GridNormals, WhereTheBoxCutsTheSolidTheyAreTheTrianglesNormals) {
   values.raise_boundary(0.5f);
   Triangle_mesh mesh = marching_cubes(values, 0.0, 1);
   compute_grid_normals(mesh, values, 2);
-  std::vector<Vector_3> area(mesh.vertices.size(), CGAL::NULL_VECTOR);
+  std::vector<Vector> area(mesh.vertices.size(), CGAL::NULL_VECTOR);
   for (const auto& t : mesh.triangles) {
-    const Vector_3 normal = CGAL::cross_product(mesh.vertices[t[1]] - mesh.vertices[t[0]],
+    const Vector normal = CGAL::cross_product(mesh.vertices[t[1]] - mesh.vertices[t[0]],
                                                 mesh.vertices[t[2]] - mesh.vertices[t[0]]);
     for (std::uint32_t v : t) area[v] = area[v] + normal;
   }
@@ -189,7 +189,7 @@ TEST(GridNormals, WhereTheBoxCutsTheSolidTheyAreTheTrianglesNormals) {
       if (a != axis) r2 += CGAL::square(mesh.vertices[v][a]);
     if (r2 > 0.6 * 0.6) continue;
     ++checked;
-    const Vector_3 face(axis == 0 ? side : 0, axis == 1 ? side : 0, axis == 2 ? side : 0);
+    const Vector face(axis == 0 ? side : 0, axis == 1 ? side : 0, axis == 2 ? side : 0);
     EXPECT_GT(mesh.normals[v] * face, std::cos(0.035)) << "vertex " << v << " on the face along axis " << axis;
   }
   EXPECT_GT(checked, 100u);
@@ -199,8 +199,8 @@ TEST(GridNormals, WhereTheBoxCutsTheSolidTheyAreTheTrianglesNormals) {
 TEST(GridNormals, FallBackToTheTrianglesWhereTheFieldIsFlat) {
   const Grid_values values = dense_values(4, 1.0, [](int, int, int) { return 0.25; });
   Triangle_mesh mesh;
-  mesh.vertices = {Point_3(0, 0, 0), Point_3(0.2, 0, 0), Point_3(0, 0.2, 0)};
+  mesh.vertices = {Point(0, 0, 0), Point(0.2, 0, 0), Point(0, 0.2, 0)};
   mesh.triangles = {{0, 1, 2}};
   compute_grid_normals(mesh, values, 2);
-  for (const Vector_3& normal : mesh.normals) EXPECT_EQ(normal, Vector_3(0, 0, 1));
+  for (const Vector& normal : mesh.normals) EXPECT_EQ(normal, Vector(0, 0, 1));
 }

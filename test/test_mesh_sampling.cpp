@@ -21,7 +21,7 @@ Triangle_mesh cube() {
 }
 
 // Distance from p to the cube's surface (p inside or on it).
-double to_surface(const Point_3& p) {
+double to_surface(const Point& p) {
   double d = 1;
   for (int a = 0; a < 3; ++a) d = std::min({d, std::abs(p[a]), std::abs(1 - p[a])});
   return d;
@@ -37,7 +37,7 @@ TEST(MeshSampling, OnTheSurfaceOutwardAndAreaUniform) {
   int per_face[6] = {};
   for (std::size_t i = 0; i < c.size(); ++i) {
     EXPECT_LT(to_surface(c.points[i]), 1e-12);
-    EXPECT_GT((c.points[i] - Point_3(0.5, 0.5, 0.5)) * c.normals[i], 0) << "normals point outward";
+    EXPECT_GT((c.points[i] - Point(0.5, 0.5, 0.5)) * c.normals[i], 0) << "normals point outward";
     for (int a = 0; a < 3; ++a)
       if (std::abs(std::abs(c.normals[i][a]) - 1) < 1e-12) ++per_face[2 * a + (c.normals[i][a] > 0)];
   }
@@ -60,7 +60,7 @@ TEST(MeshSampling, Defects) {
   o.noise = 0.01;
   Point_cloud c = sample_mesh(cube(), o);
   double sum2 = 0;
-  for (const Point_3& p : c.points) sum2 += CGAL::square(to_surface(p));
+  for (const Point& p : c.points) sum2 += CGAL::square(to_surface(p));
   // Mostly the normal component of the noise; σ = 0.01 × √3.
   EXPECT_NEAR(std::sqrt(sum2 / double(c.size())), 0.01 * std::sqrt(3.0), 0.006);
 
@@ -76,7 +76,7 @@ TEST(MeshSampling, Defects) {
   o.flipped_fraction = 0.25;
   c = sample_mesh(cube(), o);
   std::size_t inward = 0;
-  for (std::size_t i = 0; i < c.size(); ++i) inward += (c.points[i] - Point_3(0.5, 0.5, 0.5)) * c.normals[i] < 0;
+  for (std::size_t i = 0; i < c.size(); ++i) inward += (c.points[i] - Point(0.5, 0.5, 0.5)) * c.normals[i] < 0;
   EXPECT_NEAR(double(inward) / double(c.size()), 0.25, 0.02);
 
   o = Mesh_sample_options();
@@ -84,7 +84,7 @@ TEST(MeshSampling, Defects) {
   o.outlier_fraction = 0.1;
   c = sample_mesh(cube(), o);
   std::size_t off = 0;
-  for (const Point_3& p : c.points) off += to_surface(p) > 1e-9;
+  for (const Point& p : c.points) off += to_surface(p) > 1e-9;
   EXPECT_NEAR(double(off) / double(c.size()), 0.1, 0.01);
 
   o = Mesh_sample_options();
@@ -92,7 +92,7 @@ TEST(MeshSampling, Defects) {
   o.nonuniform = 0.9;
   c = sample_mesh(cube(), o);
   std::size_t low = 0;
-  for (const Point_3& p : c.points) low += p.x() < 0.5;
+  for (const Point& p : c.points) low += p.x() < 0.5;
   EXPECT_GT(double(low) / double(c.size()), 0.6);
 }
 
@@ -105,7 +105,7 @@ TEST(MeshSampling, BadOptionsAndMeshes) {
   o.hole_radius = 0.9;
   EXPECT_THROW(sample_mesh(cube(), o), Error);
   Triangle_mesh flat;
-  flat.vertices = {Point_3(0, 0, 0), Point_3(1, 0, 0), Point_3(2, 0, 0)};
+  flat.vertices = {Point(0, 0, 0), Point(1, 0, 0), Point(2, 0, 0)};
   flat.triangles = {{0, 1, 2}};
   EXPECT_THROW(sample_mesh(flat, Mesh_sample_options()), Error);
 }

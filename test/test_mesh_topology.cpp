@@ -9,7 +9,7 @@ namespace {
 
 Triangle_mesh tetrahedron() {
   Triangle_mesh m;
-  m.vertices = {Point_3(0, 0, 0), Point_3(1, 0, 0), Point_3(0, 1, 0), Point_3(0, 0, 1)};
+  m.vertices = {Point(0, 0, 0), Point(1, 0, 0), Point(0, 1, 0), Point(0, 0, 1)};
   m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   return m;
 }
@@ -71,7 +71,7 @@ TEST(MeshTopology, OpenMisorientedAndNonManifold) {
 
   // Two tetrahedra sharing one vertex: closed, edge-manifold, but the vertex is not.
   Triangle_mesh bowtie = tetrahedron();
-  for (const Point_3& p : tetrahedron().vertices) bowtie.vertices.push_back(Point_3(-p.x(), -p.y(), -p.z()));
+  for (const Point& p : tetrahedron().vertices) bowtie.vertices.push_back(Point(-p.x(), -p.y(), -p.z()));
   for (auto tri : tetrahedron().triangles) {
     for (auto& v : tri) v = v == 0 ? 0 : v + 4;
     std::swap(tri[1], tri[2]);
@@ -95,7 +95,7 @@ TEST(MeshTopology, ComponentsAndTheirGenus) {
   Triangle_mesh two = torus(10, 6);
   const Triangle_mesh tet = tetrahedron();
   const auto offset = std::uint32_t(two.vertices.size());
-  for (const Point_3& p : tet.vertices) two.vertices.push_back(p + Vector_3(10, 0, 0));
+  for (const Point& p : tet.vertices) two.vertices.push_back(p + Vector(10, 0, 0));
   for (auto tri : tet.triangles) two.triangles.push_back({tri[0] + offset, tri[1] + offset, tri[2] + offset});
   const Mesh_topology t = analyze_topology(two);
   EXPECT_EQ(t.components, 2u);
@@ -111,7 +111,7 @@ TEST(MeshTopology, ThreadCountDoesNotChangeTheAnswer) {
   for (int copy = 0; copy < 6; ++copy) {
     const Triangle_mesh t = torus(40, 20);
     const auto offset = std::uint32_t(mesh.vertices.size());
-    for (const Point_3& p : t.vertices) mesh.vertices.push_back(p + Vector_3(10.0 * copy, 0, 0));
+    for (const Point& p : t.vertices) mesh.vertices.push_back(p + Vector(10.0 * copy, 0, 0));
     for (auto tri : t.triangles) mesh.triangles.push_back({tri[0] + offset, tri[1] + offset, tri[2] + offset});
   }
   std::swap(mesh.triangles[5][1], mesh.triangles[5][2]);  // misoriented, in the first torus

@@ -17,7 +17,7 @@ namespace {
 // The rectangle [0, w] × [0, 1] at height z, two triangles facing +z (or −z).
 Triangle_mesh rectangle(double w, double z, bool up = true) {
   Triangle_mesh m;
-  m.vertices = {Point_3(0, 0, z), Point_3(w, 0, z), Point_3(w, 1, z), Point_3(0, 1, z)};
+  m.vertices = {Point(0, 0, z), Point(w, 0, z), Point(w, 1, z), Point(0, 1, z)};
   if (up) m.triangles = {{0, 1, 2}, {0, 2, 3}};
   else m.triangles = {{0, 2, 1}, {0, 3, 2}};
   return m;
@@ -25,7 +25,7 @@ Triangle_mesh rectangle(double w, double z, bool up = true) {
 
 Triangle_mesh tetrahedron(double shift = 0) {
   Triangle_mesh m;
-  m.vertices = {Point_3(shift, 0, 0), Point_3(1 + shift, 0, 0), Point_3(shift, 1, 0), Point_3(shift, 0, 1)};
+  m.vertices = {Point(shift, 0, 0), Point(1 + shift, 0, 0), Point(shift, 1, 0), Point(shift, 0, 1)};
   m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   return m;
 }
@@ -106,12 +106,12 @@ TEST(Metrics, SelfIntersectionsAreCounted) {
   const std::uint32_t base = std::uint32_t(crossing.vertices.size());
   // A horizontal triangle through the tetrahedron cuts its three side faces...
   crossing.vertices.insert(crossing.vertices.end(),
-                           {Point_3(-1, -1, 0.2), Point_3(3, -1, 0.2), Point_3(-1, 3, 0.2)});
+                           {Point(-1, -1, 0.2), Point(3, -1, 0.2), Point(-1, 3, 0.2)});
   crossing.triangles.push_back({base, base + 1, base + 2});
   EXPECT_EQ(count_self_intersections(crossing), 3u);
   // ...and a triangle far away cuts nothing.
   Triangle_mesh apart = tetrahedron();
-  apart.vertices.insert(apart.vertices.end(), {Point_3(5, 5, 5), Point_3(6, 5, 5), Point_3(5, 6, 5)});
+  apart.vertices.insert(apart.vertices.end(), {Point(5, 5, 5), Point(6, 5, 5), Point(5, 6, 5)});
   apart.triangles.push_back({base, base + 1, base + 2});
   EXPECT_EQ(count_self_intersections(apart), 0u);
 }

@@ -25,7 +25,7 @@ Mls_options options(Method method, int degree) {
 }
 
 // A polynomial of the given degree with all its terms (xy, xz, yz included).
-double polynomial(int degree, const Point_3& p, Vector_3* gradient = nullptr) {
+double polynomial(int degree, const Point& p, Vector* gradient = nullptr) {
   const double x = p.x(), y = p.y(), z = p.z();
   double v = 0.3, gx = 0, gy = 0, gz = 0;
   if (degree >= 1) v += 1.1 * x - 0.7 * y + 0.4 * z, gx += 1.1, gy -= 0.7, gz += 0.4;
@@ -33,24 +33,24 @@ double polynomial(int degree, const Point_3& p, Vector_3* gradient = nullptr) {
     v += 0.5 * x * x - 0.2 * y * y + 0.9 * z * z + 0.3 * x * y - 0.6 * x * z + 0.25 * y * z;
     gx += x + 0.3 * y - 0.6 * z, gy += -0.4 * y + 0.3 * x + 0.25 * z, gz += 1.8 * z - 0.6 * x + 0.25 * y;
   }
-  if (gradient) *gradient = Vector_3(gx, gy, gz);
+  if (gradient) *gradient = Vector(gx, gy, gz);
   return v;
 }
 
-std::vector<Point_3> random_points(std::size_t n, double half, unsigned seed) {
+std::vector<Point> random_points(std::size_t n, double half, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-half, half);
-  std::vector<Point_3> p;
+  std::vector<Point> p;
   for (std::size_t i = 0; i < n; ++i) p.emplace_back(u(rng), u(rng), u(rng));
   return p;
 }
 
-std::vector<Point_3> surface_points(const Analytic_shape& shape, std::size_t n, unsigned seed) {
+std::vector<Point> surface_points(const Analytic_shape& shape, std::size_t n, unsigned seed) {
   std::mt19937_64 rng(seed);
-  std::vector<Point_3> points;
+  std::vector<Point> points;
   for (std::size_t i = 0; i < n; ++i) {
-    Point_3 p;
-    Vector_3 normal;
+    Point p;
+    Vector normal;
     shape.sample(rng, p, normal);
     points.push_back(p);
   }
@@ -65,7 +65,7 @@ TEST(MlsImplicitFunction, ConstraintMlsReproducesPolynomialsOfItsDegree) {
   set.positions = random_points(6000, 1.0, 2);
   for (int degree = 0; degree <= 2; ++degree) {
     set.values.clear();
-    for (const Point_3& c : set.positions) set.values.push_back(polynomial(degree, c));
+    for (const Point& c : set.positions) set.values.push_back(polynomial(degree, c));
     set.sources.assign(set.size(), 0);
     set.kinds.assign(set.size(), Constraint_set::Kind::surface);
     Mls_options o = options(Method::constraint, degree);
@@ -73,8 +73,8 @@ TEST(MlsImplicitFunction, ConstraintMlsReproducesPolynomialsOfItsDegree) {
     o.cap_holes = false;     // with no winding-number cap: these values are not the sphere's
     o.radius = Relative_length{Relative_length::Unit::absolute, 0.4};
     const Mls_implicit_function_3 f(cloud, set, o);
-    for (const Point_3& x : random_points(200, 0.6, 3)) {
-      Vector_3 expected_gradient, gradient;
+    for (const Point& x : random_points(200, 0.6, 3)) {
+      Vector expected_gradient, gradient;
       const double expected = polynomial(degree, x, &expected_gradient);
       const double value = f.value_and_gradient(x, &gradient);
       EXPECT_NEAR(value, expected, 1e-9 * (1 + std::abs(expected))) << "degree " << degree;
@@ -92,7 +92,7 @@ TEST(MlsImplicitFunction, SmallValuesOnTheTrueSurface) {
         const Mls_implicit_function_3 f(cloud, options(method, degree));
         double sum = 0, worst = 0;
         const auto probes = surface_points(*shape, 2000, 6);
-        for (const Point_3& p : probes) {
+        for (const Point& p : probes) {
           const double v = std::abs(f(p)) / f.mean_spacing();
           sum += v, worst = std::max(worst, v);
         }
@@ -122,7 +122,7 @@ TEST(MlsImplicitFunction, SignsRightFarFromTheSurface) {
         for (int i = 0; i <= n; ++i)
           for (int j = 0; j <= n; ++j)
             for (int k = 0; k <= n; ++k) {
-              const Point_3 x(-reach + 2 * reach * i / n, -reach + 2 * reach * j / n, -reach + 2 * reach * k / n);
+              const Point x(-reach + 2 * reach * i / n, -reach + 2 * reach * j / n, -reach + 2 * reach * k / n);
               const double d = shape->signed_distance(x);
               if (std::abs(d) <= 2 * h) continue;
               ++checked;
@@ -151,13 +151,13 @@ TEST(MlsImplicitFunction, GradientMatchesCentralDifferences) {
         // gradient at 1e-5·h, by 3e-4 at 1e-6·h); at 1e-3·h another probe
         // is already 1e-4 off (f is only C² where sites cross the support).
         const double e = 1e-4 * f.radius();
-        for (const Point_3& p : surface_points(*shape, 40, 10)) {
+        for (const Point& p : surface_points(*shape, 40, 10)) {
           // Near the surface, within the full support, where f is smooth.
-          const Point_3 x = p + f.radius() * Vector_3(offset(rng), offset(rng), offset(rng));
-          Vector_3 g;
+          const Point x = p + f.radius() * Vector(offset(rng), offset(rng), offset(rng));
+          Vector g;
           f.value_and_gradient(x, &g);
           for (int a = 0; a < 3; ++a) {
-            Vector_3 step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
+            Vector step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
             const double numeric = (f(x + step) - f(x - step)) / (2 * e);
             EXPECT_NEAR(g[a], numeric, 1e-4 * std::max(1.0, std::abs(numeric)))
                 << Mls_options::method_name(method) << " degree " << degree << " axis " << a;
@@ -169,16 +169,16 @@ TEST(MlsImplicitFunction, GradientMatchesCentralDifferences) {
 TEST(MlsImplicitFunction, ThreadsAndClustersAreBitIdentical) {
   const Point_cloud cloud = sample_shape(*make_torus(), {20000, 11});
   const Mls_implicit_function_3 f(cloud);
-  const std::vector<Point_3> xs = random_points(100000, 1.5, 12);
+  const std::vector<Point> xs = random_points(100000, 1.5, 12);
   std::vector<double> one, two;
   f.evaluate(xs, one, 1);
   f.evaluate(xs, two, 2);
   ASSERT_EQ(one.size(), xs.size());
   EXPECT_EQ(0, std::memcmp(one.data(), two.data(), one.size() * sizeof(double)));
   // A cluster (one neighbour gather for many points) gives the same values.
-  std::vector<Point_3> cluster;
+  std::vector<Point> cluster;
   for (int i = 0; i < 8; ++i)
-    for (int j = 0; j < 8; ++j) cluster.push_back(Point_3(1.4 + 0.01 * i, 0.01 * j, 0.02));
+    for (int j = 0; j < 8; ++j) cluster.push_back(Point(1.4 + 0.01 * i, 0.01 * j, 0.02));
   std::vector<double> clustered(cluster.size());
   f.evaluate_cluster(cluster.data(), cluster.size(), clustered.data());
   for (std::size_t i = 0; i < cluster.size(); ++i) EXPECT_EQ(clustered[i], f(cluster[i]));
@@ -195,7 +195,7 @@ TEST(MlsImplicitFunction, BruteForceNeighbourSearchGivesTheSameFunction) {
     options.neighbour_search = Point_index::Search::brute_force;
     const Mls_implicit_function_3 scan(cloud, options);
     ASSERT_EQ(tree.site_count(), scan.site_count());
-    for (const Point_3& x : random_points(300, 1.5, 14)) EXPECT_EQ(tree(x), scan(x)) << Mls_options::method_name(method);
+    for (const Point& x : random_points(300, 1.5, 14)) EXPECT_EQ(tree(x), scan(x)) << Mls_options::method_name(method);
   }
 }
 
@@ -203,7 +203,7 @@ TEST(MlsImplicitFunction, ContinuousAcrossTheEdgeOfTheSupport) {
   // Walk out of the sphere along a ray, through the band's edge into the far field.
   const Point_cloud cloud = sample_shape(*make_sphere(), {5000, 13});
   const Mls_implicit_function_3 f(cloud);
-  const Vector_3 direction = Vector_3(0.3, 0.5, 0.81) / std::sqrt(0.09 + 0.25 + 0.6561);
+  const Vector direction = Vector(0.3, 0.5, 0.81) / std::sqrt(0.09 + 0.25 + 0.6561);
   const double step = f.radius() / 400;
   double previous = f(CGAL::ORIGIN + 1.0 * direction), largest_jump = 0;
   for (double t = 1.0 + step; t < 1.0 + 3 * f.support_radius(); t += step) {
@@ -262,7 +262,7 @@ TEST(MlsImplicitFunction, ConstraintsIndexTheCallersCloud) {
     ASSERT_LT(i, cloud.size());
     ++per_point[i];
     const double side = set.kinds[j] == Constraint_set::Kind::surface ? 0 : set.kinds[j] == Constraint_set::Kind::outside ? 1 : -1;
-    const Point_3 expected = cloud.points[i] + side * set.epsilons[i] * cloud.normals[i];
+    const Point expected = cloud.points[i] + side * set.epsilons[i] * cloud.normals[i];
     EXPECT_LT(std::sqrt(CGAL::squared_distance(set.positions[j], expected)), 1e-12 * f.diagonal()) << j;
     EXPECT_DOUBLE_EQ(set.values[j], side * set.epsilons[i]) << j;
   }
@@ -271,7 +271,7 @@ TEST(MlsImplicitFunction, ConstraintsIndexTheCallersCloud) {
 
 TEST(MlsImplicitFunction, RejectsNonFiniteCoordinates) {
   Point_cloud cloud = sample_shape(*make_sphere(), {200, 17});
-  cloud.points[7] = Point_3(0, std::numeric_limits<double>::quiet_NaN(), 0);
+  cloud.points[7] = Point(0, std::numeric_limits<double>::quiet_NaN(), 0);
   EXPECT_THROW(Mls_implicit_function_3{cloud}, Error);
 }
 

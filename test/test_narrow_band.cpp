@@ -13,7 +13,7 @@ using mlsurf::test::cube_grid;
 
 namespace {
 
-Point_3 brick_centre(const Grid_3& grid, std::uint64_t key) {
+Point brick_centre(const Grid_3& grid, std::uint64_t key) {
   const auto b = Grid_values::decode(key);
   const int h = Grid_values::brick / 2;
   return grid.node(b[0] * Grid_values::brick + h, b[1] * Grid_values::brick + h, b[2] * Grid_values::brick + h);
@@ -24,7 +24,7 @@ Point_3 brick_centre(const Grid_3& grid, std::uint64_t key) {
 TEST(NarrowBand, SolidSphereInsideIsNegative) {
   const Grid_3 grid = cube_grid(1.5, 96);
   const Point_cloud cloud = sample_shape(*make_sphere(1.0), {20000, 61});
-  const auto sdf = [](const Point_3& x) { return std::sqrt((x - CGAL::ORIGIN).squared_length()) - 1.0; };
+  const auto sdf = [](const Point& x) { return std::sqrt((x - CGAL::ORIGIN).squared_length()) - 1.0; };
   const Narrow_band band = build_narrow_band(grid, cloud.points, 0.1, sdf);
   ASSERT_FALSE(band.shell.empty());
   std::size_t inside = 0;
@@ -46,14 +46,14 @@ TEST(NarrowBand, HollowCavityIsOutside) {
   Point_cloud cloud = sample_shape(*make_sphere(1.0), {20000, 62});
   const Point_cloud inner = sample_shape(*make_sphere(0.5), {8000, 63});
   cloud.points.insert(cloud.points.end(), inner.points.begin(), inner.points.end());
-  const auto sdf = [](const Point_3& x) {
+  const auto sdf = [](const Point& x) {
     const double r = std::sqrt((x - CGAL::ORIGIN).squared_length());
     return std::max(r - 1.0, 0.5 - r);
   };
   const Narrow_band band = build_narrow_band(grid, cloud.points, 0.08, sdf);
   std::size_t cavity = 0;
   for (std::size_t q = 0; q < band.shell.size(); ++q) {
-    const Point_3 c = brick_centre(grid, band.shell[q]);
+    const Point c = brick_centre(grid, band.shell[q]);
     if (std::sqrt((c - CGAL::ORIGIN).squared_length()) < 0.42) {
       ++cavity;
       EXPECT_GT(band.shell_sign[q], 0);
@@ -70,11 +70,11 @@ TEST(NarrowBand, HoleWiderThanTheBandKeepsTheInsideEnclosed) {
   // band, and the inside is an enclosed region again.
   const Grid_3 grid = cube_grid(1.5, 96);
   const Point_cloud all = sample_shape(*make_sphere(1.0), {20000, 65});
-  std::vector<Point_3> open;
-  for (const Point_3& p : all.points)
+  std::vector<Point> open;
+  for (const Point& p : all.points)
     if (p.z() <= 0.6) open.push_back(p);
-  const auto sdf = [](const Point_3& x) { return std::sqrt((x - CGAL::ORIGIN).squared_length()) - 1.0; };
-  const Solid_test in_ball = [&](const std::vector<Point_3>& xs, std::vector<char>& inside) {
+  const auto sdf = [](const Point& x) { return std::sqrt((x - CGAL::ORIGIN).squared_length()) - 1.0; };
+  const Solid_test in_ball = [&](const std::vector<Point>& xs, std::vector<char>& inside) {
     inside.resize(xs.size());
     for (std::size_t q = 0; q < xs.size(); ++q) inside[q] = sdf(xs[q]) < 0;
   };
@@ -95,7 +95,7 @@ TEST(NarrowBand, HoleWiderThanTheBandKeepsTheInsideEnclosed) {
   const double brick = Grid_values::brick * grid.cell_size[0];
   for (std::uint64_t key : band.hole_front) {
     EXPECT_TRUE(std::binary_search(band.band.begin(), band.band.end(), key));
-    const Point_3 c = brick_centre(grid, key);
+    const Point c = brick_centre(grid, key);
     EXPECT_LT(std::abs(sdf(c)), brick) << "a front brick far from the solid's surface, at " << c;
     EXPECT_GT(c.z(), 0.6 - brick) << "a front brick away from the hole, at " << c;
   }
@@ -111,7 +111,7 @@ TEST(NarrowBand, HoleWiderThanTheBandKeepsTheInsideEnclosed) {
 TEST(NarrowBand, SameAtAnyThreadCount) {
   const Grid_3 grid = cube_grid(1.5, 128);
   const Point_cloud cloud = sample_shape(*make_torus(), {30000, 64});
-  const auto sdf = [](const Point_3& x) {
+  const auto sdf = [](const Point& x) {
     const double ring = std::sqrt(x.x() * x.x() + x.y() * x.y()) - 1.0;
     return std::sqrt(ring * ring + x.z() * x.z()) - 0.4;
   };

@@ -18,7 +18,7 @@ using namespace mlsurf;
 namespace {
 
 // Unsigned angles (degrees) between estimated and true normal lines, sorted.
-std::vector<double> line_angles(const std::vector<Vector_3>& a, const std::vector<Vector_3>& b) {
+std::vector<double> line_angles(const std::vector<Vector>& a, const std::vector<Vector>& b) {
   std::vector<double> angles;
   for (std::size_t i = 0; i < a.size(); ++i)
     angles.push_back(std::acos(std::min(1.0, std::abs(a[i] * b[i]))) * 180 / 3.14159265358979);
@@ -31,7 +31,7 @@ std::vector<double> line_angles(const std::vector<Vector_3>& a, const std::vecto
 TEST(Normals, PcaWithinTwoDegreesOnCleanSamples) {
   for (const auto& shape : {make_sphere(), make_torus()}) {
     Point_cloud cloud = sample_shape(*shape, {20000, 41});
-    const std::vector<Vector_3> truth = cloud.normals;
+    const std::vector<Vector> truth = cloud.normals;
     Normal_estimation_options o;
     o.orientation = Normal_estimation_options::Orientation::none;
     estimate_normals(cloud, o);
@@ -49,7 +49,7 @@ TEST(Normals, PcaWithinTwoDegreesOnCleanSamples) {
 
 TEST(Normals, MstOrientsTheTorusOutward) {
   Point_cloud cloud = sample_shape(*make_torus(), {20000, 42});
-  const std::vector<Vector_3> truth = cloud.normals;
+  const std::vector<Vector> truth = cloud.normals;
   const Normal_estimation_report report = estimate_normals(cloud);
   EXPECT_EQ(report.unoriented, 0u);
   EXPECT_EQ(compare_normals(cloud.normals, truth).flipped_fraction, 0.0);
@@ -59,21 +59,21 @@ TEST(Normals, OrientsCgalEstimatesInPointSetProcessingStyle) {
   // CGAL's PCA normals (arbitrary signs) on pairs, then mlsurf's orientation
   // through the same property maps: every normal outward, only signs changed.
   const Point_cloud cloud = sample_shape(*make_torus(), {20000, 42});
-  using Pair = std::pair<Point_3, Vector_3>;
+  using Pair = std::pair<Point, Vector>;
   std::vector<Pair> points;
-  for (const Point_3& p : cloud.points) points.emplace_back(p, CGAL::NULL_VECTOR);
+  for (const Point& p : cloud.points) points.emplace_back(p, CGAL::NULL_VECTOR);
   const auto maps = CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Pair>())
                         .normal_map(CGAL::Second_of_pair_property_map<Pair>());
   CGAL::pca_estimate_normals<CGAL::Sequential_tag>(points, 12, maps);
-  std::vector<Vector_3> before, after;
+  std::vector<Vector> before, after;
   for (const Pair& p : points) before.push_back(p.second);
   EXPECT_EQ(orient_normals(points, 12, maps), points.end());  // every point oriented
   for (const Pair& p : points) after.push_back(p.second);
   EXPECT_EQ(compare_normals(after, cloud.normals).flipped_fraction, 0.0);
   for (std::size_t i = 0; i < points.size(); ++i) ASSERT_TRUE(after[i] == before[i] || after[i] == -before[i]) << i;
-  std::vector<Vector_3> too_few(cloud.size() - 1);
+  std::vector<Vector> too_few(cloud.size() - 1);
   EXPECT_THROW(orient_normals(cloud.points, too_few), Error);
-  std::vector<Vector_3> normals = cloud.normals;
+  std::vector<Vector> normals = cloud.normals;
   EXPECT_THROW(orient_normals(cloud.points, normals, 0), Error);
 }
 
@@ -84,7 +84,7 @@ TEST(Normals, MstOrientsHoundOutwardExceptItsHead) {
   // CGAL's own MST 13.8%). The bound guards the gain; the goal is 0.
   MLSURF_REQUIRE_DATA(path, "assignment/hound.off");
   Point_cloud cloud = read_points(path);
-  const std::vector<Vector_3> truth = cloud.normals;
+  const std::vector<Vector> truth = cloud.normals;
   estimate_normals(cloud);
   const Normal_comparison c = compare_normals(cloud.normals, truth);
   EXPECT_LT(c.flipped_fraction, 0.065);
@@ -101,14 +101,14 @@ TEST(Normals, ExteriorSeedsOrientTheSparseBunny) {
   // the normals inward; seeds from the flood-filled exterior fix most of it.
   MLSURF_REQUIRE_DATA(path, "assignment/bunny-500.off");
   Point_cloud cloud = read_points(path);
-  const std::vector<Vector_3> truth = cloud.normals;
+  const std::vector<Vector> truth = cloud.normals;
   estimate_normals(cloud);
   EXPECT_LT(compare_normals(cloud.normals, truth).flipped_fraction, 0.11);
 }
 
 TEST(Normals, ViewpointAndReferenceOrientations) {
   Point_cloud cloud = sample_shape(*make_sphere(), {3000, 43});
-  const std::vector<Vector_3> truth = cloud.normals;
+  const std::vector<Vector> truth = cloud.normals;
   Normal_estimation_options o;
   o.orientation = Normal_estimation_options::Orientation::viewpoint;
   o.viewpoint = CGAL::ORIGIN;  // inside: every normal then points inward
@@ -122,7 +122,7 @@ TEST(Normals, ViewpointAndReferenceOrientations) {
 
 TEST(Normals, JetEstimatesAndComparisonStatistics) {
   Point_cloud cloud = sample_shape(*make_torus(), {10000, 44});
-  const std::vector<Vector_3> truth = cloud.normals;
+  const std::vector<Vector> truth = cloud.normals;
   Normal_estimation_options o;
   o.method = Normal_estimation_options::Method::jet;
   o.k = 18;
@@ -143,5 +143,5 @@ TEST(Normals, BadInput) {
   EXPECT_THROW(estimate_normals(bare, o), Error);
   o.k = 1;
   EXPECT_THROW(o.validate(), Error);
-  EXPECT_THROW(compare_normals({Vector_3(0, 0, 1)}, {}), Error);
+  EXPECT_THROW(compare_normals({Vector(0, 0, 1)}, {}), Error);
 }

@@ -23,7 +23,7 @@ Point_cloud sphere_with_scattered(std::size_t count) {
   std::normal_distribution<double> gauss;
   std::uniform_real_distribution<double> radius(1.5, 3);
   for (std::size_t i = 0; i < count; ++i) {
-    Vector_3 d(gauss(rng), gauss(rng), gauss(rng));
+    Vector d(gauss(rng), gauss(rng), gauss(rng));
     d = d / std::sqrt(d.squared_length());
     c.points.push_back(CGAL::ORIGIN + radius(rng) * d);
     c.normals.push_back(d);

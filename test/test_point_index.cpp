@@ -11,18 +11,18 @@ using namespace mlsurf;
 
 namespace {
 
-std::vector<Point_3> random_points(std::size_t n, unsigned seed) {
+std::vector<Point> random_points(std::size_t n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<Point_3> p;
+  std::vector<Point> p;
   for (std::size_t i = 0; i < n; ++i) p.emplace_back(u(rng), u(rng), u(rng));
   return p;
 }
 
-void compare_with_brute_force(const std::vector<Point_3>& points, const std::vector<Point_3>& queries, double r) {
+void compare_with_brute_force(const std::vector<Point>& points, const std::vector<Point>& queries, double r) {
   const Point_index index(points);
   std::vector<std::size_t> found;
-  for (const Point_3& q : queries) {
+  for (const Point& q : queries) {
     std::vector<std::pair<double, std::size_t>> all;
     for (std::size_t i = 0; i < points.size(); ++i) all.push_back({CGAL::squared_distance(points[i], q), i});
     std::sort(all.begin(), all.end());
@@ -55,8 +55,8 @@ TEST(PointIndex, MatchesBruteForceOnAssignmentFiles) {
     const Point_cloud cloud = read_points(path);
     const Point_index probe(cloud.points);
     const double r = 4 * mean_spacing(probe);
-    std::vector<Point_3> queries;
-    for (std::size_t i = 0; i < cloud.size(); i += cloud.size() / 50) queries.push_back(cloud.points[i] + Vector_3(r / 3, 0, 0));
+    std::vector<Point> queries;
+    for (std::size_t i = 0; i < cloud.size(); i += cloud.size() / 50) queries.push_back(cloud.points[i] + Vector(r / 3, 0, 0));
     compare_with_brute_force(cloud.points, queries, r);
   }
 }
@@ -64,12 +64,12 @@ TEST(PointIndex, MatchesBruteForceOnAssignmentFiles) {
 TEST(PointIndex, FewerPointsThanK) {
   const Point_index index(random_points(3, 5));
   std::vector<std::size_t> found;
-  index.k_nearest(Point_3(0, 0, 0), 10, found);
+  index.k_nearest(Point(0, 0, 0), 10, found);
   EXPECT_EQ(found.size(), 3u);
 }
 
 TEST(PointIndex, ConcurrentQueriesAgreeWithSerial) {
-  const std::vector<Point_3> points = random_points(5000, 9), queries = random_points(2000, 10);
+  const std::vector<Point> points = random_points(5000, 9), queries = random_points(2000, 10);
   const Point_index index(points);
   std::vector<std::size_t> serial(queries.size()), parallel(queries.size());
   for (std::size_t i = 0; i < queries.size(); ++i) serial[i] = index.nearest(queries[i]);
@@ -79,7 +79,7 @@ TEST(PointIndex, ConcurrentQueriesAgreeWithSerial) {
 }
 
 TEST(PointIndex, MeanSpacingOfAGrid) {
-  std::vector<Point_3> grid;
+  std::vector<Point> grid;
   for (int i = 0; i < 10; ++i)
     for (int j = 0; j < 10; ++j) grid.emplace_back(0.5 * i, 0.5 * j, 0);
   grid.push_back(grid.front());  // a duplicate does not pull the spacing to zero
@@ -89,12 +89,12 @@ TEST(PointIndex, MeanSpacingOfAGrid) {
 // The brute-force mode answers exactly like the tree: it is what the viewer
 // runs to show the tree's speed-up, so it must be the same function.
 TEST(PointIndex, BruteForceModeAnswersLikeTheTree) {
-  const std::vector<Point_3> points = random_points(1500, 7), queries = random_points(60, 8);
+  const std::vector<Point> points = random_points(1500, 7), queries = random_points(60, 8);
   const Point_index tree(points), scan(points, Point_index::Search::brute_force);
   EXPECT_EQ(tree.search(), Point_index::Search::kd_tree);
   EXPECT_EQ(scan.search(), Point_index::Search::brute_force);
   std::vector<std::size_t> a, b;
-  for (const Point_3& q : queries) {
+  for (const Point& q : queries) {
     EXPECT_DOUBLE_EQ(CGAL::squared_distance(points[tree.nearest(q)], q),
                      CGAL::squared_distance(points[scan.nearest(q)], q));
     tree.k_nearest(q, 9, a);

@@ -21,7 +21,7 @@ TEST(Poisson, SphereSampleGivesAClosedOutwardSphere) {
     volume += CGAL::cross_product(r.mesh.vertices[t[1]] - CGAL::ORIGIN, r.mesh.vertices[t[2]] - CGAL::ORIGIN) *
               (r.mesh.vertices[t[0]] - CGAL::ORIGIN) / 6;
   EXPECT_NEAR(volume, 4.18879, 0.1) << "outward orientation encloses the sphere's volume";
-  for (const Point_3& p : r.mesh.vertices) EXPECT_NEAR(std::sqrt((p - CGAL::ORIGIN).squared_length()), 1.0, 0.02);
+  for (const Point& p : r.mesh.vertices) EXPECT_NEAR(std::sqrt((p - CGAL::ORIGIN).squared_length()), 1.0, 0.02);
 }
 
 TEST(Poisson, ACrashInCgalBecomesAnError) {

@@ -23,7 +23,7 @@ namespace {
 // Mean and max |sdf| over the mesh vertices.
 std::pair<double, double> vertex_error(const Triangle_mesh& mesh, const Analytic_shape& shape) {
   double sum = 0, worst = 0;
-  for (const Point_3& p : mesh.vertices) {
+  for (const Point& p : mesh.vertices) {
     const double d = std::abs(shape.signed_distance(p));
     sum += d, worst = std::max(worst, d);
   }
@@ -44,7 +44,7 @@ TEST(Reconstruct, AnalyticShapesCloseAndAccurate) {
     EXPECT_LT(worst, 0.6 * r.report.mean_spacing) << shape->name();
     ASSERT_EQ(r.mesh.normals.size(), r.mesh.vertices.size());
     for (std::size_t i = 0; i < r.mesh.vertices.size(); i += 97) {  // normals point outward
-      const Point_3& p = r.mesh.vertices[i];
+      const Point& p = r.mesh.vertices[i];
       const double e = 1e-4;
       const double outward = shape->signed_distance(p + e * r.mesh.normals[i]) - shape->signed_distance(p);
       EXPECT_GT(outward, 0);
@@ -56,11 +56,11 @@ TEST(Reconstruct, AnalyticShapesCloseAndAccurate) {
 std::pair<double, double> normal_error(const Triangle_mesh& mesh, const Analytic_shape& shape) {
   double sum = 0, worst = 0;
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const Point_3& p = mesh.vertices[i];
+    const Point& p = mesh.vertices[i];
     const double e = 1e-6;
-    const Vector_3 g(shape.signed_distance(p + Vector_3(e, 0, 0)) - shape.signed_distance(p - Vector_3(e, 0, 0)),
-                     shape.signed_distance(p + Vector_3(0, e, 0)) - shape.signed_distance(p - Vector_3(0, e, 0)),
-                     shape.signed_distance(p + Vector_3(0, 0, e)) - shape.signed_distance(p - Vector_3(0, 0, e)));
+    const Vector g(shape.signed_distance(p + Vector(e, 0, 0)) - shape.signed_distance(p - Vector(e, 0, 0)),
+                     shape.signed_distance(p + Vector(0, e, 0)) - shape.signed_distance(p - Vector(0, e, 0)),
+                     shape.signed_distance(p + Vector(0, 0, e)) - shape.signed_distance(p - Vector(0, 0, e)));
     const double c = std::clamp(g * mesh.normals[i] / std::sqrt(g.squared_length()), -1.0, 1.0);
     const double angle = std::acos(c) * 180 / M_PI;
     sum += angle, worst = std::max(worst, angle);
@@ -190,7 +190,7 @@ TEST(Reconstruct, ProjectionAndOptionsVariants) {
   o.grid.resolution = {40, 0, 0};
   const Reconstruction r = reconstruct_surface(cloud, o);
   EXPECT_TRUE(r.report.topology.watertight());
-  for (const Point_3& p : r.mesh.vertices) ASSERT_LT(std::abs((*r.function)(p)), 1e-3 * r.report.mean_spacing) << p;
+  for (const Point& p : r.mesh.vertices) ASSERT_LT(std::abs((*r.function)(p)), 1e-3 * r.report.mean_spacing) << p;
   EXPECT_LT(vertex_error(r.mesh, *shape).second, 0.1 * r.report.mean_spacing);
 }
 
@@ -226,7 +226,7 @@ TEST(Reconstruct, RefusesCloudsWithoutASurface) {
   no_normals.normals.clear();
   expect_error(no_normals, "no normals");
   Point_cloud zero = sample_shape(*make_sphere(), {500, 1});
-  zero.normals[3] = Vector_3(0, 0, 0);
+  zero.normals[3] = Vector(0, 0, 0);
   zero.invalid_normals = 1;
   expect_error(zero, "1 of 500 points");
   Reconstruction_options bad;
@@ -265,7 +265,7 @@ TEST(Reconstruct, InconsistentNormalsAreMeasured) {
   // the report must show; consistent normals, thin parts included, must not.
   Point_cloud flipped = sample_shape(*make_torus(), {5000, 23});
   std::mt19937 rng(5);
-  for (Vector_3& n : flipped.normals)
+  for (Vector& n : flipped.normals)
     if (rng() % 2) n = -n;
   const double bad = reconstruct_surface(flipped).report.normal_disagreement;
   EXPECT_GT(bad, 0.3);
@@ -285,21 +285,21 @@ TEST(Reconstruct, TheMeshFollowsTheScale) {
   const double extent = 2 * 1.25;  // the torus's
   for (double scale : {1e-30, 1e-12, 1e12, 1e30}) {
     Point_cloud scaled = unit;
-    for (Point_3& p : scaled.points) p = Point_3(p.x() * scale, p.y() * scale, p.z() * scale);
+    for (Point& p : scaled.points) p = Point(p.x() * scale, p.y() * scale, p.z() * scale);
     const Reconstruction r = reconstruct_surface(scaled);
     ASSERT_EQ(r.mesh.triangles, reference.mesh.triangles) << "scale " << scale;
     EXPECT_EQ(r.report.topology.genus(), 1);
     double worst = 0;
     for (std::size_t i = 0; i < r.mesh.vertices.size(); ++i) {
-      const Point_3& v = r.mesh.vertices[i];
-      const Point_3 back(v.x() / scale, v.y() / scale, v.z() / scale);
+      const Point& v = r.mesh.vertices[i];
+      const Point back(v.x() / scale, v.y() / scale, v.z() / scale);
       worst = std::max(worst, std::sqrt(CGAL::squared_distance(back, reference.mesh.vertices[i])));
     }
     EXPECT_LT(worst, 1e-9 * extent) << "scale " << scale;
   }
   for (double scale : {1e-40, 1e40}) {
     Point_cloud scaled = unit;
-    for (Point_3& p : scaled.points) p = Point_3(p.x() * scale, p.y() * scale, p.z() * scale);
+    for (Point& p : scaled.points) p = Point(p.x() * scale, p.y() * scale, p.z() * scale);
     try {
       reconstruct_surface(scaled);
       ADD_FAILURE() << "scale " << scale << " was accepted";
@@ -329,7 +329,7 @@ TEST(Reconstruct, AssignmentSphereIsCloseToItsOwnMesh) {
   MLSURF_REQUIRE_DATA(path, "assignment/sphere.off");
   const Reconstruction r = reconstruct_surface(read_points(path));
   // sphere.off samples the unit sphere (642 points, diagonal 3.46).
-  for (const Point_3& p : r.mesh.vertices)
+  for (const Point& p : r.mesh.vertices)
     EXPECT_NEAR(std::sqrt((p - CGAL::ORIGIN).squared_length()), 1.0, 0.02);
 }
 

@@ -35,10 +35,10 @@ TEST(RobustMethods, ApssReproducesASphere) {
     std::normal_distribution<double> g(0, 1);
     std::uniform_real_distribution<double> offset(-0.1, 0.1);
     for (int i = 0; i < 200; ++i) {
-      Vector_3 d(g(rng), g(rng), g(rng));
+      Vector d(g(rng), g(rng), g(rng));
       d = d / std::sqrt(d.squared_length());
       // Inside the support, within a tenth of h of the surface.
-      const Point_3 x = CGAL::ORIGIN + (1 + offset(rng) * f.radius()) * d;
+      const Point x = CGAL::ORIGIN + (1 + offset(rng) * f.radius()) * d;
       // Exact for the fit itself; with the far-field prior on (the default),
       // a point in a sparse spot of the random sample may see a trace of it
       // (up to 1.3e-3 h on this sample at the default radius).
@@ -58,7 +58,7 @@ TEST(RobustMethods, RimlsKeepsSharpEdgesBetter) {
     double sum = 0;
     std::size_t n = 0;
     const double h[3] = {1.0, 0.7, 0.5};
-    for (const Point_3& p : mesh.vertices) {
+    for (const Point& p : mesh.vertices) {
       int near = 0;
       for (int a = 0; a < 3; ++a) near += std::abs(std::abs(p[a]) - h[a]) < 0.1;
       if (near >= 2) sum += std::abs(box->signed_distance(p)), ++n;
@@ -98,14 +98,14 @@ TEST(RobustMethods, GradientsPointAlongTheFiniteDifferences) {
     o.method = method;
     const Mls_implicit_function_3 f(cloud, o);
     for (std::size_t i = 0; i < cloud.size(); i += 500) {
-      const Point_3 x = cloud.points[i] + 0.05 * f.radius() * cloud.normals[i];
-      Vector_3 g;
+      const Point x = cloud.points[i] + 0.05 * f.radius() * cloud.normals[i];
+      Vector g;
       f.value_and_gradient(x, &g);
       const double e = 1e-5 * f.radius();
-      Vector_3 numeric(0, 0, 0);
+      Vector numeric(0, 0, 0);
       for (int a = 0; a < 3; ++a) {
-        const Vector_3 step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
-        numeric = numeric + ((f(x + step) - f(x - step)) / (2 * e)) * Vector_3(a == 0, a == 1, a == 2);
+        const Vector step(a == 0 ? e : 0, a == 1 ? e : 0, a == 2 ? e : 0);
+        numeric = numeric + ((f(x + step) - f(x - step)) / (2 * e)) * Vector(a == 0, a == 1, a == 2);
       }
       const double cosine = g * numeric / std::sqrt(g.squared_length() * numeric.squared_length());
       EXPECT_GT(cosine, std::cos(5 * 3.14159265358979 / 180)) << Mls_options::method_name(method);

@@ -17,7 +17,7 @@ double noise_of(const Analytic_shape& shape, std::size_t count, double relative_
   o.count = count;
   o.noise = relative_noise;
   Point_cloud c = sample_shape(shape, o);
-  for (Point_3& p : c.points) p = Point_3(scale * p.x(), scale * p.y(), scale * p.z());
+  for (Point& p : c.points) p = Point(scale * p.x(), scale * p.y(), scale * p.z());
   return estimate_noise(Point_index(c.points)).sigma;
 }
 

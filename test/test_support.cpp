@@ -11,7 +11,7 @@ namespace mlsurf::test {
 
 double mean_error(const Triangle_mesh& mesh, const Analytic_shape& shape) {
   double sum = 0;
-  for (const Point_3& p : mesh.vertices) sum += std::abs(shape.signed_distance(p));
+  for (const Point& p : mesh.vertices) sum += std::abs(shape.signed_distance(p));
   return sum / double(mesh.vertices.size());
 }
 

@@ -22,7 +22,7 @@ std::string write_temp(const std::string& name, const std::string& content);
 /// The grid of `cells`³ cells filling the cube [−half, half]³.
 inline Grid_3 cube_grid(double half, int cells) {
   Grid_3 grid;
-  grid.origin = Point_3(-half, -half, -half);
+  grid.origin = Point(-half, -half, -half);
   grid.cell_size = {2 * half / cells, 2 * half / cells, 2 * half / cells};
   grid.cells = {cells, cells, cells};
   return grid;

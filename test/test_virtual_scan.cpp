@@ -41,8 +41,8 @@ Triangle_mesh unit_sphere_mesh(int slices = 240, int stacks = 120) {
   return m;
 }
 
-Vector_3 unit(const Vector_3& v) { return v / std::sqrt(v.squared_length()); }
-double length(const Vector_3& v) { return std::sqrt(v.squared_length()); }
+Vector unit(const Vector& v) { return v / std::sqrt(v.squared_length()); }
+double length(const Vector& v) { return std::sqrt(v.squared_length()); }
 const double sphere_diagonal = 2 * std::sqrt(3.0);
 
 }  // namespace
@@ -59,9 +59,9 @@ TEST(VirtualScan, SixViewsOfASphereLieWithinTheStatedNoise) {
   // Noise is along the ray: the radial offset is σ·cos(incidence), σ = noise × range.
   double sum_z2 = 0;
   for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
-    const Point_3& p = scan.cloud.points[i];
-    const Point_3& eye = scan.cameras.at(std::size_t(scan.view[i]));
-    const Vector_3 radial = unit(p - CGAL::ORIGIN), ray = unit(p - eye);
+    const Point& p = scan.cloud.points[i];
+    const Point& eye = scan.cameras.at(std::size_t(scan.view[i]));
+    const Vector radial = unit(p - CGAL::ORIGIN), ray = unit(p - eye);
     const double sigma = o.noise * length(p - eye) * std::abs(ray * radial);
     const double offset = length(p - CGAL::ORIGIN) - 1;
     EXPECT_LT(std::abs(offset), 6 * sigma + 2e-4) << "point " << i;
@@ -76,7 +76,7 @@ TEST(VirtualScan, SixViewsOfASphereLieWithinTheStatedNoise) {
 TEST(VirtualScan, OneViewSeesTheNearSideAndLosesGrazingReturns) {
   const Triangle_mesh sphere = unit_sphere_mesh();
   Scan_options o;
-  o.cameras = {Point_3(0, 0, 5)};
+  o.cameras = {Point(0, 0, 5)};
   o.noise = 0;
   o.misregistration = 0;
   o.exact_normals = true;  // no return lost to the normal fit: the counts add up
@@ -88,9 +88,9 @@ TEST(VirtualScan, OneViewSeesTheNearSideAndLosesGrazingReturns) {
   EXPECT_EQ(all.cloud.size(), cut.cloud.size() + cut.dropped_grazing[0] - all.dropped_grazing[0]);
 
   std::set<std::tuple<double, double, double>> kept;
-  for (const Point_3& p : cut.cloud.points) kept.emplace(p.x(), p.y(), p.z());
+  for (const Point& p : cut.cloud.points) kept.emplace(p.x(), p.y(), p.z());
   std::size_t near_cut = 0;
-  for (const Point_3& p : all.cloud.points) {
+  for (const Point& p : all.cloud.points) {
     EXPECT_GT(p.z(), 0.19) << "occlusion: only the near cap (z > 1/5) is visible from (0, 0, 5)";
     const double incidence = std::acos(std::abs(unit(p - o.cameras[0]) * unit(p - CGAL::ORIGIN))) * 180 / pi;
     const bool is_kept = kept.count({p.x(), p.y(), p.z()}) > 0;
@@ -155,7 +155,7 @@ TEST(VirtualScan, TheSameScanOnAnyNumberOfThreadsAndOutliersAsAsked) {
     ASSERT_EQ(one.cloud.normals[i], two.cloud.normals[i]);
   }
   std::size_t off_surface = 0;
-  for (const Point_3& p : one.cloud.points) off_surface += std::abs(length(p - CGAL::ORIGIN) - 1) > 0.05;
+  for (const Point& p : one.cloud.points) off_surface += std::abs(length(p - CGAL::ORIGIN) - 1) > 0.05;
   const double scanned = double(one.cloud.size()) / 1.05;
   EXPECT_NEAR(double(off_surface), 0.05 * scanned * 0.9, 0.03 * scanned) << "most uniform outliers lie off the surface";
 }
@@ -166,7 +166,7 @@ TEST(VirtualScan, RefusesImpossibleOptions) {
   o.distance = 0.4;
   EXPECT_THROW(scan_mesh(sphere, o), Error);
   o = Scan_options{};
-  o.cameras = {Point_3(0, 0, 0.5)};
+  o.cameras = {Point(0, 0, 0.5)};
   EXPECT_THROW(scan_mesh(sphere, o), Error) << "a camera inside the bounding sphere";
   o = Scan_options{};
   o.max_angle = 0;

@@ -14,7 +14,7 @@ namespace mlsurf {
 /// only its surface constraint; `dropped_offsets` counts such points, so the
 /// loop always ends.
 struct Constraint_set {
-  std::vector<Point_3> positions;
+  std::vector<Point> positions;
   std::vector<double> values;
   /// Per input point: ε_i, or 0 where its offsets were dropped.
   std::vector<double> epsilons;

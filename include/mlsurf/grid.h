@@ -12,25 +12,25 @@ namespace mlsurf {
 /// cell size and a cell count per axis (anisotropic allowed). Node (i,j,k)
 /// sits at origin + Σ_a index_a · cell_size_a · axes[a], 0 ≤ index_a ≤ cells[a].
 struct Grid_3 {
-  Point_3 origin = CGAL::ORIGIN;
-  std::array<Vector_3, 3> axes{Vector_3(1, 0, 0), Vector_3(0, 1, 0), Vector_3(0, 0, 1)};
+  Point origin = CGAL::ORIGIN;
+  std::array<Vector, 3> axes{Vector(1, 0, 0), Vector(0, 1, 0), Vector(0, 0, 1)};
   std::array<double, 3> cell_size{1, 1, 1};
   std::array<int, 3> cells{1, 1, 1};
 
-  Point_3 node(long i, long j, long k) const {
+  Point node(long i, long j, long k) const {
     return origin + (double(i) * cell_size[0]) * axes[0] + (double(j) * cell_size[1]) * axes[1] +
            (double(k) * cell_size[2]) * axes[2];
   }
   /// Coordinates of x in units of cells along each axis.
-  std::array<double, 3> to_grid(const Point_3& x) const {
-    const Vector_3 d = x - origin;
+  std::array<double, 3> to_grid(const Point& x) const {
+    const Vector d = x - origin;
     return {d * axes[0] / cell_size[0], d * axes[1] / cell_size[1], d * axes[2] / cell_size[2]};
   }
   std::size_t node_count() const {
     return std::size_t(cells[0] + 1) * std::size_t(cells[1] + 1) * std::size_t(cells[2] + 1);
   }
   bool axis_aligned() const {
-    return axes[0] == Vector_3(1, 0, 0) && axes[1] == Vector_3(0, 1, 0) && axes[2] == Vector_3(0, 0, 1);
+    return axes[0] == Vector(1, 0, 0) && axes[1] == Vector(0, 1, 0) && axes[2] == Vector(0, 0, 1);
   }
 };
 
@@ -56,6 +56,7 @@ struct Grid_options {
   /// Parses "N" or "NX,NY,NZ". \throws Error
   static std::array<int, 3> parse_resolution(const std::string& text);
   static Alignment parse_alignment(const std::string& text);  ///< \throws Error
+  static const char* alignment_name(Alignment alignment);     ///< as parse_alignment() reads it
 };
 
 /// \brief A grid around `points`, extended by `margin` (absolute) on every
@@ -70,7 +71,7 @@ struct Grid_options {
 /// so the crop only cuts what closes a hole at the data's edge (an open
 /// base), flat at the data's extent instead of a dome bulging past it.
 /// \throws Error on invalid options or an empty point set.
-Grid_3 make_grid(const std::vector<Point_3>& points, const Grid_options& options, double margin,
+Grid_3 make_grid(const std::vector<Point>& points, const Grid_options& options, double margin,
                  double mean_spacing, double reach = std::numeric_limits<double>::infinity());
 
 }  // namespace mlsurf

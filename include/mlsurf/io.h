@@ -55,8 +55,8 @@ Triangle_mesh read_mesh(const std::string& path);
 /// (.xyz, .pts, .txt) or an OFF without faces (.off, NOFF with normals);
 /// colours and view ids need .ply. Written whole or not at all.
 /// \throws Error on an unknown extension, size mismatches or I/O failure.
-void write_points(const std::string& path, const std::vector<Point_3>& points,
-                  const std::vector<Vector_3>& normals = {},
+void write_points(const std::string& path, const std::vector<Point>& points,
+                  const std::vector<Vector>& normals = {},
                   const std::vector<Rgb>& colors = {},
                   const std::vector<std::int32_t>& view_ids = {});
 

@@ -119,7 +119,7 @@ struct Mls_options {
   Relative_length hole_margin{Relative_length::Unit::spacing, 2.0};
   /// How neighbours are found: kd_tree, CGAL's kd-tree for the nearest
   /// input points (far field, spacing, offsets) and a grid of cells of half
-  /// the support for the sites in support (src/core/cell_index.h says why);
+  /// the support for the sites in support (internal/cell_index.h says why);
   /// or brute_force, a scan of every point for both (same function bit for
   /// bit, for showing and testing what the indexes save).
   Point_index::Search neighbour_search = Point_index::Search::kd_tree;
@@ -166,7 +166,7 @@ struct Mls_options {
 /// in the sample, where no fit should reach: see there.
 ///
 /// Guarantees:
-/// - models CGAL's ImplicitFunction: `FT operator()(const Point_3&) const`;
+/// - models CGAL's ImplicitFunction: `FT operator()(const Point&) const`;
 /// - cheap to copy (the state is shared, immutable);
 /// - every evaluation is const, thread-safe and noexcept, and gives bit-
 ///   identical results however it is called (one point, a batch, a cluster,
@@ -177,9 +177,9 @@ struct Mls_options {
 ///   the blended normal; where the hole cap acts, it is the cap's own.
 class Mls_implicit_function_3 {
  public:
-  using Geom_traits = Kernel;
-  using FT = Kernel::FT;
-  using Point = Point_3;
+  using Geom_traits = Epick;
+  using FT = Epick::FT;
+  using Point = mlsurf::Point;
 
   /// Built in parallel on OpenMP's default team (omp_set_num_threads limits
   /// it; reconstruct_surface() does so for its `threads` option).
@@ -202,40 +202,40 @@ class Mls_implicit_function_3 {
                           const Mls_options& options = {})
       : Mls_implicit_function_3(make_point_cloud(first, beyond, point_map, normal_map), options) {}
 
-  FT operator()(const Point_3& x) const noexcept { return value_and_gradient(x, nullptr); }
+  FT operator()(const Point& x) const noexcept { return value_and_gradient(x, nullptr); }
   /// f at a point of any other CGAL kernel (Simple_cartesian<double>, ...).
-  template <class Other_point, class = std::enable_if_t<!std::is_convertible_v<const Other_point&, Point_3>>>
+  template <class Other_point, class = std::enable_if_t<!std::is_convertible_v<const Other_point&, Point>>>
   FT operator()(const Other_point& x) const noexcept {
-    return (*this)(Point_3(CGAL::to_double(x.x()), CGAL::to_double(x.y()), CGAL::to_double(x.z())));
+    return (*this)(Point(CGAL::to_double(x.x()), CGAL::to_double(x.y()), CGAL::to_double(x.z())));
   }
-  Vector_3 gradient(const Point_3& x) const noexcept;
+  Vector gradient(const Point& x) const noexcept;
   /// f(x); also ∇f(x) into *gradient when it is not null.
-  FT value_and_gradient(const Point_3& x, Vector_3* gradient) const noexcept;
+  FT value_and_gradient(const Point& x, Vector* gradient) const noexcept;
 
   /// \brief f at every point of `xs`, with OpenMP over the points
   /// (`threads` = 0: all cores). Equal to operator() bit for bit.
-  void evaluate(const std::vector<Point_3>& xs, std::vector<double>& values, int threads = 0) const;
+  void evaluate(const std::vector<Point>& xs, std::vector<double>& values, int threads = 0) const;
 
   /// \brief f (into `values`) and ∇f (into `gradients`; either may be null)
   /// at `n` points that lie close together (a grid brick): the neighbours are
   /// gathered once for the whole cluster. Equal to value_and_gradient() bit
   /// for bit. Serial; call it from parallel code.
-  void evaluate_cluster(const Point_3* xs, std::size_t n, double* values,
-                        Vector_3* gradients = nullptr) const noexcept;
+  void evaluate_cluster(const Point* xs, std::size_t n, double* values,
+                        Vector* gradients = nullptr) const noexcept;
 
   /// Signed distance to the nearest input point's tangent plane.
-  FT far_field(const Point_3& x) const noexcept;
+  FT far_field(const Point& x) const noexcept;
 
   CGAL::Bbox_3 bbox() const;
   /// A sphere around the data and the support. CGAL's surface mesher also needs
   /// a point where f < 0; pass the sphere with such a centre yourself where
   /// the bounding box's centre is not inside the shape.
-  Kernel::Sphere_3 bounding_sphere() const;
+  Epick::Sphere_3 bounding_sphere() const;
   /// A point where f < 0, as CGAL's Poisson_reconstruction_function has: the
   /// deepest of the input points stepped one radius inwards along their
   /// normals (or the point of least f among them). CGAL's surface mesher
   /// wants one for the centre of its bounding sphere.
-  Point_3 get_inner_point() const;
+  Point get_inner_point() const;
 
   /// \brief How often the normals of neighbours along the surface point
   /// apart: of the pairs of an input point and one of its 8 nearest whose
@@ -261,11 +261,11 @@ class Mls_implicit_function_3 {
   /// operator(). With the hole cap, f < 0 beyond the support needs the
   /// winding number above the cap's level, so most points far from the data
   /// are settled by it alone (build_narrow_band() asks here beyond the band).
-  void negative(const std::vector<Point_3>& xs, std::vector<char>& inside, int threads = 0) const;
+  void negative(const std::vector<Point>& xs, std::vector<char>& inside, int threads = 0) const;
   /// True when no site's support reaches x (its nearest site is at least
   /// support_radius() away): f(x) is then the far field alone, and a zero
   /// there is no surface (see remove_far_field_pockets()).
-  bool beyond_support(const Point_3& x) const;
+  bool beyond_support(const Point& x) const;
   double mean_spacing() const;
   double diagonal() const;
   std::size_t site_count() const;  ///< 3N − dropped for constraint MLS, N for normal MLS

@@ -25,6 +25,12 @@ struct Normal_estimation_options {
     /// from its point farthest from the centroid, pointed away.
     mst,
     cgal_mst,   ///< CGAL::mst_orient_normals (Hoppe et al. 1992), for comparison
+    /// Winding-number normal consistency (Lin, Shi, Liu 2024): a global
+    /// solve in which each normal agrees with the gradient of the winding
+    /// number of all of them; only its sign is taken, the estimator's
+    /// direction kept. Sheets that nearly touch are told apart where no
+    /// local test can (doc/method.md, normal orientation).
+    wnnc,
     viewpoint,  ///< point each normal towards `viewpoint` (a scanner position)
     reference,  ///< agree with the cloud's existing normals (re-estimating untrusted ones)
     none        ///< keep the estimator's arbitrary signs
@@ -34,11 +40,13 @@ struct Normal_estimation_options {
   /// Neighbours per point, for the estimate and the MST graph. 12 is CGAL's
   /// examples' range (they use 12 to 24) and enough on clean scans.
   int k = 12;
-  Point_3 viewpoint = CGAL::ORIGIN;
+  Point viewpoint = CGAL::ORIGIN;
 
   void validate() const;  ///< \throws Error
   static Method parse_method(const std::string& name);            ///< \throws Error
   static Orientation parse_orientation(const std::string& name);  ///< \throws Error
+  static const char* method_name(Method method);                  ///< as parse_method() reads it
+  static const char* orientation_name(Orientation orientation);   ///< as parse_orientation() reads it
 };
 
 struct Normal_estimation_report {
@@ -62,7 +70,7 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
 /// orientation, as Orientation::mst does after the estimate; orients every
 /// point. Returns the number of components of the k-neighbour graph.
 /// \throws Error when the sizes differ, k < 1, or there are not more than k points.
-std::size_t orient_normals(const std::vector<Point_3>& points, std::vector<Vector_3>& normals, int k = 12);
+std::size_t orient_normals(const std::vector<Point>& points, std::vector<Vector>& normals, int k = 12);
 
 /// Angles between estimated normals and reference ones, in degrees.
 struct Normal_comparison {
@@ -71,6 +79,6 @@ struct Normal_comparison {
 };
 
 /// \throws Error when the sizes differ or are zero.
-Normal_comparison compare_normals(const std::vector<Vector_3>& estimated, const std::vector<Vector_3>& reference);
+Normal_comparison compare_normals(const std::vector<Vector>& estimated, const std::vector<Vector>& reference);
 
 }  // namespace mlsurf

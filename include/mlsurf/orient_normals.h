@@ -29,15 +29,15 @@ typename PointRange::iterator orient_normals(PointRange& points, unsigned k, con
   static_assert(Helper::has_normal_map(), "orient_normals needs a normal_map named parameter");
   const auto point_map = Helper::get_point_map(points, np);
   const auto normal_map = Helper::get_normal_map(points, np);
-  std::vector<Point_3> positions;
-  std::vector<Vector_3> normals;
+  std::vector<Point> positions;
+  std::vector<Vector> normals;
   for (const auto& item : points) {
     const auto& p = get(point_map, item);
     const auto& n = get(normal_map, item);
     positions.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
     normals.emplace_back(CGAL::to_double(n.x()), CGAL::to_double(n.y()), CGAL::to_double(n.z()));
   }
-  const std::vector<Vector_3> given = normals;
+  const std::vector<Vector> given = normals;
   orient_normals(positions, normals, int(k));
   std::size_t i = 0;
   for (auto& item : points) {

@@ -16,7 +16,7 @@ namespace mlsurf {
 /// `invalid_normals` where it is zero or not finite.
 /// \throws Error when a coordinate is NaN or infinite, or when `normals` is
 ///   neither empty nor one per point.
-Point_cloud make_point_cloud(std::vector<Point_3> points, std::vector<Vector_3> normals = {});
+Point_cloud make_point_cloud(std::vector<Point> points, std::vector<Vector> normals = {});
 
 /// \brief Merges points at exactly the same position into one, keeping the
 /// first one's place: its normal becomes the normalised mean of theirs
@@ -33,8 +33,8 @@ std::size_t merge_duplicate_points(Point_cloud& cloud);
 /// \throws Error as make_point_cloud().
 template <class Iterator, class PointMap, class NormalMap>
 Point_cloud make_point_cloud(Iterator first, Iterator beyond, PointMap point_map, NormalMap normal_map) {
-  std::vector<Point_3> points;
-  std::vector<Vector_3> normals;
+  std::vector<Point> points;
+  std::vector<Vector> normals;
   const auto count = std::size_t(std::distance(first, beyond));
   points.reserve(count);
   normals.reserve(count);
@@ -50,7 +50,7 @@ Point_cloud make_point_cloud(Iterator first, Iterator beyond, PointMap point_map
 /// The same without normals (mlsurf estimates them where it needs them).
 template <class Iterator, class PointMap>
 Point_cloud make_point_cloud(Iterator first, Iterator beyond, PointMap point_map) {
-  std::vector<Point_3> points;
+  std::vector<Point> points;
   points.reserve(std::size_t(std::distance(first, beyond)));
   for (Iterator it = first; it != beyond; ++it) {
     const auto& p = get(point_map, *it);

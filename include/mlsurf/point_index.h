@@ -24,28 +24,28 @@ class Point_index {
 
   /// \param points the indexed points (copied). Must not be empty.
   /// \param search the kd-tree, or the brute-force scan that tests it
-  explicit Point_index(std::vector<Point_3> points, Search search = Search::kd_tree);
+  explicit Point_index(std::vector<Point> points, Search search = Search::kd_tree);
 
   Search search() const { return tree_ ? Search::kd_tree : Search::brute_force; }
 
   std::size_t size() const { return points_->size(); }
-  const std::vector<Point_3>& points() const { return *points_; }
-  const Point_3& point(std::size_t i) const { return (*points_)[i]; }
+  const std::vector<Point>& points() const { return *points_; }
+  const Point& point(std::size_t i) const { return (*points_)[i]; }
 
   /// Index of a point nearest to `q` (the lowest index among exact ties is
   /// not guaranteed).
-  std::size_t nearest(const Point_3& q) const;
+  std::size_t nearest(const Point& q) const;
 
   /// The `k` points nearest to `q`, closest first (fewer if size() < k).
-  void k_nearest(const Point_3& q, std::size_t k, std::vector<std::size_t>& out) const;
+  void k_nearest(const Point& q, std::size_t k, std::vector<std::size_t>& out) const;
 
   /// Every point with ‖p − q‖ < r, in increasing index order (a fixed order
   /// keeps sums over neighbourhoods bit-identical however they are found).
-  void within_radius(const Point_3& q, double r, std::vector<std::size_t>& out) const;
+  void within_radius(const Point& q, double r, std::vector<std::size_t>& out) const;
 
  private:
   struct Tree;
-  std::shared_ptr<const std::vector<Point_3>> points_;
+  std::shared_ptr<const std::vector<Point>> points_;
   std::shared_ptr<const Tree> tree_;  // null for Search::brute_force
 };
 

@@ -110,7 +110,7 @@ struct Reconstruction {
   std::shared_ptr<const Grid_values> values;  ///< the sampled grid, for --save-grid
 };
 
-/// \brief Removes outliers where asked, builds the MLS function, samples it on the band of a grid,
+/// \brief Merges duplicates and removes outliers where asked (clean_stage()), builds the MLS function, samples it on the band of a grid,
 /// extracts the zero set with marching_cubes(), removes small components,
 /// optionally projects, and computes vertex normals (grid differences, or ∇f).
 /// \throws Error for input no closed surface can come from (see
@@ -123,6 +123,11 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
 /// when only the small-component threshold does. Each stage fills its part of
 /// `report` and appends its stage times. The same \throws as above.
 /// @{
+/// Merges duplicate points and, with options.remove_outliers, removes
+/// outliers: the cloud that the later stages take. That is `input` itself
+/// where nothing had to go, else `cleaned`, which then holds the copy.
+const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_options& options,
+                               Reconstruction_report& report, Point_cloud& cleaned);
 /// Builds f from the points (uses options.mls).
 std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& cloud,
                                                          const Reconstruction_options& options,

@@ -17,11 +17,11 @@ class Analytic_shape {
  public:
   virtual ~Analytic_shape() = default;
   virtual std::string name() const = 0;
-  virtual double signed_distance(const Point_3& x) const = 0;
+  virtual double signed_distance(const Point& x) const = 0;
   virtual int genus() const = 0;
   virtual CGAL::Bbox_3 bbox() const = 0;
   /// Draws a point area-uniformly on the surface, with its outward normal.
-  virtual void sample(std::mt19937_64& rng, Point_3& p, Vector_3& n) const = 0;
+  virtual void sample(std::mt19937_64& rng, Point& p, Vector& n) const = 0;
 };
 
 /// Sphere of radius `radius` at the origin (genus 0).

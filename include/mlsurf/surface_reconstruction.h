@@ -35,7 +35,7 @@ bool reconstruct_into(Point_cloud cloud, PolygonMesh& output_mesh, const NamedPa
   using Mesh_point = typename boost::property_traits<decltype(vertex_points)>::value_type;
   std::vector<Vertex> vertices;
   vertices.reserve(mesh.vertices.size());
-  for (const Point_3& p : mesh.vertices) {
+  for (const Point& p : mesh.vertices) {
     vertices.push_back(add_vertex(output_mesh));
     put(vertex_points, vertices.back(), Mesh_point(p.x(), p.y(), p.z()));
   }
@@ -45,7 +45,7 @@ bool reconstruct_into(Point_cloud cloud, PolygonMesh& output_mesh, const NamedPa
     const auto normal_map = CGAL::parameters::get_parameter(np, CGAL::internal_np::vertex_normal_map);
     using Mesh_vector = typename boost::property_traits<Vertex_normal_parameter>::value_type;
     for (std::size_t i = 0; i < mesh.normals.size(); ++i) {
-      const Vector_3& n = mesh.normals[i];
+      const Vector& n = mesh.normals[i];
       put(normal_map, vertices[i], Mesh_vector(n.x(), n.y(), n.z()));
     }
   }

@@ -9,10 +9,13 @@
 
 namespace mlsurf {
 
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using FT = Kernel::FT;
-using Point_3 = Kernel::Point_3;
-using Vector_3 = Kernel::Vector_3;
+// mlsurf's kernel, CGAL's Epick, under CGAL's own name for it, and its point
+// and vector under names CGAL's namespace does not use: code that opens
+// both namespaces (`using namespace CGAL; using namespace mlsurf;`) sees no
+// two meanings of Point_3, Vector_3 or Kernel.
+using CGAL::Epick;
+using Point = Epick::Point_3;
+using Vector = Epick::Vector_3;
 
 /// \brief An input point cloud, copied once into compact arrays.
 ///
@@ -20,8 +23,8 @@ using Vector_3 = Kernel::Vector_3;
 /// Normals are unit length, or exactly zero where the file's normal was
 /// missing, zero or not finite; `invalid_normals` counts those.
 struct Point_cloud {
-  std::vector<Point_3> points;
-  std::vector<Vector_3> normals;
+  std::vector<Point> points;
+  std::vector<Vector> normals;
   std::size_t invalid_normals = 0;
 
   std::size_t size() const { return points.size(); }
@@ -34,9 +37,9 @@ struct Point_cloud {
 /// outside (right-hand rule gives the outward normal). `normals` is empty or
 /// holds one unit normal per vertex.
 struct Triangle_mesh {
-  std::vector<Point_3> vertices;
+  std::vector<Point> vertices;
   std::vector<std::array<std::uint32_t, 3>> triangles;
-  std::vector<Vector_3> normals;
+  std::vector<Vector> normals;
 };
 
 /// The most worker threads a `threads` option takes. More threads than

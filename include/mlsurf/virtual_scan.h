@@ -17,7 +17,7 @@ struct Scan_options {
   /// Camera positions. Empty: `views` positions evenly spread (a Fibonacci
   /// lattice) on a sphere of radius `distance` around the box's centre.
   /// Every camera looks at the centre.
-  std::vector<Point_3> cameras;
+  std::vector<Point> cameras;
   int views = 8;
   double distance = 1.5;  ///< camera distance from the box's centre (× diagonal); > 0.5, outside the box
   /// Rays per side of each view's square range image; the image spans the
@@ -44,7 +44,7 @@ struct Scan_options {
 struct Scan {
   Point_cloud cloud;
   std::vector<std::int32_t> view;   ///< per point, the index into `cameras`
-  std::vector<Point_3> cameras;     ///< the camera positions used
+  std::vector<Point> cameras;     ///< the camera positions used
   std::vector<std::size_t> dropped_grazing;  ///< per view, returns lost to max_angle
 };
 

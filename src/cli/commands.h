@@ -6,7 +6,6 @@
 #include <mlsurf/types.h>
 
 #include <memory>
-#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,16 +34,6 @@ class Arguments;
 /// The point cloud output of -o (or --output), checked to be given and in a
 /// format write_points() knows. \throws Error saying what to give.
 std::string point_cloud_output(const Arguments& args);
-/// The options of `mlsurf reconstruct` that shape the MLS function, the grid
-/// and the mesh (shared with `compare`), and their parser; `--method` is the
-/// caller's to read.
-std::set<std::string> reconstruction_value_options();
-std::set<std::string> reconstruction_flags();
-Reconstruction_options parse_reconstruction_options(const Arguments& args);
-/// The normal-estimation options shared by `normals` and `reconstruct
-/// --estimate-normals`; the estimator's option is `method_option`.
-Normal_estimation_options parse_normal_options(const Arguments& args, const std::string& method_option);
-
 /// Input named on the command line: a file, or `builtin:NAME[:COUNT]` for a
 /// sample of one of the analytic shapes (sphere, torus, box).
 struct Input {

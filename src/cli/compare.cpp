@@ -8,6 +8,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "run_options.h"
 #include "viewer_process.h"
 
 #include <cmath>
@@ -86,7 +87,7 @@ std::string general(double x) {
 // input; returns why it could not, or "".
 std::string draw_picture(const std::string& png, const std::string& mesh_file, const Point_cloud& input) {
   CGAL::Bbox_3 box;
-  for (const Point_3& p : input.points) box += p.bbox();
+  for (const Point& p : input.points) box += p.bbox();
   char frame[256];
   std::snprintf(frame, sizeof frame, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", box.xmin(), box.ymin(), box.zmin(),
                 box.xmax(), box.ymax(), box.zmax());
@@ -195,7 +196,8 @@ std::string json(const std::string& input, std::size_t points, const std::string
 }  // namespace
 
 int compare_command(int argc, char** argv) {
-  std::set<std::string> values = reconstruction_value_options(), flags = reconstruction_flags();
+  std::set<std::string> values = run_value_options(), flags = run_flags();
+  values.erase("--method");  // --methods names them
   values.insert({"--methods", "--reference", "-o", "--output", "--samples"});
   flags.insert("--no-pictures");
   Arguments args("compare", argc, argv, values, flags);
@@ -204,7 +206,8 @@ int compare_command(int argc, char** argv) {
     return 0;
   }
   const std::vector<std::string> methods = parse_methods(args.get("--methods", "auto,poisson"));
-  const Reconstruction_options base = parse_reconstruction_options(args);
+  const Run_parameters parameters = parse_run_parameters(args);
+  const Reconstruction_options& base = parameters.reconstruction;
   Metric_options metric_options;
   const int samples = args.get_int("--samples", int(metric_options.samples));
   if (samples < 100) throw Error("--samples must be at least 100");
@@ -221,7 +224,7 @@ int compare_command(int argc, char** argv) {
       throw Error(reference_name + " has no triangles; --reference needs a surface mesh (.off, .obj, .ply)");
   }
   Input input = load_input(input_name);
-  if (args.has("--estimate-normals")) estimate_normals(input.cloud, parse_normal_options(args, "--normal-method"));
+  if (parameters.estimate_normals) estimate_normals(input.cloud, parameters.normals);
   std::optional<Surface_metrics> floor;
   if (reference) floor = sampling_floor(*reference, metric_options);
   std::error_code error;

@@ -6,13 +6,14 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "run_options.h"
 
 #include <cmath>
 #include <cstdio>
 
 namespace mlsurf::cli {
 
-static const char* reconstruct_help = R"(usage: mlsurf reconstruct INPUT -o OUTPUT [options]
+static const char* reconstruct_intro = R"(usage: mlsurf reconstruct INPUT -o OUTPUT [options]
 
 Builds an MLS implicit function on the oriented points of INPUT, samples it on
 the band of a grid around them, and writes the zero set as a closed, oriented
@@ -25,72 +26,9 @@ Lengths accept a unit suffix: s = x mean spacing (default), d = x bounding-box
 diagonal, a = absolute. Defaults follow the data, so no tuning is needed
 between a model 1 unit across and one 1000 units across.
 
-function:
-  --method M         auto (default), constraint, normal (Shen et al. 2004),
-                     imls (Kolluri 2005), rimls (Oztireli et al. 2009) or apss
-                     (Guennebaud and Gross 2007); poisson runs CGAL's Poisson
-                     reconstruction instead (with the parameters of CGAL's
-                     example; the other options do not apply). auto measures
-                     the noise (as 'mlsurf info' prints it) and picks apss
-                     for noisy input, constraint for exact samples
-  --sigma-r X        RIMLS residual weight, x radius (default 0.5)
-  --sigma-n X        RIMLS normal weight (default 0.5)
-  --iterations N     RIMLS refits at most (default 10)
-  --degree D         polynomial degree 0, 1 or 2 (default: 2 for constraint,
-                     0 for normal, as in Shen et al.)
-  --weight W         wendland (default), gaussian (cut at 3h) or inverse
-  --power P          exponent of the inverse weight (default 2)
-  --radius L         weight radius h (default 6s, but at least 7 x the noise
-                     sigma where the input is noisy; a value given here is
-                     used as is)
-  --adaptive-radius  grow each point's radius up to 3x where the sampling
-                     is sparse (default: one radius everywhere)
-  --epsilon L        initial constraint offset (default 0.01d, but at most
-                     half the radius; a value given here is used as is)
-  --far-field-weight W  pull towards the far field where data is thin
-                     (default 0.1; 0: textbook MLS, see the docs)
-  --no-hole-cap      keep the fit's extension across holes in the sample
-                     (by default f is cut where the points' winding number
-                     falls below 1/4, farther than --hole-margin from them)
-                     and the outside pockets it grows inside the solid;
-                     without the cap a hole wider than the band lets the
-                     outside in, and the mesh is a shell around the data
-  --no-pocket-fill   keep only those pockets (by default f turns negative
-                     where the winding number exceeds 3/4, farther than
-                     --hole-margin from the data, as overlapping shells
-                     grow them; a winding-number query at most nodes outside)
-  --hole-margin L    no point nearer than L to the data is capped or filled
-                     (default 2s)
-grid:
-  --resolution N     cells sized so N span the longest side of the data and
-                     its band, or NX,NY,NZ per axis (default: about one cell
-                     per mean spacing, 64 to 256); the grid ends a spacing
-                     and a cell or two beyond the data, where it cuts the
-                     closure of an opening at the data's edge flat
-  --cell-size X      absolute cell size instead of a resolution
-  --align A          axis (default) or pca (principal axes of the points)
-  --dense            evaluate every node exactly, not just the band (reference mode)
-  --lipschitz L      interpolate band nodes whose sign a sparser lattice of
-                     exact values proves, assuming |grad f| <= L (default 2;
-                     0 evaluates every band node)
-input:
-  --keep-outliers    fit every point; by default the points whose 6 nearest
-                     neighbours lie farther than 8 x the mean such distance
-                     are removed first (CGAL's remove_outliers), where a
-                     screen of 4000 points finds any
-mesh:
-  --min-component F  drop components under F x the largest (default 0.1; 0 keeps all)
-  --project          Newton-project vertices onto f = 0
-  --exact-normals    vertex normals from the gradient of f (refits f at every
-                     vertex) instead of differences on the grid
-  --threads T        worker threads (default 0: all cores)
-  --memory-limit S   fail before allocating if the grid needs more than S
-                     (e.g. 512M, 2G), naming a resolution that fits
-normals:
-  --estimate-normals estimate and orient normals first (for files with none
-                     or untrusted ones); --normal-method (pca, jet), --k,
-                     --orient, --viewpoint as in 'mlsurf normals'
-output:
+)";
+
+static const char* reconstruct_output_help = R"(output:
   -o, --output FILE  the mesh (required)
   --ascii            ascii PLY instead of binary
   --save-constraints FILE  the constraint points as coloured PLY
@@ -148,19 +86,22 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
 }  // namespace
 
 int reconstruct_command(int argc, char** argv) {
-  std::set<std::string> values = reconstruction_value_options(), flags = reconstruction_flags();
-  values.insert({"-o", "--output", "--method", "--save-constraints", "--save-grid", "--report"});
+  std::set<std::string> values = run_value_options(), flags = run_flags();
+  values.insert({"-o", "--output", "--save-constraints", "--save-grid", "--report"});
   flags.insert({"--ascii", "--quiet"});
   Arguments args("reconstruct", argc, argv, values, flags);
   if (args.help()) {
-    std::fputs(reconstruct_help, stdout);
+    std::fputs(reconstruct_intro, stdout);
+    std::fputs(run_options_help().c_str(), stdout);
+    std::fputs(reconstruct_output_help, stdout);
     return 0;
   }
   const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
   if (output.empty()) throw Error("give the output mesh with -o FILE (see --help)");
   if (!is_mesh_path(output)) throw Error(output + ": unknown mesh format; use .ply, .off or .obj");
-  const bool poisson = args.get("--method") == "poisson";
-  Reconstruction_options options = parse_reconstruction_options(args);  // validated for poisson too: no silent typos
+  const Run_parameters parameters = parse_run_parameters(args);  // validated for poisson too: no silent typos
+  const bool poisson = parameters.poisson;
+  Reconstruction_options options = parameters.reconstruction;
   // Impossible combinations fail before any work, and before a mesh is written.
   if (poisson && (args.has("--save-constraints") || args.has("--save-grid")))
     throw Error("--save-constraints and --save-grid belong to the MLS methods, not to poisson");
@@ -184,10 +125,9 @@ int reconstruct_command(int argc, char** argv) {
   }
   require_distinct_files({{"input", args.positional(0, "INPUT")}}, outputs);
   Input input = load_input(args.positional(0, "INPUT"));
-  if (args.has("--estimate-normals")) {
-    const Normal_estimation_report report = estimate_normals(input.cloud, parse_normal_options(args, "--normal-method"));
-    if (!args.has("--quiet"))
-      std::printf("normals:     %zu estimated (k = %d)\n", report.points, args.get_int("--k", 12));
+  if (parameters.estimate_normals) {
+    const Normal_estimation_report report = estimate_normals(input.cloud, parameters.normals);
+    if (!args.has("--quiet")) std::printf("normals:     %zu estimated (k = %d)\n", report.points, parameters.normals.k);
   }
 
   Progress_bar bar;
@@ -202,7 +142,7 @@ int reconstruct_command(int argc, char** argv) {
   if (args.has("--save-grid")) {
     write_grid_points(grid_base + ".ply", *result.values, result.function->support_radius());
     const auto& f = *result.function;
-    write_grid_volume(grid_base + ".vtk", *result.values, [&](const Point_3& x) { return f.far_field(x); });
+    write_grid_volume(grid_base + ".vtk", *result.values, [&](const Point& x) { return f.far_field(x); });
   }
   std::string error_json;
   if (!args.has("--quiet")) print_summary(result.report, output);
@@ -213,7 +153,7 @@ int reconstruct_command(int argc, char** argv) {
                  100 * result.report.normal_disagreement);
   if (input.shape) {
     double sum = 0, worst = 0;
-    for (const Point_3& v : result.mesh.vertices) {
+    for (const Point& v : result.mesh.vertices) {
       const double d = std::abs(input.shape->signed_distance(v));
       sum += d, worst = std::max(worst, d);
     }
@@ -229,7 +169,7 @@ int reconstruct_command(int argc, char** argv) {
   if (args.has("--report")) {
     std::string json = result.report.to_json();
     const std::size_t close = json.rfind("\n}");
-    json.insert(close, error_json);
+    json.insert(close, error_json + ",\n  \"options\": " + run_options_json(parameters, 4));
     write_file_atomically(args.get("--report"), json);
   }
   return 0;

@@ -7,6 +7,7 @@
 #include "../viewer/viewer_app.h"
 #include "arguments.h"
 #include "commands.h"
+#include "run_options.h"
 
 #include <cmath>
 #include <cstdio>
@@ -92,8 +93,8 @@ int write_mesh_file_picture(const Arguments& args) {
 }  // namespace
 
 int view_command(int argc, char** argv) {
-  std::set<std::string> values = reconstruction_value_options(), flags = reconstruction_flags();
-  values.insert({"--method", "--second", "--view", "--slice", "--size", "--screenshot", "--mesh", "--frame"});
+  std::set<std::string> values = run_value_options(), flags = run_flags();
+  values.insert({"--second", "--view", "--slice", "--size", "--screenshot", "--mesh", "--frame"});
   flags.insert({"--normals", "--wireframe", "--no-slice"});
   Arguments args("view", argc, argv, values, flags);
   if (args.help()) {
@@ -106,14 +107,10 @@ int view_command(int argc, char** argv) {
   if (args.positionals().size() > 1) throw Error("give at most one INPUT (see --help)");
   if (!args.positionals().empty()) options.input = args.positionals()[0];
   options.load = [](const std::string& spec) { return load_input(spec).cloud; };
-  options.parameters.reconstruction = parse_reconstruction_options(args);
-  if (args.has("--method")) options.parameters.set_method(args.get("--method"));
-  options.parameters.estimate_normals = args.has("--estimate-normals");
-  if (options.parameters.estimate_normals || args.has("--k"))
-    options.parameters.normals = parse_normal_options(args, "--normal-method");
+  options.parameters = parse_run_parameters(args);
   if (args.has("--second")) {
     options.second_method = args.get("--second");
-    viewer::Pipeline_parameters check;
+    Run_parameters check;
     check.set_method(options.second_method);  // throws with the valid names
   }
   const int view = args.get_int("--view", 4);

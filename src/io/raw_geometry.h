@@ -9,8 +9,8 @@
 namespace mlsurf::internal {
 
 struct Raw_geometry {
-  std::vector<Point_3> points;
-  std::vector<Vector_3> normals;  ///< empty, or one per point, as read
+  std::vector<Point> points;
+  std::vector<Vector> normals;  ///< empty, or one per point, as read
   /// Polygons fan-triangulated; indices not yet checked against points.
   std::vector<std::array<std::uint32_t, 3>> triangles;
 };

@@ -6,7 +6,7 @@ namespace mlsurf::internal {
 
 namespace {
 
-Point_3 read_triple(std::string_view rest, const Text_reader& reader, const char* what) {
+Point read_triple(std::string_view rest, const Text_reader& reader, const char* what) {
   double v[3];
   for (double& x : v) {
     std::string_view token = next_token(rest);
@@ -20,7 +20,7 @@ Point_3 read_triple(std::string_view rest, const Text_reader& reader, const char
 Raw_geometry read_obj(const std::string& path, std::string_view text) {
   Text_reader reader(path, text);
   Raw_geometry g;
-  std::vector<Vector_3> vn;
+  std::vector<Vector> vn;
   std::vector<std::uint32_t> ids;
   std::string_view line;
   while (reader.next(line)) {

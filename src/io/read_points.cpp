@@ -68,7 +68,7 @@ Raw_geometry parse_geometry(const std::string& path, std::string_view text) {
   Raw_geometry g = reader_for(path)(path, text);
   if (g.points.empty()) throw Error(path + ": the file holds no points");
   for (std::size_t i = 0; i < g.points.size(); ++i) {
-    const Point_3& p = g.points[i];
+    const Point& p = g.points[i];
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
       throw Error(path + ": point " + std::to_string(i) + " has a NaN or infinite coordinate; fix or remove it");
   }

@@ -52,8 +52,8 @@ std::string mesh_as_obj(const Triangle_mesh& m) {
   std::ostringstream s;
   s.precision(17);
   const bool normals = !m.normals.empty();
-  for (const Point_3& p : m.vertices) s << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  for (const Vector_3& n : m.normals) s << "vn " << n.x() << ' ' << n.y() << ' ' << n.z() << '\n';
+  for (const Point& p : m.vertices) s << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  for (const Vector& n : m.normals) s << "vn " << n.x() << ' ' << n.y() << ' ' << n.z() << '\n';
   for (const auto& t : m.triangles) {
     s << 'f';
     for (std::uint32_t v : t) {
@@ -85,11 +85,11 @@ std::string ply_header(const char* format, std::size_t n_vertices, bool normals,
 // better where no coordinate exceeds 16 extents (data far from the origin
 // for its size, such as georeferenced scans, needs double), and in float's
 // normal range (beyond it: inf, or denormals that merge vertices).
-bool float_holds(const std::vector<Point_3>& points) {
+bool float_holds(const std::vector<Point>& points) {
   if (points.empty()) return true;
   double lo[3], hi[3], largest = 0;
   for (int c = 0; c < 3; ++c) lo[c] = hi[c] = points[0][c];
-  for (const Point_3& p : points)
+  for (const Point& p : points)
     for (int c = 0; c < 3; ++c) {
       lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
       largest = std::max(largest, std::abs(p[c]));
@@ -102,7 +102,7 @@ bool float_holds(const std::vector<Point_3>& points) {
 
 // Binary coordinates: float where it holds the points, else double.
 template <class Value>
-void put_coordinates(std::string& out, const Point_3& p) {
+void put_coordinates(std::string& out, const Point& p) {
   for (int c = 0; c < 3; ++c) put(out, Value(p[c]));
 }
 
@@ -139,7 +139,7 @@ std::string mesh_as_ply(const Triangle_mesh& m, bool ascii) {
 
 // The binary PLY of a point cloud: float coordinates, then normals, colours
 // and view ids where given.
-std::string points_as_ply(const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
+std::string points_as_ply(const std::vector<Point>& points, const std::vector<Vector>& normals,
                           const std::vector<Rgb>& colors, const std::vector<std::int32_t>& view_ids) {
   const bool doubles = !float_holds(points);
   std::string out = ply_header("binary_little_endian", points.size(), !normals.empty(), !colors.empty(), 0, false,
@@ -216,7 +216,7 @@ bool is_point_path(const std::string& path, bool with_colours) {
   return ext == "ply" || ext == "off" || ext == "xyz" || ext == "pts" || ext == "txt";
 }
 
-void write_points(const std::string& path, const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
+void write_points(const std::string& path, const std::vector<Point>& points, const std::vector<Vector>& normals,
                   const std::vector<Rgb>& colors, const std::vector<std::int32_t>& view_ids) {
   for (std::size_t size : {normals.size(), colors.size(), view_ids.size()})
     if (size != 0 && size != points.size())

@@ -22,7 +22,7 @@ void put_big_endian(std::string& out, float value) {
 
 void write_grid_points(const std::string& path, const Grid_values& values, double scale) {
   const Grid_3& grid = values.grid();
-  std::vector<Point_3> points;
+  std::vector<Point> points;
   std::vector<Rgb> colors;
   for (std::size_t s = 0; s < values.brick_count(); ++s) {
     const auto b = values.brick_coordinates(s);
@@ -43,7 +43,7 @@ void write_grid_points(const std::string& path, const Grid_values& values, doubl
 }
 
 void write_grid_volume(const std::string& path, const Grid_values& values,
-                       const std::function<double(const Point_3&)>& background, std::size_t max_nodes) {
+                       const std::function<double(const Point&)>& background, std::size_t max_nodes) {
   const Grid_3& grid = values.grid();
   if (grid.node_count() > max_nodes)
     throw Error(path + ": a dense volume of " + std::to_string(grid.node_count()) + " nodes is over the limit of " +
@@ -63,7 +63,7 @@ void write_grid_volume(const std::string& path, const Grid_values& values,
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
-          const Point_3 p = grid.node(i, j, k);
+          const Point p = grid.node(i, j, k);
           for (int c = 0; c < 3; ++c) put_big_endian(body, float(p[c]));
         }
     body += '\n';

@@ -6,37 +6,20 @@
 #include <mlsurf/poisson.h>
 #include <mlsurf/reconstruct.h>
 
+#include "cli/run_options.h"
+
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace mlsurf::viewer {
 
-/// Everything the viewer's panel can change.
-struct Pipeline_parameters {
-  /// The MLS method, or Poisson (CGAL's, through reconstruct_poisson()).
-  bool poisson = false;
-  Reconstruction_options reconstruction;
-  /// Normals from the file, or estimated (PCA/jet with orientation); files
-  /// without normals are always estimated.
-  bool estimate_normals = false;
-  Normal_estimation_options normals;
-
-  /// The label the panel and reports show: "constraint", ..., "poisson".
-  std::string method_label() const;
-  /// Sets the method from a label; \throws Error on an unknown one.
-  void set_method(const std::string& label);
-};
-
-/// The stages in order; a change to a parameter invalidates its stage and
-/// every later one.
-enum class Stage { normals, fit, sample, mesh };
-constexpr int stage_count = 4;
-const char* stage_name(Stage stage);
-
-/// The first stage whose inputs differ between `a` and `b`, or stage_count
-/// (as an int) when nothing that matters changed.
-int first_changed_stage(const Pipeline_parameters& a, const Pipeline_parameters& b);
+/// Everything the viewer's panel can change: a run's parameters, whose
+/// options (cli/run_options.h) say which stage each one invalidates.
+using Pipeline_parameters = cli::Run_parameters;
+using cli::first_changed_stage;
+using cli::Stage;
+using cli::stage_count;
 
 struct Stage_timing {
   std::string name;
@@ -77,6 +60,7 @@ class Pipeline {
   int valid_stages_ = 0;  // stages [0, valid_stages_) hold results for last_
   int runs_[stage_count] = {0, 0, 0, 0};
   Pipeline_result current_;
+  std::shared_ptr<const Point_cloud> fitted_cloud_;  // current_.cloud without duplicates and outliers (clean_stage)
   Reconstruction_report report_;                // every stage's fields, as last computed
   std::vector<Stage_time> stage_times_[stage_count];
 };

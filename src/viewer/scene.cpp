@@ -15,7 +15,7 @@ const char* view_name(View view) {
   return "?";
 }
 
-void Colored_vertices::add(const Point_3& p, const std::array<float, 3>& c) {
+void Colored_vertices::add(const Point& p, const std::array<float, 3>& c) {
   positions.insert(positions.end(), {float(p.x()), float(p.y()), float(p.z())});
   colors.insert(colors.end(), c.begin(), c.end());
 }
@@ -30,7 +30,7 @@ std::array<float, 3> value_color(double f, double scale) {
 
 Colored_vertices input_points(const Point_cloud& cloud) {
   Colored_vertices out;
-  for (const Point_3& p : cloud.points) out.add(p, palette::point);
+  for (const Point& p : cloud.points) out.add(p, palette::point);
   return out;
 }
 
@@ -85,14 +85,14 @@ Colored_vertices grid_nodes(const Grid_values& values, const Slice& slice, doubl
 Mesh_buffers mesh_buffers(const Triangle_mesh& mesh) {
   Mesh_buffers out;
   out.positions.reserve(3 * mesh.vertices.size());
-  for (const Point_3& p : mesh.vertices) out.positions.insert(out.positions.end(), {float(p.x()), float(p.y()), float(p.z())});
+  for (const Point& p : mesh.vertices) out.positions.insert(out.positions.end(), {float(p.x()), float(p.y()), float(p.z())});
   out.normals.assign(3 * mesh.vertices.size(), 0.0f);
   if (mesh.normals.size() == mesh.vertices.size()) {
     for (std::size_t i = 0; i < mesh.normals.size(); ++i)
       for (int a = 0; a < 3; ++a) out.normals[3 * i + a] = float(mesh.normals[i][a]);
   } else {  // area-weighted face normals (Poisson's meshes come without)
     for (const auto& t : mesh.triangles) {
-      const Vector_3 n = CGAL::cross_product(mesh.vertices[t[1]] - mesh.vertices[t[0]],
+      const Vector n = CGAL::cross_product(mesh.vertices[t[1]] - mesh.vertices[t[0]],
                                              mesh.vertices[t[2]] - mesh.vertices[t[0]]);
       for (std::uint32_t v : t)
         for (int a = 0; a < 3; ++a) out.normals[3 * v + a] += float(n[a]);
@@ -124,7 +124,7 @@ Pane_content build_pane_content(const Pipeline_result& result, const View_settin
         content.points = constraint_points(*result.function->constraints());
       } else if (result.function && result.cloud) {
         // Normal-constraint methods fit at the points themselves, along their normals.
-        for (const Point_3& p : result.cloud->points) content.points.add(p, palette::surface);
+        for (const Point& p : result.cloud->points) content.points.add(p, palette::surface);
         content.lines = normal_lines(*result.cloud, normal_length(result));
         content.note = std::string(result.method) + " MLS has no offset constraints: its sites are the points and their normals";
       } else {
@@ -155,11 +155,11 @@ double Box::diagonal() const {
   return std::sqrt(CGAL::square(max[0] - min[0]) + CGAL::square(max[1] - min[1]) + CGAL::square(max[2] - min[2]));
 }
 
-Box bounding_box(const std::vector<Point_3>& points) {
+Box bounding_box(const std::vector<Point>& points) {
   Box box;
   if (points.empty()) return box;
   for (int a = 0; a < 3; ++a) box.min[a] = box.max[a] = points[0][a];
-  for (const Point_3& p : points)
+  for (const Point& p : points)
     for (int a = 0; a < 3; ++a) box.min[a] = std::min(box.min[a], p[a]), box.max[a] = std::max(box.max[a], p[a]);
   return box;
 }

@@ -19,7 +19,7 @@ struct Colored_vertices {
   std::vector<float> positions;  ///< x, y, z per vertex
   std::vector<float> colors;     ///< r, g, b in 0..1 per vertex
   std::size_t size() const { return positions.size() / 3; }
-  void add(const Point_3& p, const std::array<float, 3>& c);
+  void add(const Point& p, const std::array<float, 3>& c);
 };
 
 struct Mesh_buffers {
@@ -81,6 +81,6 @@ struct Box {
   std::array<double, 3> center() const;
   double diagonal() const;
 };
-Box bounding_box(const std::vector<Point_3>& points);
+Box bounding_box(const std::vector<Point>& points);
 
 }  // namespace mlsurf::viewer

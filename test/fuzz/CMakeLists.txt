@@ -24,7 +24,7 @@ set(mlsurf_root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set(reader_sources
   ${mlsurf_root}/src/io/read_points.cpp ${mlsurf_root}/src/io/read_off.cpp
   ${mlsurf_root}/src/io/read_obj.cpp ${mlsurf_root}/src/io/read_ply.cpp
-  ${mlsurf_root}/src/io/read_xyz.cpp ${mlsurf_root}/src/core/point_cloud.cpp)
+  ${mlsurf_root}/src/io/read_xyz.cpp ${mlsurf_root}/src/core/points/point_cloud.cpp)
 set(sanitizers -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
 # The readers once, shared by the four targets.
@@ -51,8 +51,8 @@ endforeach()
 find_package(GTest REQUIRED)
 add_executable(test_io_sanitized ${mlsurf_root}/test/test_io.cpp ${mlsurf_root}/test/test_support.cpp
                ${mlsurf_root}/src/io/write_files.cpp ${mlsurf_root}/src/io/write_grid.cpp
-               ${mlsurf_root}/src/io/unfinished_outputs.cpp ${mlsurf_root}/src/core/shapes.cpp
-               ${mlsurf_root}/src/core/grid_values.cpp
+               ${mlsurf_root}/src/io/unfinished_outputs.cpp ${mlsurf_root}/src/core/synthetic/shapes.cpp
+               ${mlsurf_root}/src/core/grid/grid_values.cpp
                $<TARGET_OBJECTS:mlsurf_fuzz_readers>)
 set(plain_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 target_include_directories(test_io_sanitized PRIVATE ${mlsurf_root}/include ${mlsurf_root}/src)

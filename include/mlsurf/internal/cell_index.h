@@ -26,30 +26,30 @@ class Cell_index {
   /// \param scan answer every query by testing every point, in the same
   ///   order: the brute force that shows what the cells save, with results
   ///   equal bit for bit.
-  Cell_index(const std::vector<Point_3>& points, double cell, bool scan = false);
+  Cell_index(const std::vector<Point>& points, double cell, bool scan = false);
 
   std::size_t size() const { return points_.size(); }
   /// The point at index i (in the index's order).
-  const Point_3& point(std::size_t i) const { return points_[i]; }
+  const Point& point(std::size_t i) const { return points_[i]; }
   /// For each index, the position of its point in the constructor's vector.
   const std::vector<std::uint32_t>& order() const { return order_; }
   /// Every point with ‖p − q‖ < r, in increasing index order.
-  void within_radius(const Point_3& q, double r, std::vector<std::size_t>& out) const;
+  void within_radius(const Point& q, double r, std::vector<std::size_t>& out) const;
   /// True when some point has ‖p − q‖ < r.
-  bool any_within(const Point_3& q, double r) const;
+  bool any_within(const Point& q, double r) const;
 
  private:
   // Calls visit(i) for the points of the cells the box [q − r, q + r]
   // overlaps, in increasing index, until visit returns false.
   template <class Visit>
-  void for_each_in_box(const Point_3& q, double r, const Visit& visit) const;
+  void for_each_in_box(const Point& q, double r, const Visit& visit) const;
   int cell_of(double x, int axis) const;
 
   bool scan_ = false;
   double origin_[3] = {0, 0, 0};
   double inverse_cell_ = 0;
   int cells_[3] = {1, 1, 1};
-  std::vector<Point_3> points_;
+  std::vector<Point> points_;
   std::vector<std::int32_t> cell_x_;       // x cell of each point
   std::vector<std::uint32_t> row_start_;  // first index of each row; one more entry at the end
   std::vector<std::uint32_t> order_;

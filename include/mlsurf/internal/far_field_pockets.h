@@ -36,7 +36,7 @@ struct Far_field_pockets {
 /// keys): the hole front's (narrow_band.h), whose crossings beyond the
 /// support close a hole.
 Far_field_pockets remove_far_field_pockets(Grid_values& values,
-                                           const std::function<bool(const Point_3&)>& beyond_support,
+                                           const std::function<bool(const Point&)>& beyond_support,
                                            std::size_t max_pocket_nodes = 1 << 16, int threads = 0,
                                            const Cluster_evaluator& evaluate = {},
                                            const std::vector<std::uint64_t>& kept_bricks = {});

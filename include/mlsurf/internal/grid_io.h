@@ -18,7 +18,7 @@ void write_grid_points(const std::string& path, const Grid_values& values, doubl
 /// `background(x)` (the function's far-field value).
 /// \throws Error when the grid has more than `max_nodes` nodes, or on I/O failure.
 void write_grid_volume(const std::string& path, const Grid_values& values,
-                       const std::function<double(const Point_3&)>& background,
+                       const std::function<double(const Point&)>& background,
                        std::size_t max_nodes = std::size_t(1) << 26);
 
 }  // namespace mlsurf

@@ -80,7 +80,7 @@ class Grid_values {
 };
 
 /// Evaluates a cluster of nearby points: fills values[0..n).
-using Cluster_evaluator = std::function<void(const Point_3* xs, std::size_t n, double* values)>;
+using Cluster_evaluator = std::function<void(const Point* xs, std::size_t n, double* values)>;
 
 /// \brief Fills the allocated bricks `keys` (all when empty), calling
 /// `evaluate` on clusters of each brick's nodes, in parallel over bricks with

@@ -18,6 +18,6 @@ namespace mlsurf::internal {
 /// parallel region's single construct, the tasks join that team (the shape
 /// statistics run beside them); outside one, they run in order.
 /// 1M points: 0.31 s on one thread.
-std::vector<std::uint32_t> hilbert_order(const std::vector<Point_3>& points);
+std::vector<std::uint32_t> hilbert_order(const std::vector<Point>& points);
 
 }  // namespace mlsurf::internal

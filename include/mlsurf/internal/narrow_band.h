@@ -40,15 +40,15 @@ struct Narrow_band {
 };
 
 /// Which of `xs` lie inside (1) or outside (0) a solid, into `inside`.
-using Solid_test = std::function<void(const std::vector<Point_3>& xs, std::vector<char>& inside)>;
+using Solid_test = std::function<void(const std::vector<Point>& xs, std::vector<char>& inside)>;
 
 /// \param radius bricks with a node possibly within `radius` of a point are band
 /// \param far_field sign source for enclosed regions, at the centres of their
 /// shell bricks; called from several threads at once
 /// \param in_solid the solid, asked at brick centres beyond the band, a layer
 /// of bricks at a time (empty: no hole front)
-Narrow_band build_narrow_band(const Grid_3& grid, const std::vector<Point_3>& points, double radius,
-                              const std::function<double(const Point_3&)>& far_field,
+Narrow_band build_narrow_band(const Grid_3& grid, const std::vector<Point>& points, double radius,
+                              const std::function<double(const Point&)>& far_field,
                               const Solid_test& in_solid = {});
 
 /// \brief Allocates the band and shell bricks of `band` in `values` and fills

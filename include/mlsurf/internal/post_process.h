@@ -8,7 +8,7 @@
 namespace mlsurf {
 
 /// f(x), and ∇f(x) into *gradient when it is not null.
-using Value_and_gradient = std::function<double(const Point_3& x, Vector_3* gradient)>;
+using Value_and_gradient = std::function<double(const Point& x, Vector* gradient)>;
 
 /// \brief Removes the edge-connected components with fewer than
 /// `min_fraction` × (triangles of the largest component) triangles, and the
@@ -24,7 +24,7 @@ void project_to_surface(Triangle_mesh& mesh, const Value_and_gradient& f, int st
                         int threads = 0);
 
 /// ∇f at `n` points that lie close together, into gradients[0..n).
-using Cluster_gradient = std::function<void(const Point_3* xs, std::size_t n, Vector_3* gradients)>;
+using Cluster_gradient = std::function<void(const Point* xs, std::size_t n, Vector* gradients)>;
 
 /// \brief Per-vertex unit normals ∇f/‖∇f‖, falling back to the area-weighted
 /// triangle normals where the gradient vanishes. Vertices are handed to

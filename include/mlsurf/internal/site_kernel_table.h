@@ -8,7 +8,7 @@ namespace mlsurf::internal {
 struct Candidate_sites;
 struct Support_sites;
 
-/// \brief The functions of src/core/site_kernels.cpp as compiled for one
+/// \brief The functions of src/core/fit/site_kernels.cpp as compiled for one
 /// instruction set. They do what the functions of the same name in
 /// support_sites.h promise, on buffers already sized for them.
 struct Site_kernel_table {

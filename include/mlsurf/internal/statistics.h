@@ -13,13 +13,13 @@ namespace mlsurf {
 /// orthogonal, sorted by decreasing variance, and right-handed
 /// (axes[2] = axes[0] × axes[1]), so a frame built on them never mirrors.
 struct Principal_axes {
-  Point_3 centroid;
-  std::array<Vector_3, 3> axes;
+  Point centroid;
+  std::array<Vector, 3> axes;
   std::array<double, 3> variances{};  ///< along each axis, length²
 };
 
 /// \throws Error when `points` is empty.
-Principal_axes principal_axes(const std::vector<Point_3>& points);
+Principal_axes principal_axes(const std::vector<Point>& points);
 
 struct Cloud_statistics {
   std::size_t points = 0;
@@ -33,7 +33,7 @@ struct Cloud_statistics {
 };
 
 /// Number of points at exactly the position of another, earlier point.
-std::size_t count_duplicates(const std::vector<Point_3>& points);
+std::size_t count_duplicates(const std::vector<Point>& points);
 
 /// Every statistic; `index` holds cloud.points.
 Cloud_statistics compute_statistics(const Point_cloud& cloud, const Point_index& index);

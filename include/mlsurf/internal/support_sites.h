@@ -6,7 +6,7 @@
 
 namespace mlsurf::internal {
 
-/// Sites per block of the vectorised loops (src/core/site_kernels.cpp): the
+/// Sites per block of the vectorised loops (src/core/fit/site_kernels.cpp): the
 /// arrays are padded to a whole number of blocks of the widest vectors used.
 constexpr std::size_t site_block = 8;
 constexpr std::size_t padded_count(std::size_t n) { return (n + site_block - 1) / site_block * site_block; }

@@ -33,13 +33,13 @@ class Winding_number {
 
   /// `normals` are unit; `kth_distances[i]` is the distance from points[i]
   /// to its area_neighbours-th nearest other point (neighbour_distances()).
-  Winding_number(const std::vector<Point_3>& points, const std::vector<Vector_3>& normals,
+  Winding_number(const std::vector<Point>& points, const std::vector<Vector>& normals,
                  const std::vector<double>& kth_distances);
 
   /// w(x); ∇w(x) into *gradient when it is not null.
-  double operator()(const Point_3& x, Vector_3* gradient = nullptr) const;
+  double operator()(const Point& x, Vector* gradient = nullptr) const;
   /// w at xs[0..n) into w[0..n) (and ∇w into gradients, unless null).
-  void evaluate(const Point_3* xs, std::size_t n, double* w, Vector_3* gradients) const;
+  void evaluate(const Point* xs, std::size_t n, double* w, Vector* gradients) const;
 
  private:
   struct Node {
@@ -51,8 +51,8 @@ class Winding_number {
     std::int32_t left = -1, right = -1;  // children, −1 at a leaf
   };
   struct Oriented_areas {  // the input, while building
-    const std::vector<Point_3>& points;
-    const std::vector<Vector_3>& normals;
+    const std::vector<Point>& points;
+    const std::vector<Vector>& normals;
     const std::vector<double>& areas;  // a_i
   };
   struct Batch;

@@ -1,0 +1,71 @@
+#include <mlsurf/constraints.h>
+#include <mlsurf/io.h>
+
+namespace mlsurf {
+
+namespace {
+
+// True when no input point is strictly closer to q than p_i is.
+bool owns_offset(const Point_index& index, std::size_t i, const Point& q) {
+  const std::size_t j = index.nearest(q);
+  return j == i || CGAL::squared_distance(index.point(j), q) >= CGAL::squared_distance(index.point(i), q);
+}
+
+}  // namespace
+
+Constraint_set build_constraints(const Point_cloud& cloud, const Point_index& index, double epsilon,
+                                 int max_halvings) {
+  const std::size_t n = cloud.size();
+  std::vector<double> eps(n, 0.0);
+  const std::ptrdiff_t count = std::ptrdiff_t(n);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t s = 0; s < count; ++s) {
+    const std::size_t i = std::size_t(s);
+    const Point& p = cloud.points[i];
+    const Vector& normal = cloud.normals[i];
+    double e = epsilon;
+    for (int h = 0; h <= max_halvings; ++h, e *= 0.5) {
+      if (owns_offset(index, i, p + e * normal) && owns_offset(index, i, p - e * normal)) {
+        eps[i] = e;
+        break;
+      }
+    }
+  }
+  Constraint_set set;
+  set.positions.reserve(3 * n);
+  set.values.reserve(3 * n);
+  set.kinds.reserve(3 * n);
+  set.sources.reserve(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    set.positions.push_back(cloud.points[i]);
+    set.values.push_back(0.0);
+    set.kinds.push_back(Constraint_set::Kind::surface);
+    set.sources.push_back(std::uint32_t(i));
+    if (eps[i] == 0.0) {
+      ++set.dropped_offsets;
+      continue;
+    }
+    set.positions.push_back(cloud.points[i] + eps[i] * cloud.normals[i]);
+    set.values.push_back(eps[i]);
+    set.kinds.push_back(Constraint_set::Kind::outside);
+    set.sources.push_back(std::uint32_t(i));
+    set.positions.push_back(cloud.points[i] - eps[i] * cloud.normals[i]);
+    set.values.push_back(-eps[i]);
+    set.kinds.push_back(Constraint_set::Kind::inside);
+    set.sources.push_back(std::uint32_t(i));
+  }
+  set.epsilons = std::move(eps);
+  return set;
+}
+
+void write_constraints(const std::string& path, const Constraint_set& constraints) {
+  std::vector<Rgb> colors;
+  colors.reserve(constraints.size());
+  for (Constraint_set::Kind k : constraints.kinds)
+    colors.push_back(k == Constraint_set::Kind::surface   ? Rgb{0, 0, 255}
+                     : k == Constraint_set::Kind::outside ? Rgb{255, 0, 0}
+                                                          : Rgb{0, 255, 0});
+  write_points(path, constraints.positions, {}, colors);
+}
+
+}  // namespace mlsurf

@@ -1,0 +1,229 @@
+// Normal estimation through CGAL's point-set processing, keeping attributes aligned.
+#include <mlsurf/error.h>
+#include <mlsurf/normals.h>
+#include <mlsurf/point_index.h>
+
+#include <CGAL/jet_estimate_normals.h>
+#include <CGAL/mst_orient_normals.h>
+#include <CGAL/pca_estimate_normals.h>
+#include <CGAL/property_map.h>
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <tuple>
+
+#include "exterior_votes.h"
+
+#include <mlsurf/internal/winding_consistency.h>
+#include <cstdlib>
+
+namespace mlsurf {
+
+void Normal_estimation_options::validate() const {
+  if (k < 3 || k > 1000) throw Error("the neighbour count k must be in 3..1000, got " + std::to_string(k));
+}
+
+namespace {
+
+constexpr const char* estimator_names[] = {"pca", "jet"};  // in Method's order
+constexpr const char* orientation_names[] = {"mst", "cgal-mst", "wnnc", "viewpoint", "reference", "none"};  // Orientation's
+
+}  // namespace
+
+Normal_estimation_options::Method Normal_estimation_options::parse_method(const std::string& name) {
+  for (int m = 0; m < 2; ++m)
+    if (name == estimator_names[m]) return Method(m);
+  throw Error("unknown normal estimator '" + name + "'; use pca or jet");
+}
+
+const char* Normal_estimation_options::method_name(Method method) { return estimator_names[int(method)]; }
+
+Normal_estimation_options::Orientation Normal_estimation_options::parse_orientation(const std::string& name) {
+  for (int o = 0; o < 6; ++o)
+    if (name == orientation_names[o]) return Orientation(o);
+  throw Error("unknown orientation '" + name + "'; use mst, cgal-mst, wnnc, viewpoint, reference or none");
+}
+
+const char* Normal_estimation_options::orientation_name(Orientation orientation) {
+  return orientation_names[int(orientation)];
+}
+
+namespace {
+
+// Orients `normals` by Prim's algorithm on the symmetric k-neighbour graph
+// with the tangent-plane-aware cost, grown from every point whose side
+// internal::exterior_votes() tells at once (a spanning forest whose roots are right by
+// construction, so a wrong turn in the tree stays local); where no vote
+// reaches, from the point farthest from the centroid. Returns the number of
+// components of the graph.
+std::size_t orient_along_tree(const std::vector<Point>& points, std::vector<Vector>& normals, int k) {
+  const Point_index index(points);
+  const std::size_t n = points.size();
+  std::vector<std::vector<std::uint32_t>> neighbours(n);
+  std::vector<std::size_t> nn;
+  for (std::size_t i = 0; i < n; ++i) {
+    index.k_nearest(points[i], std::size_t(k) + 1, nn);
+    for (std::size_t j : nn)
+      if (j != i) neighbours[i].push_back(std::uint32_t(j)), neighbours[j].push_back(std::uint32_t(i));
+  }
+  for (auto& list : neighbours) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
+  auto cost = [&](std::size_t i, std::size_t j) {
+    Vector e = points[j] - points[i];
+    const double length = std::sqrt(e.squared_length());
+    if (length > 0) e = e / length;
+    return 1 - std::abs(normals[i] * normals[j]) + std::abs(normals[i] * e) + std::abs(normals[j] * e);
+  };
+  Point centroid = CGAL::ORIGIN;
+  {
+    double x = 0, y = 0, z = 0;
+    for (const Point& p : points) x += p.x(), y += p.y(), z += p.z();
+    centroid = Point(x / double(n), y / double(n), z / double(n));
+  }
+  // Seeds in order of decreasing distance from the centroid: the farthest
+  // point of a component lies on its convex hull, where outward is away.
+  std::vector<std::uint32_t> order(n);
+  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const double da = CGAL::squared_distance(points[a], centroid), db = CGAL::squared_distance(points[b], centroid);
+    return da != db ? da > db : a < b;
+  });
+  std::size_t components = 0;
+  {
+    std::vector<char> seen(n, 0);
+    std::vector<std::uint32_t> stack;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (seen[i]) continue;
+      ++components;
+      seen[i] = 1;
+      stack.assign(1, i);
+      while (!stack.empty()) {
+        const std::uint32_t v = stack.back();
+        stack.pop_back();
+        for (std::uint32_t j : neighbours[v])
+          if (!seen[j]) seen[j] = 1, stack.push_back(j);
+      }
+    }
+  }
+  std::vector<char> done(n, 0);
+  using Entry = std::tuple<double, std::uint32_t, std::uint32_t>;  // cost, to, from
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  const std::vector<signed char> votes = internal::exterior_votes(points, normals, mean_spacing(index));
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (!votes[i]) continue;
+    if (votes[i] < 0) normals[i] = -normals[i];
+    done[i] = 1;
+  }
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (votes[i])
+      for (std::uint32_t j : neighbours[i])
+        if (!done[j]) queue.emplace(cost(i, j), j, i);
+  for (std::uint32_t seed : order) {
+    if (done[seed] && queue.empty()) continue;
+    if (!done[seed]) {
+      if ((points[seed] - centroid) * normals[seed] < 0) normals[seed] = -normals[seed];
+      done[seed] = 1;
+      for (std::uint32_t j : neighbours[seed]) queue.emplace(cost(seed, j), j, seed);
+    }
+    while (!queue.empty()) {
+      const auto [c, to, from] = queue.top();
+      queue.pop();
+      if (done[to]) continue;
+      done[to] = 1;
+      if (normals[from] * normals[to] < 0) normals[to] = -normals[to];
+      for (std::uint32_t j : neighbours[to])
+        if (!done[j]) queue.emplace(cost(to, j), j, to);
+    }
+  }
+  return components;
+}
+
+}  // namespace
+
+Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estimation_options& options) {
+  options.validate();
+  if (cloud.size() <= std::size_t(options.k))
+    throw Error("normal estimation with k = " + std::to_string(options.k) + " needs more than " +
+                std::to_string(options.k) + " points, got " + std::to_string(cloud.size()));
+  using Orientation = Normal_estimation_options::Orientation;
+  if (options.orientation == Orientation::reference && !cloud.has_normals())
+    throw Error("orientation along reference normals needs a cloud that has normals");
+
+  // (point, normal, original index): the index survives MST's reordering.
+  using Item = std::tuple<Point, Vector, std::size_t>;
+  std::vector<Item> items;
+  items.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) items.emplace_back(cloud.points[i], CGAL::NULL_VECTOR, i);
+  const auto parameters = CGAL::parameters::point_map(CGAL::Nth_of_tuple_property_map<0, Item>())
+                              .normal_map(CGAL::Nth_of_tuple_property_map<1, Item>());
+  if (options.method == Normal_estimation_options::Method::pca)
+    CGAL::pca_estimate_normals<CGAL::Sequential_tag>(items, unsigned(options.k), parameters);
+  else
+    CGAL::jet_estimate_normals<CGAL::Sequential_tag>(items, unsigned(options.k), parameters);
+
+  Normal_estimation_report report;
+  report.points = cloud.size();
+  if (options.orientation == Orientation::cgal_mst) {
+    const auto unoriented = CGAL::mst_orient_normals(items, unsigned(options.k), parameters);
+    report.unoriented = std::size_t(items.end() - unoriented);
+  }
+  std::vector<Vector> normals(cloud.size());
+  for (const Item& item : items) {
+    const std::size_t i = std::get<2>(item);
+    Vector n = std::get<1>(item);
+    const double length = std::sqrt(n.squared_length());
+    n = length > 0 ? n / length : Vector(0, 0, 1);
+    if (options.orientation == Orientation::viewpoint && (options.viewpoint - cloud.points[i]) * n < 0) n = -n;
+    if (options.orientation == Orientation::reference && cloud.normals[i] * n < 0) n = -n;
+    normals[i] = n;
+  }
+  if (options.orientation == Orientation::mst) report.components = orient_along_tree(cloud.points, normals, options.k);
+  if (options.orientation == Orientation::wnnc) {
+    const double spacing = mean_spacing(Point_index(cloud.points));
+    const std::vector<Vector> consistent =
+        internal::winding_consistency_normals(cloud.points, 0.5 * spacing, 4.0 * spacing, 40);
+    for (std::size_t i = 0; i < normals.size(); ++i)
+      if (normals[i] * consistent[i] < 0) normals[i] = -normals[i];
+  }
+  cloud.normals = std::move(normals);
+  cloud.invalid_normals = 0;
+  return report;
+}
+
+std::size_t orient_normals(const std::vector<Point>& points, std::vector<Vector>& normals, int k) {
+  if (normals.size() != points.size())
+    throw Error(std::to_string(points.size()) + " points but " + std::to_string(normals.size()) +
+                " normals to orient; give one per point");
+  if (k < 1) throw Error("normal orientation needs k of at least 1, got " + std::to_string(k));
+  if (points.size() <= std::size_t(k))
+    throw Error("normal orientation with k = " + std::to_string(k) + " needs more than " + std::to_string(k) +
+                " points, got " + std::to_string(points.size()));
+  return orient_along_tree(points, normals, k);
+}
+
+Normal_comparison compare_normals(const std::vector<Vector>& estimated, const std::vector<Vector>& reference) {
+  if (estimated.empty() || estimated.size() != reference.size())
+    throw Error("comparing normals needs two non-empty lists of equal size");
+  std::vector<double> angles;
+  angles.reserve(estimated.size());
+  for (std::size_t i = 0; i < estimated.size(); ++i) {
+    const double la = std::sqrt(estimated[i].squared_length()), lb = std::sqrt(reference[i].squared_length());
+    if (!(la > 0) || !(lb > 0)) continue;  // an invalid reference normal has no angle
+    const double c = std::clamp(estimated[i] * reference[i] / (la * lb), -1.0, 1.0);
+    angles.push_back(std::acos(c) * 180.0 / 3.14159265358979323846);
+  }
+  if (angles.empty()) throw Error("no pair of valid normals to compare");
+  Normal_comparison result;
+  for (double a : angles) result.mean += a, result.flipped_fraction += a > 90;
+  result.mean /= double(angles.size());
+  result.flipped_fraction /= double(angles.size());
+  std::sort(angles.begin(), angles.end());
+  result.median = angles[angles.size() / 2];
+  result.p95 = angles[std::min(angles.size() - 1, angles.size() * 95 / 100)];
+  return result;
+}
+
+}  // namespace mlsurf

@@ -1,0 +1,337 @@
+#include <mlsurf/error.h>
+#include <mlsurf/internal/far_field_pockets.h>
+#include <mlsurf/marching_cubes.h>
+#include <mlsurf/internal/narrow_band.h>
+#include <mlsurf/outliers.h>
+#include <mlsurf/internal/peak_memory.h>
+#include <mlsurf/internal/post_process.h>
+#include <mlsurf/internal/statistics.h>
+#include <mlsurf/point_cloud.h>
+#include <mlsurf/reconstruct.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <mlsurf/internal/threads.h>
+
+namespace mlsurf {
+
+void Reconstruction_options::validate() const {
+  mls.validate();
+  grid.validate();
+  if (!(min_component >= 0 && min_component <= 1))
+    throw Error("min_component is a fraction of the largest component, in [0, 1]");
+  if (threads < 0 || threads > max_threads)
+    throw Error("threads must be 0 (all cores) or 1.." + std::to_string(max_threads) +
+                ": more threads than cores only add overhead");
+  if (!(lipschitz >= 0) || !std::isfinite(lipschitz)) throw Error("lipschitz must be 0 (off) or positive");
+  outliers.validate();
+}
+
+double Reconstruction_report::total_seconds() const {
+  double total = 0;
+  for (const Stage_time& s : stages) total += s.seconds;
+  return total;
+}
+
+std::string Reconstruction_report::to_json() const {
+  std::ostringstream s;
+  s.precision(10);
+  s << "{\n  \"method\": \"" << method << "\",\n  \"automatic_method\": " << (automatic_method ? "true" : "false")
+    << ",\n  \"noise\": " << noise << ",\n  \"noise_growth\": " << noise_growth
+    << ",\n  \"normal_disagreement\": " << normal_disagreement << ",\n  \"points\": " << points << ",\n  \"constraints\": " << constraints
+    << ",\n  \"dropped_offsets\": " << dropped_offsets << ",\n  \"mean_spacing\": " << mean_spacing
+    << ",\n  \"diagonal\": " << diagonal << ",\n  \"radius\": " << radius << ",\n  \"support\": " << support
+    << ",\n  \"hole_margin\": " << hole_margin
+    << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
+    << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
+    << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks
+    << ",\n  \"hole_front_bricks\": " << hole_front_bricks
+    << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
+    << ",\n  \"merged_duplicates\": " << merged_duplicates << ",\n  \"removed_outliers\": " << removed_outliers << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
+    << ",\n  \"peak_memory_bytes\": " << peak_memory_bytes
+    << ",\n  \"stages\": {";
+  for (std::size_t i = 0; i < stages.size(); ++i)
+    s << (i ? ", " : "") << "\"" << stages[i].name << "\": " << stages[i].seconds;
+  s << "},\n  \"total_seconds\": " << total_seconds() << ",\n  \"mesh\": " << topology.to_json() << "\n}\n";
+  return s.str();
+}
+
+namespace {
+
+// The grid: cells sized over the data's box padded by the support (what
+// --resolution counts), cropped to a spacing beyond the data. A closed
+// surface stays within that; a hole's closure at the data's edge (a scan's
+// open base) is cut flat there instead of bulging up to a support past it
+// (cat.off: 171 units below its base, 3.6 spacings; F@1% 0.774 -> 0.789).
+Grid_3 grid_for(const Point_cloud& cloud, const Mls_implicit_function_3& function, const Grid_options& options) {
+  return make_grid(cloud.points, options, function.support_radius(), function.mean_spacing(),
+                   function.mean_spacing());
+}
+
+// Nodes of the given bricks (all allocated ones when empty) inside the grid.
+std::size_t count_nodes_inside(const Grid_3& grid, const std::vector<std::uint64_t>& keys, const Grid_values& values) {
+  auto inside = [&](std::uint64_t key) {
+    const auto b = Grid_values::decode(key);
+    std::size_t n = 1;
+    for (int a = 0; a < 3; ++a)
+      n *= std::size_t(std::clamp(grid.cells[a] + 1 - b[a] * Grid_values::brick, 0, Grid_values::brick));
+    return n;
+  };
+  std::size_t total = 0;
+  if (keys.empty())
+    for (std::size_t s = 0; s < values.brick_count(); ++s) total += inside(values.key(s));
+  else
+    for (std::uint64_t key : keys) total += inside(key);
+  return total;
+}
+
+// Bricks of the whole grid, allocated or not.
+std::size_t grid_bricks(const Grid_values& values) {
+  const auto n = values.brick_counts();
+  return std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]);
+}
+
+// build_narrow_band()'s region label (an int) and hole-front state (a byte)
+// per brick of the whole grid.
+std::size_t labels_and_front_bytes(const Grid_values& values) { return grid_bricks(values) * (sizeof(int) + 1); }
+
+// The grid's storage: every brick (dense), or the band's and shell's bricks
+// and the region labels; the band into *narrow when it is not null.
+std::size_t grid_memory(const Grid_3& grid, const Point_cloud& cloud, const Mls_implicit_function_3& function,
+                        bool dense, Narrow_band* narrow) {
+  const Grid_values shape(grid);
+  if (dense) return Grid_values::memory_bytes(grid_bricks(shape));
+  Solid_test in_solid;
+  if (function.options().cap_holes)
+    in_solid = [&](const std::vector<Point>& xs, std::vector<char>& inside) { function.negative(xs, inside); };
+  Narrow_band band = build_narrow_band(
+      grid, cloud.points, function.support_radius(), [&](const Point& x) { return function.far_field(x); }, in_solid);
+  const std::size_t bytes = Grid_values::memory_bytes(band.band.size() + band.shell.size()) + labels_and_front_bytes(shape);
+  if (narrow) *narrow = std::move(band);
+  return bytes;
+}
+
+// "12.3 MiB", "512 KiB", "80 B": a size in the unit that shows it.
+std::string byte_size(std::size_t bytes) {
+  char text[32];
+  if (bytes >= (std::size_t(1) << 30)) std::snprintf(text, sizeof text, "%.1f GiB", double(bytes) / 1073741824.0);
+  else if (bytes >= (std::size_t(1) << 20)) std::snprintf(text, sizeof text, "%.1f MiB", double(bytes) / 1048576.0);
+  else if (bytes >= 1024) std::snprintf(text, sizeof text, "%.1f KiB", double(bytes) / 1024.0);
+  else std::snprintf(text, sizeof text, "%zu B", bytes);
+  return text;
+}
+
+// Throws when `bytes` exceed the limit, naming a resolution that fits: from
+// memory ∝ resolution³ (the band is as wide as the support in space, so its
+// thickness in cells grows with the resolution), checked and lowered until
+// the grid at that resolution fits (bricks round the band up, so the
+// estimate alone can miss).
+void require_memory(std::size_t bytes, const Grid_3& grid, const Point_cloud& cloud,
+                    const Mls_implicit_function_3& function, const Reconstruction_options& options) {
+  const std::size_t limit = options.memory_limit;
+  if (limit == 0 || bytes <= limit) return;
+  const int longest = std::max({grid.cells[0], grid.cells[1], grid.cells[2]});
+  // The resolution this grid was made at: its cells across the padded box
+  // (grid_for), the crop's and the padding cells aside.
+  const Grid_3 uncropped = make_grid(cloud.points, options.grid, function.support_radius(), function.mean_spacing());
+  const int resolution = std::max({uncropped.cells[0], uncropped.cells[1], uncropped.cells[2]}) - 2;
+  Grid_options smaller = options.grid;
+  smaller.cell_size = 0;
+  int fits = std::max(2, int(resolution * std::cbrt(double(limit) / double(bytes)) * 0.95));
+  std::size_t fitted_bytes = bytes, least_bytes = bytes;  // a coarse grid's floor can exceed a finer one's need
+  for (int attempt = 0; attempt < 30; ++attempt) {
+    smaller.resolution = {fits, 0, 0};
+    fitted_bytes = grid_memory(grid_for(cloud, function, smaller), cloud, function, options.dense, nullptr);
+    least_bytes = std::min(least_bytes, fitted_bytes);
+    if (fitted_bytes <= limit || fits == 2) break;
+    fits = std::max(2, std::min(fits - 1, int(fits * 0.9)));
+  }
+  const std::string needs = "the grid needs " + byte_size(bytes) + " at resolution " + std::to_string(resolution) +
+                            " (" + std::to_string(longest) + " cells along its longest side), over the memory limit of " +
+                            byte_size(limit);
+  if (fitted_bytes > limit)  // not even the coarsest grid fits
+    throw Error(needs + "; no coarser grid fits either (the least any needs is " + byte_size(least_bytes) +
+                "): raise --memory-limit to at least that");
+  throw Error(needs + "; try --resolution " + std::to_string(fits) + " or less, or raise --memory-limit");
+}
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(Reconstruction_report& report) : report_(report) {}
+  void lap(const std::string& name) {
+    const auto now = std::chrono::steady_clock::now();
+    report_.stages.push_back({name, std::chrono::duration<double>(now - last_).count()});
+    last_ = now;
+  }
+
+ private:
+  Reconstruction_report& report_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+void report_progress(const Reconstruction_options& options, const std::string& stage, double fraction) {
+  if (options.progress && !options.progress(stage, fraction)) throw Cancelled();
+}
+
+}  // namespace
+
+std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& cloud,
+                                                         const Reconstruction_options& options,
+                                                         Reconstruction_report& report) {
+  options.validate();
+  const Scoped_team_size team(options.threads);
+  Stopwatch watch(report);
+  report_progress(options, "fit", 0);
+  auto function = std::make_shared<const Mls_implicit_function_3>(cloud, options.mls);
+  watch.lap("fit");
+  report.method = Mls_options::method_name(function->options().method);
+  report.automatic_method = options.mls.method == Mls_options::Method::automatic;
+  report.noise = function->noise().is_noise() ? function->noise().sigma : 0;
+  report.noise_growth = function->noise().growth();
+  report.normal_disagreement = function->normal_disagreement();
+  report.points = cloud.size();
+  report.constraints = function->site_count();
+  report.dropped_offsets = function->constraints() ? function->constraints()->dropped_offsets : 0;
+  report.mean_spacing = function->mean_spacing();
+  report.diagonal = function->diagonal();
+  report.radius = function->radius();
+  report.support = function->support_radius();
+  report.hole_margin = function->hole_margin();
+  return function;
+}
+
+std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_implicit_function_3& function,
+                                          const Reconstruction_options& options, Reconstruction_report& report) {
+  options.validate();
+  const Scoped_team_size team(options.threads);
+  Stopwatch watch(report);
+  // The band: every node within the support of an input point gets the full
+  // fit, as far as the grid reaches (a spacing and a cell or two beyond the
+  // data, grid_for): no closed surface lies farther out.
+  const double band = function.support_radius();
+  const Grid_3 grid = grid_for(cloud, function, options.grid);
+  auto values = std::make_shared<Grid_values>(grid);
+  Narrow_band narrow;
+  // The region labels first: they alone follow the grid's volume, so a far
+  // too fine grid fails before the band is even built.
+  if (!options.dense) require_memory(labels_and_front_bytes(*values), grid, cloud, function, options);
+  require_memory(grid_memory(grid, cloud, function, options.dense, &narrow), grid, cloud, function, options);
+  if (options.dense)
+    values->allocate_all();
+  else
+    allocate_narrow_band(*values, narrow, band);
+  report.grid_cells = grid.cells;
+  report.grid_nodes = grid.node_count();
+  report.band_bricks = options.dense ? values->brick_count() : narrow.band.size();
+  report.hole_front_bricks = narrow.hole_front.size();
+  report.band_nodes = count_nodes_inside(grid, options.dense ? std::vector<std::uint64_t>() : narrow.band, *values);
+  report.grid_memory_bytes = values->memory_bytes();
+  watch.lap("grid");
+
+  report.evaluations = evaluate_bricks(
+      *values, narrow.band,
+      [&](const Point* xs, std::size_t n, double* out) { function.evaluate_cluster(xs, n, out); },
+      options.dense ? 0.0 : options.lipschitz, options.threads,
+      [&](std::size_t done, std::size_t total) {
+        return !options.progress || options.progress("evaluate", double(done) / double(total));
+      });
+  watch.lap("evaluate");
+  // The hole front's zero crossings lie beyond the support too, but they
+  // close a hole: no pocket grows into them.
+  const Far_field_pockets pockets = remove_far_field_pockets(
+      *values, [&](const Point& x) { return function.beyond_support(x); }, 1 << 16, options.threads,
+      [&](const Point* xs, std::size_t n, double* out) {  // scattered nodes: one search each, not a cluster's
+        for (std::size_t i = 0; i < n; ++i) out[i] = function(xs[i]);
+      },
+      narrow.hole_front);
+  report.far_field_pockets = pockets.pockets;
+  values->raise_boundary(float(band));
+  watch.lap("far_field");
+  return values;
+}
+
+Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_3& function,
+                         const Reconstruction_options& options, Reconstruction_report& report) {
+  options.validate();
+  const Scoped_team_size team(options.threads);
+  Stopwatch watch(report);
+  report_progress(options, "mesh", 0);
+  Triangle_mesh mesh = marching_cubes(values, 0.0, options.threads);
+  if (mesh.triangles.empty()) {  // an empty mesh is no reconstruction: say why rather than write it
+    const Grid_3& grid = values.grid();
+    const double cell = std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
+    char message[320];
+    std::snprintf(message, sizeof message, "no surface came out: f changes sign across no grid edge (cells of %g, "
+                  "the data %g across); %s", cell, function.diagonal(),
+                  4 * cell > function.diagonal() ? "the grid is too coarse: raise --resolution or lower --cell-size"
+                                                 : "check the normals, or try --estimate-normals");
+    throw Error(message);
+  }
+  report.removed_components = remove_small_components(mesh, options.min_component);
+  watch.lap("marching_cubes");
+
+  const Grid_3& grid = values.grid();
+  if (options.project) {
+    const Value_and_gradient f = [&](const Point& x, Vector* g) { return function.value_and_gradient(x, g); };
+    const double cell = std::min({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
+    project_to_surface(mesh, f, 5, 0.5 * cell, options.threads);
+    watch.lap("project");
+  }
+  if (options.exact_normals) {
+    const double brick_size =
+        Grid_values::brick * std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
+    compute_vertex_normals(
+        mesh, [&](const Point* xs, std::size_t n, Vector* g) { function.evaluate_cluster(xs, n, nullptr, g); },
+        brick_size, options.threads);
+  } else {
+    compute_grid_normals(mesh, values, options.threads);
+  }
+  watch.lap("normals");
+  report.topology = analyze_topology(mesh, options.threads);
+  return mesh;
+}
+
+const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_options& options,
+                               Reconstruction_report& report, Point_cloud& cleaned) {
+  const Point_cloud* points = &input;
+  Stopwatch watch(report);
+  report.merged_duplicates = report.removed_outliers = 0;
+  if (count_duplicates(input.points) > 0) {  // copy only a cloud that needs merging
+    cleaned = input;
+    report.merged_duplicates = merge_duplicate_points(cleaned);
+    points = &cleaned;
+    if (cleaned.size() < 4)
+      throw Error("only " + std::to_string(cleaned.size()) + " distinct points; a surface needs at least 4");
+  }
+  watch.lap("duplicates");
+  if (options.remove_outliers) {
+    options.validate();
+    if (may_have_outliers(*points, options.outliers)) {  // copy only a cloud that needs cleaning
+      if (points != &cleaned) cleaned = input;
+      Outlier_options screened = options.outliers;
+      screened.screen_samples = 0;  // the screen has run
+      report.removed_outliers = remove_outliers(cleaned, screened);
+      if (report.removed_outliers) points = &cleaned;
+    }
+    watch.lap("outliers");
+  }
+  return *points;
+}
+
+Reconstruction reconstruct_surface(const Point_cloud& input, const Reconstruction_options& options) {
+  Reconstruction result;
+  Point_cloud cleaned;
+  const Point_cloud& cloud = clean_stage(input, options, result.report, cleaned);
+  result.function = fit_stage(cloud, options, result.report);
+  result.values = sample_stage(cloud, *result.function, options, result.report);
+  result.mesh = mesh_stage(*result.values, *result.function, options, result.report);
+  result.report.peak_memory_bytes = peak_memory_bytes();
+  report_progress(options, "done", 1);
+  return result;
+}
+
+}  // namespace mlsurf
