@@ -1,9 +1,11 @@
 // Micro-benchmarks: kd-tree queries, the noise estimate, the outlier screen,
-// MLS evaluations per method and degree on hound.off, and marching cubes.
+// normal orientation, MLS evaluations per method and degree on hound.off,
+// and marching cubes.
 // Run: build/benchmark/bench_mlsurf
 #include <mlsurf/io.h>
 #include <mlsurf/marching_cubes.h>
 #include <mlsurf/mls_implicit_function.h>
+#include <mlsurf/normals.h>
 #include <mlsurf/outliers.h>
 #include <mlsurf/scale_estimation.h>
 #include <mlsurf/shapes.h>
@@ -96,6 +98,25 @@ void BM_remove_outliers_clean(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_remove_outliers_clean)->Unit(benchmark::kMillisecond);
+
+// Normal estimation with each orientation (0 the spanning tree, 1 WNNC) on
+// torus samples of 10k, 100k and 1M points: WNNC's growth with N.
+void BM_estimate_normals(benchmark::State& state) {
+  const Point_cloud cloud = sample_shape(*make_torus(), {std::size_t(state.range(1)), 1});
+  Normal_estimation_options options;
+  options.orientation =
+      state.range(0) ? Normal_estimation_options::Orientation::wnnc : Normal_estimation_options::Orientation::mst;
+  for (auto _ : state) {
+    Point_cloud copy = cloud;
+    estimate_normals(copy, options);
+    benchmark::DoNotOptimize(copy.normals.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(1));
+}
+BENCHMARK(BM_estimate_normals)
+    ->ArgsProduct({{0, 1}, {10000, 100000, 1000000}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 // The options of a benchmark's args: method (0 constraint, 1 normal, 2 imls,
 // 3 rimls, 4 apss), degree; and its label.

@@ -1,5 +1,6 @@
 // Winding-number normal consistency: the treecode's sums against the plain
-// sums, and the orientation it gives.
+// sums, and the orientation it gives; the orientation confidence.
+#include <mlsurf/error.h>
 #include <mlsurf/internal/winding_consistency.h>
 #include <mlsurf/io.h>
 #include <mlsurf/normals.h>
@@ -95,4 +96,50 @@ TEST(WindingConsistency, CancelsOnRequest) {
       internal::winding_consistency_normals(cloud.points, 0.02, 0.1, 40, [&](double) { return ++calls < 3; });
   EXPECT_TRUE(none.empty());
   EXPECT_EQ(calls, 3);
+}
+
+TEST(WindingConsistency, GivesATorusItsNormals) {
+  Point_cloud cloud = sample_shape(*make_torus(), {4000, 23});
+  const std::vector<Vector> exact = cloud.normals;
+  Normal_estimation_options o;
+  o.orientation = Normal_estimation_options::Orientation::wnnc;
+  estimate_normals(cloud, o);
+  const Normal_comparison c = compare_normals(cloud.normals, exact);
+  EXPECT_EQ(c.flipped_fraction, 0.0);
+  EXPECT_LT(c.p95, 10.0);
+}
+
+// bunny-500.off: 502 points, where the spanning tree flips 9.8%.
+TEST(WindingConsistency, OrientsASparseBunny) {
+  MLSURF_REQUIRE_DATA(path, "assignment/bunny-500.off");
+  const Point_cloud reference = read_points(path);
+  double flipped[2];
+  for (int m = 0; m < 2; ++m) {
+    Point_cloud cloud = reference;
+    Normal_estimation_options o;
+    o.orientation = m ? Normal_estimation_options::Orientation::wnnc : Normal_estimation_options::Orientation::mst;
+    estimate_normals(cloud, o);
+    flipped[m] = compare_normals(cloud.normals, reference.normals).flipped_fraction;
+  }
+  EXPECT_LE(flipped[1], 0.02) << "mst " << flipped[0];
+  EXPECT_LT(flipped[1], 0.5 * flipped[0]);
+}
+
+TEST(OrientationConfidence, IsHighWhereNormalsAgreeAndNegativeWhereOneIsFlipped) {
+  Point_cloud cloud = sample_shape(*make_sphere(), {4000, 29});
+  std::vector<bool> flipped(cloud.size(), false);
+  for (std::size_t i = 0; i < cloud.size(); i += 200) cloud.normals[i] = -cloud.normals[i], flipped[i] = true;
+  const std::vector<double> confidence = orientation_confidence(cloud.points, cloud.normals);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (flipped[i]) EXPECT_LT(confidence[i], 0.0) << i;
+    else EXPECT_GT(confidence[i], 0.2) << i;
+  }
+}
+
+TEST(OrientationConfidence, RefusesMismatchedAndZeroNormals) {
+  Point_cloud cloud = sample_shape(*make_sphere(), {100, 31});
+  std::vector<Vector> short_list(cloud.normals.begin(), cloud.normals.end() - 1);
+  EXPECT_THROW(orientation_confidence(cloud.points, short_list), Error);
+  cloud.normals[7] = CGAL::NULL_VECTOR;
+  EXPECT_THROW(orientation_confidence(cloud.points, cloud.normals), Error);
 }

@@ -2,7 +2,9 @@
 #pragma once
 #include <mlsurf/types.h>
 
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace mlsurf {
 
@@ -26,10 +28,11 @@ struct Normal_estimation_options {
     mst,
     cgal_mst,   ///< CGAL::mst_orient_normals (Hoppe et al. 1992), for comparison
     /// Winding-number normal consistency (Lin, Shi, Liu 2024): a global
-    /// solve in which each normal agrees with the gradient of the winding
-    /// number of all of them; only its sign is taken, the estimator's
-    /// direction kept. Sheets that nearly touch are told apart where no
-    /// local test can (doc/method.md, normal orientation).
+    /// solve in which each normal is the gradient of the winding number of
+    /// all of them. It gives the whole normal (the estimator and k are not
+    /// used): 0 to 0.4% flipped on the assignment files other than hound.off,
+    /// where the spanning tree flips 0.06 to 9.8% (doc/method.md, normal
+    /// orientation), at about 0.4 ms per point and thread.
     wnnc,
     viewpoint,  ///< point each normal towards `viewpoint` (a scanner position)
     reference,  ///< agree with the cloud's existing normals (re-estimating untrusted ones)
@@ -41,6 +44,10 @@ struct Normal_estimation_options {
   /// examples' range (they use 12 to 24) and enough on clean scans.
   int k = 12;
   Point viewpoint = CGAL::ORIGIN;
+  /// Called from the calling thread with the share done, 0..1, where the
+  /// work is long enough to show (Orientation::wnnc, after each iteration);
+  /// returning false cancels, and estimate_normals() throws Cancelled.
+  std::function<bool(double fraction)> progress;
 
   void validate() const;  ///< \throws Error
   static Method parse_method(const std::string& name);            ///< \throws Error
@@ -62,7 +69,7 @@ struct Normal_estimation_report {
 /// its input internally. With Orientation::reference the cloud must already
 /// hold normals; they are used as the reference and then replaced.
 /// \throws Error for fewer than k + 1 points or a reference orientation
-///   without normals.
+///   without normals; Cancelled when options.progress asks.
 Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estimation_options& options = {});
 
 /// \brief Flips `normals` (one per point, any signs, for example from CGAL's
@@ -71,6 +78,19 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
 /// point. Returns the number of components of the k-neighbour graph.
 /// \throws Error when the sizes differ, k < 1, or there are not more than k points.
 std::size_t orient_normals(const std::vector<Point>& points, std::vector<Vector>& normals, int k = 12);
+
+/// \brief How firmly each normal agrees with the orientation of the cloud
+/// around it: w(p − δn) − w(p + δn), where w is the winding number of the
+/// oriented cloud (internal::Winding_number) and δ half its mean spacing.
+/// About ½ where p sits on a consistently oriented, closed part of the
+/// sample (0.27 to 1.06 on a 4000-point sphere), nearer 0 where the field
+/// cannot tell (parts thinner than δ, open borders, sparse sampling), and
+/// negative where p's normal points against its neighbourhood (−0.43 to
+/// −0.14 for single flipped normals on that sphere). It rates any
+/// orientation, however it was found.
+/// \throws Error when the sizes differ, a normal is zero or not finite, or
+///   there are 8 points or fewer.
+std::vector<double> orientation_confidence(const std::vector<Point>& points, const std::vector<Vector>& normals);
 
 /// Angles between estimated normals and reference ones, in degrees.
 struct Normal_comparison {

@@ -125,12 +125,15 @@ int reconstruct_command(int argc, char** argv) {
   }
   require_distinct_files({{"input", args.positional(0, "INPUT")}}, outputs);
   Input input = load_input(args.positional(0, "INPUT"));
+  Progress_bar bar;
   if (parameters.estimate_normals) {
-    const Normal_estimation_report report = estimate_normals(input.cloud, parameters.normals);
+    Normal_estimation_options normal_options = parameters.normals;
+    normal_options.progress = [&](double fraction) { return bar.update("normals", fraction); };
+    const Normal_estimation_report report = estimate_normals(input.cloud, normal_options);
+    bar.finish();
     if (!args.has("--quiet")) std::printf("normals:     %zu estimated (k = %d)\n", report.points, parameters.normals.k);
   }
 
-  Progress_bar bar;
   options.progress = [&](const std::string& stage, double fraction) { return bar.update(stage, fraction); };
   Reconstruction result = poisson ? reconstruct_poisson(input.cloud) : reconstruct_surface(input.cloud, options);
   bar.finish();

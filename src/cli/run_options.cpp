@@ -276,10 +276,11 @@ const std::vector<Run_option> table = {
      "mst (default): spanning tree over the neighbour graph,\n"
      "with edges that leave the tangent planes penalised;\n"
      "cgal-mst: CGAL's mst_orient_normals; wnnc: a global\n"
-     "solve by winding-number normal consistency, for sheets\n"
-     "that nearly touch; viewpoint: towards --viewpoint, a\n"
-     "scanner position; reference: agree with the file's own\n"
-     "normals; none",
+     "solve by winding-number normal consistency, which gives\n"
+     "the whole normal (the estimator and --k go unused),\n"
+     "best on sparse samples; viewpoint: towards --viewpoint,\n"
+     "a scanner position; reference: agree with the file's\n"
+     "own normals; none",
      Stage::normals,
      [](const Arguments& a, const char* f, Run_parameters& p) {
        if (a.has(f)) p.normals.orientation = Normal_estimation_options::parse_orientation(a.get(f));

@@ -42,7 +42,9 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
         if (parameters.estimate_normals || !input_.has_valid_normals()) {
           const auto start = std::chrono::steady_clock::now();
           auto cloud = std::make_shared<Point_cloud>(input_);
-          estimate_normals(*cloud, parameters.normals);
+          Normal_estimation_options normal_options = parameters.normals;
+          if (progress) normal_options.progress = [&](double fraction) { return progress("normals", fraction); };
+          estimate_normals(*cloud, normal_options);
           current_.cloud = std::move(cloud);
           report_.stages.push_back({"normals", seconds_since(start)});
         } else {

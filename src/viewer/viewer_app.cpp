@@ -358,9 +358,12 @@ class Viewer_app {
     // The orientations that need nothing but the points (viewpoint and
     // reference ones are the command line's: --orient).
     using Orientation = Normal_estimation_options::Orientation;
-    int orientation = n.orientation == Orientation::cgal_mst ? 1 : n.orientation == Orientation::none ? 2 : 0;
-    if (ImGui::Combo("orientation", &orientation, "mst (seeded)\0CGAL mst\0none\0"))
-      n.orientation = orientation == 1 ? Orientation::cgal_mst : orientation == 2 ? Orientation::none : Orientation::mst;
+    constexpr Orientation offered[] = {Orientation::mst, Orientation::cgal_mst, Orientation::wnnc, Orientation::none};
+    int orientation = 0;
+    for (int o = 0; o < 4; ++o)
+      if (n.orientation == offered[o]) orientation = o;
+    if (ImGui::Combo("orientation", &orientation, "mst (seeded)\0CGAL mst\0wnnc (global)\0none\0"))
+      n.orientation = offered[orientation];
     ImGui::SliderInt("k", &n.k, 6, 48);
   }
 

@@ -1,5 +1,6 @@
 // Normal estimation through CGAL's point-set processing, keeping attributes aligned.
 #include <mlsurf/error.h>
+#include <mlsurf/internal/winding_consistency.h>
 #include <mlsurf/normals.h>
 #include <mlsurf/point_index.h>
 
@@ -15,9 +16,6 @@
 
 #include "exterior_votes.h"
 
-#include <mlsurf/internal/winding_consistency.h>
-#include <cstdlib>
-
 namespace mlsurf {
 
 void Normal_estimation_options::validate() const {
@@ -25,6 +23,13 @@ void Normal_estimation_options::validate() const {
 }
 
 namespace {
+
+// WNNC's cut width falls from 4 to ½ mean spacings over 20 iterations:
+// half the reference code's 40, as good on the assignment files (hound.off
+// 6.9% flipped against 7.1%, the others 0 to 0.2% against 0 to 0.4%) at
+// half the cost (doc/method.md).
+constexpr double wnnc_width_min = 0.5, wnnc_width_max = 4.0;
+constexpr int wnnc_iterations = 20;
 
 constexpr const char* estimator_names[] = {"pca", "jet"};  // in Method's order
 constexpr const char* orientation_names[] = {"mst", "cgal-mst", "wnnc", "viewpoint", "reference", "none"};  // Orientation's
@@ -152,6 +157,21 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
   if (options.orientation == Orientation::reference && !cloud.has_normals())
     throw Error("orientation along reference normals needs a cloud that has normals");
 
+  Normal_estimation_report report;
+  report.points = cloud.size();
+  if (options.orientation == Orientation::wnnc) {
+    // The whole normal, not only a sign for the local fit's: the gradient of
+    // the global field is nearer the surface's normal where a plane fit spans
+    // two sheets or a sparse neighbourhood (doc/method.md).
+    const double spacing = mean_spacing(Point_index(cloud.points));
+    std::vector<Vector> normals = internal::winding_consistency_normals(
+        cloud.points, wnnc_width_min * spacing, wnnc_width_max * spacing, wnnc_iterations, options.progress);
+    if (normals.empty()) throw Cancelled();
+    cloud.normals = std::move(normals);
+    cloud.invalid_normals = 0;
+    return report;
+  }
+
   // (point, normal, original index): the index survives MST's reordering.
   using Item = std::tuple<Point, Vector, std::size_t>;
   std::vector<Item> items;
@@ -164,8 +184,6 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
   else
     CGAL::jet_estimate_normals<CGAL::Sequential_tag>(items, unsigned(options.k), parameters);
 
-  Normal_estimation_report report;
-  report.points = cloud.size();
   if (options.orientation == Orientation::cgal_mst) {
     const auto unoriented = CGAL::mst_orient_normals(items, unsigned(options.k), parameters);
     report.unoriented = std::size_t(items.end() - unoriented);
@@ -181,13 +199,6 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
     normals[i] = n;
   }
   if (options.orientation == Orientation::mst) report.components = orient_along_tree(cloud.points, normals, options.k);
-  if (options.orientation == Orientation::wnnc) {
-    const double spacing = mean_spacing(Point_index(cloud.points));
-    const std::vector<Vector> consistent =
-        internal::winding_consistency_normals(cloud.points, 0.5 * spacing, 4.0 * spacing, 40);
-    for (std::size_t i = 0; i < normals.size(); ++i)
-      if (normals[i] * consistent[i] < 0) normals[i] = -normals[i];
-  }
   cloud.normals = std::move(normals);
   cloud.invalid_normals = 0;
   return report;
