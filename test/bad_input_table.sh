@@ -159,7 +159,7 @@ row long_normals 0 "genus 0" -- reconstruct "$in/long_normals.xyz" -o m.ply
 row far_clusters 0 "2 components" -- reconstruct "$in/far_clusters.xyz" -o m.ply
 row very_far_clusters fail "lie on a line .*clusters farther apart" -- reconstruct "$in/very_far_clusters.xyz" -o m.ply
 row no_normals fail "estimate-normals" -- reconstruct "$in/no_normals.xyz" -o m.ply
-row normals_too_few fail "needs more than 12 points" -- normals "$in/one.xyz" -o n.ply
+row normals_too_few fail "needs at least 10 points" -- normals "$in/one.xyz" -o n.ply
 
 # --- impossible options -------------------------------------------------
 row threads_huge fail "threads must be 0 \(all cores\) or 1\.\.256" -- reconstruct builtin:sphere:500 -o m.ply --threads 100000

@@ -145,3 +145,26 @@ TEST(Normals, BadInput) {
   EXPECT_THROW(o.validate(), Error);
   EXPECT_THROW(compare_normals({Vector(0, 0, 1)}, {}), Error);
 }
+
+// k = 0 reads the noise: 12 on a clean sample, and on a noisy one enough
+// neighbours to average it out, where 12 leaves the normals rough.
+TEST(Normals, AutomaticNeighbourCountFollowsTheNoise) {
+  const Point_cloud clean = sample_shape(*make_sphere(), {20000, 46});
+  EXPECT_EQ(Normal_estimation_options::auto_k(clean.points), 12);
+  const Point_cloud noisy = sample_shape(*make_sphere(), {20000, 46, 0.005});
+  const int k = Normal_estimation_options::auto_k(noisy.points);
+  EXPECT_GT(k, 48);
+  EXPECT_LE(k, 192);
+  double mean[2];
+  for (int automatic = 0; automatic < 2; ++automatic) {
+    Point_cloud cloud = noisy;
+    Normal_estimation_options o;
+    o.k = automatic ? 0 : 12;
+    const Normal_estimation_report report = estimate_normals(cloud, o);
+    EXPECT_EQ(report.k, automatic ? k : 12);
+    const Normal_comparison c = compare_normals(cloud.normals, noisy.normals);
+    if (automatic) EXPECT_EQ(c.flipped_fraction, 0.0);  // k = 12 flips about 1%
+    mean[automatic] = c.mean;
+  }
+  EXPECT_LT(mean[1], 0.5 * mean[0]) << "k = 12: " << mean[0] << "°, k = " << k << ": " << mean[1] << "°";
+}

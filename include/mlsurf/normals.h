@@ -40,15 +40,22 @@ struct Normal_estimation_options {
   };
   Method method = Method::pca;
   Orientation orientation = Orientation::mst;
-  /// Neighbours per point, for the estimate and the MST graph. 12 is CGAL's
-  /// examples' range (they use 12 to 24) and enough on clean scans.
-  int k = 12;
+  /// Neighbours per point, for the estimate and the MST graph; 0 (the
+  /// default) chooses it from the data (auto_k()).
+  int k = 0;
   Point viewpoint = CGAL::ORIGIN;
   /// Called from the calling thread with the share done, 0..1, where the
   /// work is long enough to show (Orientation::wnnc, after each iteration);
   /// returning false cancels, and estimate_normals() throws Cancelled.
   std::function<bool(double fraction)> progress;
 
+  /// The k that 0 stands for: 12 where estimate_noise() finds no noise
+  /// (CGAL's examples use 12 to 24; enough on clean samples), else enough
+  /// neighbours that their radius is about 5σ, k = 25π(σ/s)² with s the mean
+  /// spacing, within 12..192. With k = 12 a noisy sample's normals are too
+  /// rough to mesh (σ = 0.5% of the diagonal on 100k points of bunny.off:
+  /// genus 29, F@1% 0.93; with k = 154 genus 0, F@1% 1.000, doc/scans.md).
+  static int auto_k(const std::vector<Point>& points);
   void validate() const;  ///< \throws Error
   static Method parse_method(const std::string& name);            ///< \throws Error
   static Orientation parse_orientation(const std::string& name);  ///< \throws Error
@@ -62,6 +69,7 @@ struct Normal_estimation_report {
   /// always 0 for Orientation::mst, which seeds every component.
   std::size_t unoriented = 0;
   std::size_t components = 0;  ///< of the neighbour graph (Orientation::mst)
+  int k = 0;                   ///< the neighbour count used (options.k, or auto_k() for 0; 0 for wnnc)
 };
 
 /// \brief Replaces the cloud's normals with estimated, oriented unit normals.

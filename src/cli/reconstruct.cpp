@@ -131,7 +131,10 @@ int reconstruct_command(int argc, char** argv) {
     normal_options.progress = [&](double fraction) { return bar.update("normals", fraction); };
     const Normal_estimation_report report = estimate_normals(input.cloud, normal_options);
     bar.finish();
-    if (!args.has("--quiet")) std::printf("normals:     %zu estimated (k = %d)\n", report.points, parameters.normals.k);
+    if (!args.has("--quiet")) {
+      const std::string how = report.k ? "k = " + std::to_string(report.k) : "winding-number consistency";
+      std::printf("normals:     %zu estimated (%s)\n", report.points, how.c_str());
+    }
   }
 
   options.progress = [&](const std::string& stage, double fraction) { return bar.update(stage, fraction); };

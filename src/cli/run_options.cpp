@@ -269,7 +269,7 @@ const std::vector<Run_option> table = {
        if (a.has(f)) p.normals.method = Normal_estimation_options::parse_method(a.get(f));
      },
      [](const Run_parameters& p) { return estimated_only(p, Normal_estimation_options::method_name(p.normals.method)); }},
-    {"--k", "K", "normals", "neighbours per point (default 12)", Stage::normals,
+    {"--k", "K", "normals", "neighbours per point (default 0: from the data, 12\non clean input, up to 192 on noisy)", Stage::normals,
      [](const Arguments& a, const char* f, Run_parameters& p) { p.normals.k = a.get_int(f, p.normals.k); },
      [](const Run_parameters& p) { return estimated_only(p, std::to_string(p.normals.k)); }},
     {"--orient", "O", "normals",

@@ -364,7 +364,7 @@ class Viewer_app {
       if (n.orientation == offered[o]) orientation = o;
     if (ImGui::Combo("orientation", &orientation, "mst (seeded)\0CGAL mst\0wnnc (global)\0none\0"))
       n.orientation = offered[orientation];
-    ImGui::SliderInt("k", &n.k, 6, 48);
+    ImGui::SliderInt("k", &n.k, 0, 192, n.k == 0 ? "auto" : "%d");
   }
 
   void report_section() {

@@ -3,6 +3,7 @@
 #include <mlsurf/internal/winding_consistency.h>
 #include <mlsurf/normals.h>
 #include <mlsurf/point_index.h>
+#include <mlsurf/scale_estimation.h>
 
 #include <CGAL/jet_estimate_normals.h>
 #include <CGAL/mst_orient_normals.h>
@@ -19,7 +20,18 @@
 namespace mlsurf {
 
 void Normal_estimation_options::validate() const {
-  if (k < 3 || k > 1000) throw Error("the neighbour count k must be in 3..1000, got " + std::to_string(k));
+  if (k != 0 && (k < 3 || k > 1000))
+    throw Error("the neighbour count k must be in 3..1000 (or 0: from the data), got " + std::to_string(k));
+}
+
+int Normal_estimation_options::auto_k(const std::vector<Point>& points) {
+  constexpr int clean_k = 12, largest_k = 192;
+  const Point_index index(points);
+  const Noise_estimate noise = estimate_noise(index);
+  if (!noise.is_noise()) return clean_k;
+  const double sigma_in_spacings = noise.sigma / mean_spacing(index);
+  const double k = 25 * 3.14159265358979323846 * sigma_in_spacings * sigma_in_spacings;
+  return int(std::clamp(std::ceil(k), double(clean_k), double(largest_k)));
 }
 
 namespace {
@@ -150,10 +162,14 @@ std::size_t orient_along_tree(const std::vector<Point>& points, std::vector<Vect
 
 Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estimation_options& options) {
   options.validate();
-  if (cloud.size() <= std::size_t(options.k))
+  using Orientation = Normal_estimation_options::Orientation;
+  // An explicit k is checked before any work; the automatic one is at most
+  // a fraction of the points.
+  if (options.k > 0 && cloud.size() <= std::size_t(options.k))
     throw Error("normal estimation with k = " + std::to_string(options.k) + " needs more than " +
                 std::to_string(options.k) + " points, got " + std::to_string(cloud.size()));
-  using Orientation = Normal_estimation_options::Orientation;
+  if (cloud.size() < 10)
+    throw Error("normal estimation needs at least 10 points, got " + std::to_string(cloud.size()));
   if (options.orientation == Orientation::reference && !cloud.has_normals())
     throw Error("orientation along reference normals needs a cloud that has normals");
 
@@ -172,6 +188,10 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
     return report;
   }
 
+  const unsigned k = unsigned(options.k > 0 ? options.k
+                                            : std::min<int>(Normal_estimation_options::auto_k(cloud.points),
+                                                            int(cloud.size()) - 1));
+  report.k = int(k);
   // (point, normal, original index): the index survives MST's reordering.
   using Item = std::tuple<Point, Vector, std::size_t>;
   std::vector<Item> items;
@@ -180,12 +200,12 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
   const auto parameters = CGAL::parameters::point_map(CGAL::Nth_of_tuple_property_map<0, Item>())
                               .normal_map(CGAL::Nth_of_tuple_property_map<1, Item>());
   if (options.method == Normal_estimation_options::Method::pca)
-    CGAL::pca_estimate_normals<CGAL::Sequential_tag>(items, unsigned(options.k), parameters);
+    CGAL::pca_estimate_normals<CGAL::Sequential_tag>(items, k, parameters);
   else
-    CGAL::jet_estimate_normals<CGAL::Sequential_tag>(items, unsigned(options.k), parameters);
+    CGAL::jet_estimate_normals<CGAL::Sequential_tag>(items, k, parameters);
 
   if (options.orientation == Orientation::cgal_mst) {
-    const auto unoriented = CGAL::mst_orient_normals(items, unsigned(options.k), parameters);
+    const auto unoriented = CGAL::mst_orient_normals(items, k, parameters);
     report.unoriented = std::size_t(items.end() - unoriented);
   }
   std::vector<Vector> normals(cloud.size());
@@ -198,7 +218,7 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
     if (options.orientation == Orientation::reference && cloud.normals[i] * n < 0) n = -n;
     normals[i] = n;
   }
-  if (options.orientation == Orientation::mst) report.components = orient_along_tree(cloud.points, normals, options.k);
+  if (options.orientation == Orientation::mst) report.components = orient_along_tree(cloud.points, normals, int(k));
   cloud.normals = std::move(normals);
   cloud.invalid_normals = 0;
   return report;
