@@ -6,7 +6,7 @@ set(MLSURF_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder
 
 function(mlsurf_test name)
   add_executable(${name} ${name}.cpp test_support.cpp)
-  # The tests reach into src/, whose headers use Eigen and OpenMP.
+  # Internal headers the tests use need Eigen, and tests set OpenMP thread counts.
   target_link_libraries(${name} PRIVATE mlsurf Eigen3::Eigen OpenMP::OpenMP_CXX GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE MLSURF_SHARED_DATA="${MLSURF_SHARED_DATA}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
