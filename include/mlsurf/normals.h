@@ -32,7 +32,7 @@ struct Normal_estimation_options {
     /// all of them. It gives the whole normal (the estimator and k are not
     /// used): 0 to 0.4% flipped on the assignment files other than hound.off,
     /// where the spanning tree flips 0.06 to 9.8% (doc/method.md, normal
-    /// orientation), at about 0.4 ms per point and thread.
+    /// orientation), at 6.3 s for 100k points on 2 cores.
     wnnc,
     viewpoint,  ///< point each normal towards `viewpoint` (a scanner position)
     reference,  ///< agree with the cloud's existing normals (re-estimating untrusted ones)
@@ -41,7 +41,8 @@ struct Normal_estimation_options {
   Method method = Method::pca;
   Orientation orientation = Orientation::mst;
   /// Neighbours per point, for the estimate and the MST graph; 0 (the
-  /// default) chooses it from the data (auto_k()).
+  /// default) chooses it from the data (auto_k()), of which the MST graph
+  /// takes at most 24.
   int k = 0;
   Point viewpoint = CGAL::ORIGIN;
   /// Called from the calling thread with the share done, 0..1, where the

@@ -192,6 +192,9 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
                                             : std::min<int>(Normal_estimation_options::auto_k(cloud.points),
                                                             int(cloud.size()) - 1));
   report.k = int(k);
+  // The tree needs neighbours to connect the sheet, not to average noise:
+  // past 24 an automatic k only adds edges (and time, and memory).
+  const unsigned tree_k = options.k > 0 ? k : std::min(k, 24u);
   // (point, normal, original index): the index survives MST's reordering.
   using Item = std::tuple<Point, Vector, std::size_t>;
   std::vector<Item> items;
@@ -205,7 +208,7 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
     CGAL::jet_estimate_normals<CGAL::Sequential_tag>(items, k, parameters);
 
   if (options.orientation == Orientation::cgal_mst) {
-    const auto unoriented = CGAL::mst_orient_normals(items, k, parameters);
+    const auto unoriented = CGAL::mst_orient_normals(items, tree_k, parameters);
     report.unoriented = std::size_t(items.end() - unoriented);
   }
   std::vector<Vector> normals(cloud.size());
@@ -218,7 +221,7 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
     if (options.orientation == Orientation::reference && cloud.normals[i] * n < 0) n = -n;
     normals[i] = n;
   }
-  if (options.orientation == Orientation::mst) report.components = orient_along_tree(cloud.points, normals, int(k));
+  if (options.orientation == Orientation::mst) report.components = orient_along_tree(cloud.points, normals, int(tree_k));
   cloud.normals = std::move(normals);
   cloud.invalid_normals = 0;
   return report;
