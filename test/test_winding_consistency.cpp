@@ -143,3 +143,23 @@ TEST(OrientationConfidence, RefusesMismatchedAndZeroNormals) {
   cloud.normals[7] = CGAL::NULL_VECTOR;
   EXPECT_THROW(orientation_confidence(cloud.points, cloud.normals), Error);
 }
+
+// Two square plates a spacing apart, the faces of a thin open slab: the
+// global solve gives them opposite, outward normals (the spanning tree
+// turns one plate inwards, and at a quarter spacing WNNC does too).
+TEST(WindingConsistency, KeepsTwoPlatesASpacingApartOpposite) {
+  constexpr int n = 60;
+  const double spacing = 1.0 / n;
+  Point_cloud cloud;
+  for (int side = 0; side < 2; ++side)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        cloud.points.emplace_back((i + 0.5 * side) * spacing, (j + 0.5 * side) * spacing, side * spacing);
+        cloud.normals.emplace_back(0, 0, side ? 1 : -1);
+      }
+  const std::vector<Vector> outward = cloud.normals;
+  Normal_estimation_options o;
+  o.orientation = Normal_estimation_options::Orientation::wnnc;
+  estimate_normals(cloud, o);
+  EXPECT_LT(compare_normals(cloud.normals, outward).flipped_fraction, 0.01);
+}
