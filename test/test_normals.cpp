@@ -151,6 +151,8 @@ TEST(Normals, BadInput) {
 TEST(Normals, AutomaticNeighbourCountFollowsTheNoise) {
   const Point_cloud clean = sample_shape(*make_sphere(), {20000, 46});
   EXPECT_EQ(Normal_estimation_options::auto_k(clean.points), 12);
+  // Too few points to tell noise from shape.
+  EXPECT_EQ(Normal_estimation_options::auto_k(sample_shape(*make_sphere(), {30, 46}).points), 12);
   const Point_cloud noisy = sample_shape(*make_sphere(), {20000, 46, 0.005});
   const int k = Normal_estimation_options::auto_k(noisy.points);
   EXPECT_GT(k, 48);
