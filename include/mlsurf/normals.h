@@ -30,7 +30,7 @@ struct Normal_estimation_options {
     /// Winding-number normal consistency (Lin, Shi, Liu 2024): a global
     /// solve in which each normal is the gradient of the winding number of
     /// all of them. It gives the whole normal (the estimator and k are not
-    /// used): 0 to 0.4% flipped on the assignment files other than hound.off,
+    /// used): 0 to 0.2% flipped on the assignment files other than hound.off,
     /// where the spanning tree flips 0.06 to 9.8% (doc/method.md, normal
     /// orientation), at 6.3 s for 100k points on 2 cores.
     wnnc,
