@@ -50,9 +50,9 @@ struct Normal_estimation_options {
   /// returning false cancels, and estimate_normals() throws Cancelled.
   std::function<bool(double fraction)> progress;
 
-  /// The k that 0 stands for: 12 where estimate_noise() finds no noise or
-  /// the cloud has fewer than 960 points (CGAL's examples use 12 to 24;
-  /// enough on clean samples), else enough neighbours that their radius is
+  /// The k that 0 stands for: 12 where estimate_noise() finds no noise
+  /// (CGAL's examples use 12 to 24; enough on clean samples), else enough
+  /// neighbours that their radius is
   /// about 5σ, k = 25π(σ/s)² with s the mean spacing, within 12..192. With
   /// k = 12 a noisy sample's normals are too rough to mesh (σ = 0.5% of the
   /// diagonal on 100k points of bunny.off: genus 29, F@1% 0.93; with k = 155

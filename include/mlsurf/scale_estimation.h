@@ -44,6 +44,7 @@ struct Noise_estimate {
 /// \brief The medians of point_scatter() at both scales, over an evenly
 /// strided subset of at most `samples` indexed points (all of them in a
 /// smaller cloud), so it costs the same on any cloud size. Deterministic.
+/// A cloud of at most large_k points gets no reading (both zero: no noise).
 Noise_estimate estimate_noise(const Point_index& index, std::size_t samples = 4000);
 
 }  // namespace mlsurf

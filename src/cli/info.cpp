@@ -47,6 +47,8 @@ int info_command(int argc, char** argv) {
     std::printf("noise:         %g (%.2f spacings, %.3g%% of the diagonal; the scatter grows %.2fx from %zu to %zu neighbours)\n",
                 noise.sigma, noise.sigma / s.mean_spacing, 100 * noise.sigma / s.diagonal, noise.growth(),
                 Noise_estimate::small_k, Noise_estimate::large_k);
+  else if (noise.growth() == 0)
+    std::printf("noise:         not read (it takes more than %zu points)\n", Noise_estimate::large_k);
   else
     std::printf("noise:         none found (the scatter grows %.2fx from %zu to %zu neighbours: the shape's, not noise)\n",
                 noise.growth(), Noise_estimate::small_k, Noise_estimate::large_k);

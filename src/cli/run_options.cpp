@@ -297,6 +297,11 @@ const std::vector<Run_option> table = {
 
 bool is_normal_estimator(const Run_option& o) { return o.stage == Stage::normals && o.flag != std::string("--estimate-normals"); }
 
+// `mlsurf normals` calls the estimator --method, reconstruct --normal-method.
+const char* normal_flag(const Run_option& o, const char* method_flag) {
+  return o.flag == std::string("--normal-method") ? method_flag : o.flag;
+}
+
 // The viewpoint orientation has no default position worth guessing.
 void require_viewpoint(const Normal_estimation_options& o, const Arguments& args, const char* flag) {
   if (o.orientation == Normal_estimation_options::Orientation::viewpoint && !args.has(flag))
@@ -346,14 +351,14 @@ Run_parameters parse_run_parameters(const Arguments& args) {
 std::set<std::string> normal_value_options(const char* method_flag) {
   std::set<std::string> names;
   for (const Run_option& o : table)
-    if (is_normal_estimator(o)) names.insert(o.flag == std::string("--normal-method") ? method_flag : o.flag);
+    if (is_normal_estimator(o)) names.insert(normal_flag(o, method_flag));
   return names;
 }
 
 Normal_estimation_options parse_normal_options(const Arguments& args, const char* method_flag) {
   Run_parameters p;
   for (const Run_option& o : table)
-    if (is_normal_estimator(o)) o.set(args, o.flag == std::string("--normal-method") ? method_flag : o.flag, p);
+    if (is_normal_estimator(o)) o.set(args, normal_flag(o, method_flag), p);
   require_viewpoint(p.normals, args, "--viewpoint");
   p.normals.validate();
   return p.normals;
@@ -373,7 +378,7 @@ std::string normal_options_help(const char* method_flag) {
   std::string out;
   for (const Run_option& o : table)
     if (is_normal_estimator(o))
-      out += help_entry(flag_and_argument(o, o.flag == std::string("--normal-method") ? method_flag : o.flag), o.help);
+      out += help_entry(flag_and_argument(o, normal_flag(o, method_flag)), o.help);
   return out;
 }
 

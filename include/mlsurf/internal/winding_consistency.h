@@ -52,6 +52,7 @@ class Winding_consistency_sums {
   // dipole, 1 for a charge) in tree order; 1 or 3 doubles out per point.
   void sum(Sum kind, const std::vector<double>& sources, double width, std::vector<double>& out) const;
   std::int32_t build(std::uint32_t begin, std::uint32_t end, const std::vector<Point>& points);
+  std::vector<double> dipole_sources(const std::vector<Vector>& mu) const;
 
   std::vector<Node> nodes_;
   std::vector<std::uint32_t> order_;  // tree position -> point index

@@ -26,10 +26,6 @@ void Normal_estimation_options::validate() const {
 
 int Normal_estimation_options::auto_k(const std::vector<Point>& points) {
   constexpr int clean_k = 12, largest_k = 192;
-  // Below ten times the noise estimate's larger neighbourhood its 96
-  // neighbours span much of the shape, and a small sphere reads as noisy
-  // (30 points: k = 29, and the tree flips 47% of them).
-  if (points.size() < 10 * Noise_estimate::large_k) return clean_k;
   const Point_index index(points);
   const Noise_estimate noise = estimate_noise(index);
   if (!noise.is_noise()) return clean_k;

@@ -131,12 +131,18 @@ void Winding_consistency_sums::sum(Sum kind, const std::vector<double>& sources,
   }
 }
 
+// The dipoles μ as sources in tree order, three doubles each.
+std::vector<double> Winding_consistency_sums::dipole_sources(const std::vector<Vector>& mu) const {
+  std::vector<double> sources(3 * size());
+  for (std::size_t q = 0; q < size(); ++q)
+    for (int k = 0; k < 3; ++k) sources[3 * q + std::size_t(k)] = mu[order_[q]][k];
+  return sources;
+}
+
 void Winding_consistency_sums::apply_a(const std::vector<Vector>& mu, double width, std::vector<double>& out) const {
   const std::size_t n = size();
-  std::vector<double> sources(3 * n), sums;
-  for (std::size_t q = 0; q < n; ++q)
-    for (int k = 0; k < 3; ++k) sources[3 * q + std::size_t(k)] = mu[order_[q]][k];
-  sum(Sum::a, sources, width, sums);
+  std::vector<double> sums;
+  sum(Sum::a, dipole_sources(mu), width, sums);
   out.resize(n);
   for (std::size_t q = 0; q < n; ++q) out[order_[q]] = sums[q];
 }
@@ -152,10 +158,8 @@ void Winding_consistency_sums::apply_at(const std::vector<double>& s, double wid
 
 void Winding_consistency_sums::apply_g(const std::vector<Vector>& mu, double width, std::vector<Vector>& out) const {
   const std::size_t n = size();
-  std::vector<double> sources(3 * n), sums;
-  for (std::size_t q = 0; q < n; ++q)
-    for (int k = 0; k < 3; ++k) sources[3 * q + std::size_t(k)] = mu[order_[q]][k];
-  sum(Sum::g, sources, width, sums);
+  std::vector<double> sums;
+  sum(Sum::g, dipole_sources(mu), width, sums);
   out.resize(n);
   for (std::size_t q = 0; q < n; ++q) out[order_[q]] = Vector(sums[3 * q], sums[3 * q + 1], sums[3 * q + 2]);
 }

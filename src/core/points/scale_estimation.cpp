@@ -61,6 +61,9 @@ std::vector<double> point_scatter(const Point_index& index, const std::vector<st
 
 Noise_estimate estimate_noise(const Point_index& index, std::size_t samples) {
   const std::size_t n = index.size();
+  // Both scales would be the whole cloud, whose scatter is its shape's
+  // however it grows (a 30-point sphere's grows 1.24x): no reading.
+  if (n <= Noise_estimate::large_k) return {};
   const std::size_t stride = std::max<std::size_t>(1, (n + samples - 1) / std::max<std::size_t>(samples, 1));
   const std::ptrdiff_t count = std::ptrdiff_t((n + stride - 1) / stride);
   std::vector<double> small(std::size_t(count), 0.0), large(std::size_t(count), 0.0);
