@@ -73,22 +73,3 @@ horse $data/assignment/horse.off - 8
 bunny-100k $out/bunny-100k.ply $data/meshes/bunny.off 8
 bunny-1m $out/bunny-1m.ply $data/meshes/bunny.off 9
 INPUTS
-
-echo
-echo "Targets of the performance issue (mlsurf default method, whole process):"
-echo
-echo "| what | wall s | peak MiB |"
-echo "|---|---|---|"
-target() { local label=$1; shift; local r; r=$(run "target-$(echo "$label" | tr -c 'a-z0-9' _)" "$@"); echo "| $label | ${r%% *} | ${r##* } |"; }
-target "hound.off, resolution 200" "$mlsurf" reconstruct "$data/assignment/hound.off" -o "$out/t.ply" --resolution 200 --quiet
-target "horse.off, resolution 256" "$mlsurf" reconstruct "$data/assignment/horse.off" -o "$out/t.ply" --resolution 256 --quiet
-target "bunny 1M, resolution 256" "$mlsurf" reconstruct "$out/bunny-1m.ply" -o "$out/t.ply" --resolution 256 --quiet
-target "bunny 1M, resolution 512" "$mlsurf" reconstruct "$out/bunny-1m.ply" -o "$out/t.ply" --resolution 512 --quiet
-if [ "${MLSURF_BENCH_1024:-1}" = 1 ]; then
-  target "bunny 1M, resolution 1024" "$mlsurf" reconstruct "$out/bunny-1m.ply" -o "$out/t.ply" --resolution 1024 --quiet
-fi
-
-echo
-echo "Threads (medians of alternating runs, benchmark/thread_scaling.sh):"
-echo
-benchmark/thread_scaling.sh "$build" "$out"

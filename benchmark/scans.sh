@@ -14,8 +14,6 @@
 # column shows "-" where a peer is missing or failed. "ok" marks an mlsurf
 # mesh that is one closed manifold component with the reference's genus, and
 # whose Chamfer-L1 and F@1% are no worse than the better Poisson's.
-# MLSURF_SCANS_PICTURES=1 also renders the meshes of a few rows to PNGs in
-# OUT_DIR (needs the viewer and xvfb-run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -148,12 +146,3 @@ rocker-arm.obj 1 6
 fertility.off 4 12
 bunny.off 0 5
 SCANS
-
-if [ "${MLSURF_SCANS_PICTURES:-0}" = 1 ]; then
-  for name in bunny-noise0.5 daratech-scan10; do
-    for program in mlsurf cgal; do
-      [ -f "$out/$name-$program.ply" ] && xvfb-run -a "$mlsurf" view --mesh "$out/$name-$program.ply" \
-        --screenshot "$out/$name-$program.png" > /dev/null 2>&1 || true
-    done
-  done
-fi

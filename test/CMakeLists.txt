@@ -99,3 +99,7 @@ add_test(NAME public_headers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_public_he
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT MLSURF_NATIVE AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
   add_test(NAME instruction_sets COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_instruction_sets.sh $<TARGET_FILE:mlsurf>)
 endif()
+
+# The manual: every option described, every link and picture accounted for,
+# no work-log words (test/check_docs.sh).
+add_test(NAME docs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.sh $<TARGET_FILE:mlsurf_cli> ${PROJECT_SOURCE_DIR})

@@ -312,7 +312,7 @@ TEST(Reconstruct, TheMeshFollowsTheScale) {
 TEST(Reconstruct, AssignmentFilesGiveOneClosedManifoldComponent) {
   // Default parameters, no per-file tuning. Not asserted: luigi's genus, and
   // hound's, whose mesh is six overlapping shells (body, head, jaw, eyes),
-  // with tunnels where they meet at the default radius (doc/method.md).
+  // with tunnels where they meet at the default radius (doc/how-it-works.md).
   const std::pair<const char*, int> files[] = {{"sphere.off", 0}, {"cat.off", 0},   {"luigi.off", -1},
                                                {"hound.off", -1}, {"horse.off", 0}, {"bunny-1000.off", 0}};
   for (const auto& [name, genus] : files) {
@@ -345,6 +345,7 @@ TEST(Reconstruct, MemoryLimitFailsBeforeAllocatingAndNamesAResolutionThatFits) {
   } catch (const Error& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("memory limit"), std::string::npos) << message;
+    EXPECT_EQ(message.find("more than"), std::string::npos) << message;  // the whole need, band included
     const std::size_t at = message.find("--resolution ");
     ASSERT_NE(at, std::string::npos) << message;
     o.grid.resolution = {std::stoi(message.substr(at + 13)), 0, 0};
@@ -352,4 +353,20 @@ TEST(Reconstruct, MemoryLimitFailsBeforeAllocatingAndNamesAResolutionThatFits) {
   const Reconstruction limited = reconstruct_surface(cloud, o);  // the suggestion fits
   EXPECT_LE(limited.report.grid_memory_bytes, o.memory_limit);
   EXPECT_TRUE(limited.report.topology.watertight());
+}
+
+// Below what the region labels alone take, the run stops before the band is
+// built, and the figure it names is a lower bound: it must not read as the need.
+TEST(Reconstruct, MemoryLimitBelowTheRegionLabelsNamesALowerBound) {
+  const Point_cloud cloud = sample_shape(*make_sphere(), {5000, 36});
+  Reconstruction_options o;
+  o.grid.resolution = {160, 0, 0};
+  o.memory_limit = 1024;
+  try {
+    reconstruct_surface(cloud, o);
+    FAIL() << "the limit was not enforced";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("the grid needs more than "), std::string::npos) << message;
+  }
 }

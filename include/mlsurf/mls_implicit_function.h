@@ -26,10 +26,8 @@ struct Mls_options {
     apss,        ///< Guennebaud, Gross 2007: distance to an algebraic sphere fitted to points and normals
     /// The default: apss where the cloud is noisy (Noise_estimate::is_noise()),
     /// constraint where it is not. On exact samples constraint MLS is the
-    /// more accurate, most of all on sparse ones (cat.off F@1% 0.79 against
-    /// 0.70); on noisy samples and scans it grows bubbles and handles that
-    /// APSS, whose spheres average the scatter, does not (100k samples of the
-    /// bunny at σ = 0.5% of the diagonal: genus 170 against 0; doc/scans.md).
+    /// more accurate; on noisy ones it grows bubbles and handles that APSS,
+    /// whose spheres average the scatter, does not (doc/methods.md).
     automatic
   };
   Method method = Method::automatic;
@@ -37,23 +35,19 @@ struct Mls_options {
   /// of the constraint and normal methods (the others ignore it); −1, the
   /// default, picks the method's own (fitted_degree()):
   /// - constraint: 2. With the default support of 6 spacings, lower degrees
-  ///   cannot bend with the surface and shrink it (sphere.off: radius 0.95 at
-  ///   degree 1, 1.0000 to 1.0004 at degree 2).
+  ///   cannot bend with the surface and shrink it.
   /// - normal: 0, as Shen et al. use. Its sites all lie on the surface, so the
   ///   normal-direction terms of a degree 1 or 2 fit are extrapolated from the
-  ///   curvature of the sample alone; on dense samples that grows extra sheets
-  ///   (50k-point bunny sample: genus 1761 at degree 2, 4 at degree 1, 0 at 0).
+  ///   curvature of the sample alone; on dense samples that grows extra sheets.
   ///   At degree 0 normal MLS is Kolluri's IMLS.
   int degree = -1;
   /// The degree actually fitted: `degree`, or the method's default.
   int fitted_degree() const;
   Weight_function weight;
   /// The weight's radius h. Default 6 × mean spacing: a support ball then
-  /// holds about 110 points of a uniform sample. It follows the F-score
-  /// against the reference meshes (cat, luigi and hound.off all gain from 10×
-  /// down to 6×; luigi 0.919 → 0.999); larger radii smooth thin parts away,
-  /// and hound.off, whose mesh is six overlapping shells, comes out with
-  /// tunnels where the shells meet below 10× (doc/method.md, Radius and degree).
+  /// holds about 110 points of a uniform sample: larger radii smooth thin
+  /// parts away, smaller ones hold too few points where a scan is sparse
+  /// (doc/how-it-works.md, Radius and degree).
   Relative_length radius{Relative_length::Unit::spacing, 6.0};
   /// Grow each site's radius where the sampling is sparse: h_i = h ×
   /// clamp(d₆(p_i) / mean d₆, 1, 3), d₆ the distance to the 6th nearest
@@ -61,9 +55,8 @@ struct Mls_options {
   bool adaptive_radius = false;
   /// Where the cloud's scatter is noise (Noise_estimate::is_noise()), the
   /// radius is at least this × its σ, so that a support averages the noise
-  /// rather than fitting it (0: the radius as given). 7σ measured best for
-  /// APSS on noisy samples (doc/scans.md); it exceeds 6 spacings from about
-  /// σ = 0.9 spacings up.
+  /// rather than fitting it (0: the radius as given; doc/scans.md). It
+  /// exceeds 6 spacings from about σ = 0.9 spacings up.
   double noise_radius = 7.0;
   /// Initial offset ε of constraint MLS (default 1% of the bounding-box
   /// diagonal, the classic exercise's), before the per-point halving.
@@ -72,9 +65,7 @@ struct Mls_options {
   /// point sees its ±ε offsets only inside its support; on dense samples 1%
   /// of the diagonal is several radii, the fits near the surface see almost
   /// nothing but f = 0 sites and their normal-direction terms float, which
-  /// grows bubbles and handles (a 1M-point bunny sample at resolution 512:
-  /// genus 37 and 348 stray components; at 0.5 h genus 1 and 1, Chamfer L1
-  /// 3.4e-5 → 3.6e-6; doc/method.md). Sparse inputs, where 1% of the
+  /// grows bubbles and handles (doc/how-it-works.md). Sparse inputs, where 1% of the
   /// diagonal is already below h/2, are unaffected.
   double max_epsilon_radius = 0.5;
   /// RIMLS: residual weight σ_r (× h), normal weight σ_n (on ‖n_i − ∇f‖,
@@ -101,7 +92,7 @@ struct Mls_options {
   /// surface); elsewhere g keeps f's sign or turns it positive. Holes wider
   /// than the band around the points (about two supports) close too: there
   /// the grid evaluates g beyond the band along its surface across the hole
-  /// (build_narrow_band(), doc/method.md), where the far field's tangent
+  /// (build_narrow_band(), doc/how-it-works.md), where the far field's tangent
   /// planes meet or, where they run on, the cap.
   bool cap_holes = true;
   /// With cap_holes, also its mirror image: where f > 0 (the fit says

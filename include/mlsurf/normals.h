@@ -18,21 +18,18 @@ struct Normal_estimation_options {
     /// edge cost also penalises edges that leave the tangent planes
     /// (1 − |nᵢ·nⱼ| + |nᵢ·e| + |nⱼ·e|, e the unit edge). Hoppe's cost alone
     /// (1 − |nᵢ·nⱼ|) is cheapest between the two sides of a thin part, whose
-    /// normals are parallel: CGAL's mst_orient_normals flips 14% of hound.off
-    /// that way (its ears, legs and tail); this cost flips none. The tree
+    /// normals are parallel, and jumps across; this cost does not. The tree
     /// grows from seeds whose side a flood fill of a voxelisation settles (the
     /// first free cell along +n is outside, along −n enclosed), so a wrong turn
-    /// stays local (hound.off: 6.0% flipped, against 10.4% from one seed;
-    /// bunny-500.off 9.8% against 89.6%); a component no seed reaches starts
+    /// stays local; a component no seed reaches starts
     /// from its point farthest from the centroid, pointed away.
     mst,
     cgal_mst,   ///< CGAL::mst_orient_normals (Hoppe et al. 1992), for comparison
     /// Winding-number normal consistency (Lin, Shi, Liu 2024): a global
     /// solve in which each normal is the gradient of the winding number of
     /// all of them. It gives the whole normal (the estimator and k are not
-    /// used): 0 to 0.2% flipped on the assignment files other than hound.off,
-    /// where the spanning tree flips 0.06 to 9.8% (doc/method.md, normal
-    /// orientation), at 6.3 s for 100k points on 2 cores.
+    /// used). More accurate than the tree on sparse samples, less where two
+    /// sheets nearly touch, and several times slower (doc/normals.md).
     wnnc,
     viewpoint,  ///< point each normal towards `viewpoint` (a scanner position)
     reference,  ///< agree with the cloud's existing normals (re-estimating untrusted ones)
@@ -53,10 +50,9 @@ struct Normal_estimation_options {
   /// The k that 0 stands for: 12 where estimate_noise() finds no noise
   /// (CGAL's examples use 12 to 24; enough on clean samples), else enough
   /// neighbours that their radius is
-  /// about 5σ, k = 25π(σ/s)² with s the mean spacing, within 12..192. With
-  /// k = 12 a noisy sample's normals are too rough to mesh (σ = 0.5% of the
-  /// diagonal on 100k points of bunny.off: genus 29, F@1% 0.93; with k = 155
-  /// genus 0, F@1% 1.000, doc/scans.md).
+  /// about 5σ, k = 25π(σ/s)² with s the mean spacing, within 12..192.
+  /// Twelve neighbours fit the noise rather than the surface once σ nears a
+  /// spacing (doc/normals.md).
   static int auto_k(const std::vector<Point>& points);
   void validate() const;  ///< \throws Error
   static Method parse_method(const std::string& name);            ///< \throws Error

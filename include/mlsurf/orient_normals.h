@@ -14,8 +14,7 @@ namespace mlsurf {
 /// `mst_orient_normals(points, k, np)` does, by mlsurf's orientation
 /// (orient_normals() above): a spanning tree whose cost also penalises edges
 /// that leave the tangent planes, grown from seeds whose side a flood fill
-/// settles (hound.off: 6.0% flipped, against 13.8% from CGAL's MST;
-/// doc/method.md).
+/// settles (doc/normals.md has how it compares with CGAL's MST).
 ///
 /// `np` names the `point_map` (default: the identity) and the `normal_map`
 /// (required), of any CGAL kernel. Only the signs change: a normal is

@@ -71,7 +71,7 @@ bool reconstruct_into(Point_cloud cloud, PolygonMesh& output_mesh, const NamedPa
 /// kernel of `output_mesh`'s vertex point map (or of `np`'s `vertex_point_map`).
 ///
 /// \returns true when the mesh is a closed, oriented 2-manifold (it is on
-///   every input mlsurf accepts; doc/method.md), false otherwise; the mesh
+///   every input mlsurf accepts; doc/how-it-works.md), false otherwise; the mesh
 ///   is added either way.
 /// \throws Error for unusable input (NaN coordinates, too few points, a
 ///   normal count that does not match) or invalid options; `output_mesh` is

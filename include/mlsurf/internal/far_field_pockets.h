@@ -18,7 +18,7 @@ struct Far_field_pockets {
 ///
 /// Far from every site f leans on the far field F (the tangent planes of the
 /// nearest points), and a sign change there is no surface: beside a sharp
-/// rim F can turn negative in the open air (doc/method.md, known defects).
+/// rim F can turn negative in the open air (doc/how-it-works.md, Far-field pockets).
 /// For every grid edge whose two nodes are both beyond the support
 /// (`beyond_support`, e.g. Mls_implicit_function_3::beyond_support) and whose
 /// signs differ, the connected same-signed nodes beyond the support on each side

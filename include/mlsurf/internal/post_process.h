@@ -38,7 +38,7 @@ void compute_vertex_normals(Triangle_mesh& mesh, const Cluster_gradient& gradien
 /// interpolated trilinearly to the vertex (one-sided differences where a
 /// neighbour is not stored). It costs a few lookups per vertex where
 /// compute_vertex_normals() refits f; on a grid finer than the spacing the
-/// two differ by about a degree (CHANGES.md, measurement log). Falls back to the
+/// two differ by about a degree. Falls back to the
 /// area-weighted triangle normals where the difference vanishes.
 void compute_grid_normals(Triangle_mesh& mesh, const Grid_values& values, int threads = 0);
 

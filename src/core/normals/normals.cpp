@@ -39,7 +39,7 @@ namespace {
 // WNNC's cut width falls from 4 to ½ mean spacings over 20 iterations:
 // half the reference code's 40, as good on the assignment files (hound.off
 // 6.9% flipped against 7.1%, the others 0 to 0.2% against 0 to 0.4%) at
-// half the cost (doc/method.md).
+// half the cost (doc/normals.md).
 constexpr double wnnc_width_min = 0.5, wnnc_width_max = 4.0;
 constexpr int wnnc_iterations = 20;
 
@@ -178,7 +178,7 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
   if (options.orientation == Orientation::wnnc) {
     // The whole normal, not only a sign for the local fit's: the gradient of
     // the global field is nearer the surface's normal where a plane fit spans
-    // two sheets or a sparse neighbourhood (doc/method.md).
+    // two sheets or a sparse neighbourhood (doc/normals.md).
     const double spacing = mean_spacing(Point_index(cloud.points));
     std::vector<Vector> normals = internal::winding_consistency_normals(
         cloud.points, wnnc_width_min * spacing, wnnc_width_max * spacing, wnnc_iterations, options.progress);

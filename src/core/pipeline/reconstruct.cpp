@@ -129,9 +129,11 @@ std::string byte_size(std::size_t bytes) {
 // memory ∝ resolution³ (the band is as wide as the support in space, so its
 // thickness in cells grows with the resolution), checked and lowered until
 // the grid at that resolution fits (bricks round the band up, so the
-// estimate alone can miss).
+// estimate alone can miss). `lower_bound`: `bytes` counts the region labels
+// only, the band not yet built, so the whole grid needs more.
 void require_memory(std::size_t bytes, const Grid_3& grid, const Point_cloud& cloud,
-                    const Mls_implicit_function_3& function, const Reconstruction_options& options) {
+                    const Mls_implicit_function_3& function, const Reconstruction_options& options,
+                    bool lower_bound = false) {
   const std::size_t limit = options.memory_limit;
   if (limit == 0 || bytes <= limit) return;
   const int longest = std::max({grid.cells[0], grid.cells[1], grid.cells[2]});
@@ -150,7 +152,8 @@ void require_memory(std::size_t bytes, const Grid_3& grid, const Point_cloud& cl
     if (fitted_bytes <= limit || fits == 2) break;
     fits = std::max(2, std::min(fits - 1, int(fits * 0.9)));
   }
-  const std::string needs = "the grid needs " + byte_size(bytes) + " at resolution " + std::to_string(resolution) +
+  const std::string needs = "the grid needs " + std::string(lower_bound ? "more than " : "") + byte_size(bytes) +
+                            " at resolution " + std::to_string(resolution) +
                             " (" + std::to_string(longest) + " cells along its longest side), over the memory limit of " +
                             byte_size(limit);
   if (fitted_bytes > limit)  // not even the coarsest grid fits
@@ -218,7 +221,7 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   Narrow_band narrow;
   // The region labels first: they alone follow the grid's volume, so a far
   // too fine grid fails before the band is even built.
-  if (!options.dense) require_memory(labels_and_front_bytes(*values), grid, cloud, function, options);
+  if (!options.dense) require_memory(labels_and_front_bytes(*values), grid, cloud, function, options, true);
   require_memory(grid_memory(grid, cloud, function, options.dense, &narrow), grid, cloud, function, options);
   if (options.dense)
     values->allocate_all();
