@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Whole-process wall time at 1 thread and at every core, alternating run by
 # run on the same input, with the median of each and their ratio. Prints a
-# Markdown table (CHANGES.md keeps the measured ones). A single pair of runs says little on
+# Markdown table (doc/performance.md shows it). A single pair of runs says little on
 # a shared VM whose speed drifts by a fifth within the hour; the medians of
 # alternating runs see the same drift on both sides.
 #

@@ -11,11 +11,13 @@ add_library(mlsurf
   core/fit/weights.cpp core/fit/constraints.cpp core/fit/mls_options.cpp core/fit/mls_construction.cpp
   core/fit/local_fit.cpp core/fit/far_field.cpp core/fit/hole_cap.cpp core/fit/mls_implicit_function.cpp
   core/fit/robust_fits.cpp core/fit/site_kernel_dispatch.cpp core/fit/winding_number.cpp
+  core/fit/zero_set_projection.cpp
   core/grid/grid.cpp core/grid/grid_values.cpp core/grid/narrow_band.cpp core/grid/far_field_pockets.cpp
   core/mesh/marching_cubes.cpp core/mesh/mesh_topology.cpp core/mesh/post_process.cpp
   core/pipeline/reconstruct.cpp core/pipeline/poisson.cpp core/pipeline/peak_memory.cpp
   core/evaluation/metrics.cpp core/evaluation/mesh_sampling.cpp
   core/synthetic/shapes.cpp core/synthetic/virtual_scan.cpp
+  core/projection/projection_options.cpp core/projection/mls_projection.cpp core/projection/point_set_projection.cpp
 )
 add_library(mlsurf::mlsurf ALIAS mlsurf)
 target_include_directories(mlsurf PUBLIC
@@ -68,6 +70,7 @@ target_link_libraries(mlsurf_cli_common PUBLIC mlsurf)
 target_compile_options(mlsurf_cli_common PRIVATE -Wall -Wextra)
 
 add_executable(mlsurf_cli cli/main.cpp cli/info.cpp cli/reconstruct.cpp cli/sample.cpp cli/scan.cpp cli/metrics.cpp
+  cli/smooth.cpp cli/resample.cpp cli/projection_arguments.cpp
   cli/compare.cpp cli/huge_pages.cpp cli/viewer_process.cpp)
 set_target_properties(mlsurf_cli PROPERTIES OUTPUT_NAME mlsurf)
 target_link_libraries(mlsurf_cli PRIVATE mlsurf_cli_common Eigen3::Eigen OpenMP::OpenMP_CXX)

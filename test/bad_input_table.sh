@@ -187,6 +187,16 @@ row scan_angle fail "grazing-angle cut must lie in" -- scan "$in/tet.off" --max-
 row metrics_no_reference fail "missing REFERENCE" -- metrics "$in/tet.off"
 row metrics_few_samples fail "--samples must be at least 100" -- metrics "$in/tet.off" "$in/tet.off" --samples 10
 row compare_unknown_method fail "unknown MLS method 'bogus'" -- compare builtin:sphere:500 --methods bogus -o cmp
+row smooth_unknown_method fail "unknown projection 'bogus'" -- smooth builtin:sphere:500 -o s.ply --method bogus
+row smooth_pss_without_normals fail "needs oriented normals" -- smooth "$in/no_normals.xyz" -o s.ply --method pss
+row smooth_degree_four fail "--degree must be 0, 1, 2 or 3" -- smooth builtin:sphere:500 -o s.ply --degree 4
+row smooth_iterations_zero fail "iterations must be in 1\.\.1000" -- smooth builtin:sphere:500 -o s.ply --iterations 0
+row smooth_output_is_input fail "is the input" -- smooth "$in/tet_sample.xyz" -o "$in/tet_sample.xyz"
+row resample_both_targets fail "give one of --spacing L or --upsample K" -- resample builtin:sphere:500 -o r.ply --spacing 1 --upsample 2
+row resample_no_target fail "give one of --spacing L or --upsample K" -- resample builtin:sphere:500 -o r.ply
+row resample_upsample_zero fail "--upsample must lie in" -- resample builtin:sphere:500 -o r.ply --upsample 0
+row resample_spacing_negative fail "bad length '-1'" -- resample builtin:sphere:500 -o r.ply --spacing -1
+row resample_spacing_tiny fail "over 2e8 candidates" -- resample builtin:sphere:500 -o r.ply --spacing 0.0001
 row info_no_input fail "missing INPUT" -- info
 row view_unknown_option fail "unknown option '--bogus'" -- view --bogus
 

@@ -75,6 +75,23 @@ Surface_metrics compare_meshes(const Triangle_mesh& reconstruction, const Triang
 /// with this many samples, the scale under which differences mean nothing.
 Surface_metrics sampling_floor(const Triangle_mesh& reference, const Metric_options& options = {});
 
+/// How far a point set lies from a reference surface.
+struct Point_set_distance {
+  std::size_t points = 0;
+  double mean = 0, rms = 0, max = 0;  ///< each point's exact distance to the reference's triangles
+  /// Mean angle in degrees between each point's normal and its closest
+  /// triangle's, as lines (0..90: a flipped normal counts as right), and the
+  /// mean of the signed cosines (1: every normal on the triangles' side).
+  /// Both 0 for points without normals.
+  double mean_normal_angle = 0, oriented_normal_consistency = 0;
+};
+
+/// \brief The exact distance from every point of `points` to the triangles
+/// of `reference` (a CGAL AABB tree), and its normals' angles to theirs: how
+/// well a smoothing or a resampling keeps to a known surface.
+/// \throws Error when the reference has no area or `points` is empty.
+Point_set_distance point_set_distance(const Point_cloud& points, const Triangle_mesh& reference, int threads = 0);
+
 /// \brief Pairs of triangles that intersect other than along a shared edge or
 /// vertex, by CGAL::Polygon_mesh_processing::self_intersections. Triangles
 /// with a repeated vertex index are left out (analyze_topology counts them).

@@ -71,6 +71,16 @@ double mean_spacing(const Point_index& index);
 /// `nearest` distances, summed in index order (0 if there are none).
 double mean_spacing(const Neighbour_distances& distances);
 
+/// The spread of the nearest-neighbour distances: how evenly a cloud is
+/// sampled (a resampling's holes show in `largest`, its clusters in `smallest`).
+struct Spacing_statistics {
+  double mean = 0;       ///< mean_spacing()
+  double deviation = 0;  ///< standard deviation of the nonzero distances
+  double smallest = 0;   ///< the smallest nonzero one
+  double largest = 0;    ///< the largest
+};
+Spacing_statistics spacing_statistics(const Point_index& index);
+
 /// \brief Distance from each indexed point to its k-th nearest other point
 /// (the farthest there is, when the index holds k points or fewer), in index
 /// order: a local density scale (adaptive radii, the winding number's areas).

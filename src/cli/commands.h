@@ -17,6 +17,8 @@ int reconstruct_command(int argc, char** argv);
 int normals_command(int argc, char** argv);
 int sample_command(int argc, char** argv);
 int scan_command(int argc, char** argv);
+int smooth_command(int argc, char** argv);
+int resample_command(int argc, char** argv);
 int metrics_command(int argc, char** argv);
 int compare_command(int argc, char** argv);
 int view_command(int argc, char** argv);  ///< in mlsurf-view, not in mlsurf

@@ -28,6 +28,8 @@ commands:
   normals FILE -o PLY       estimate and orient normals (PCA or jet, MST orientation)
   sample MESH -n N -o PLY   oriented area-uniform samples of a mesh, with optional defects
   scan MESH -o PLY          a virtual multi-view range scan of a mesh: noise, occlusion, misregistration
+  smooth FILE -o PLY        every point projected onto the MLS surface (Levin's projection)
+  resample FILE -o PLY      new, evenly spaced points on the MLS surface (--spacing L or --upsample K)
   metrics MESH REFERENCE    accuracy, completeness, Chamfer, Hausdorff, F-score against a reference
   compare INPUT             several methods (MLS, Poisson) on one input: meshes + Markdown/JSON report
   view [INPUT]              interactive viewer: points, constraints, grid, mesh; --screenshot for a PNG
@@ -73,6 +75,8 @@ int main(int argc, char** argv) {
     if (command == "reconstruct") return mlsurf::cli::reconstruct_command(argc - 2, argv + 2);
     if (command == "normals") return mlsurf::cli::normals_command(argc - 2, argv + 2);
     if (command == "sample") return mlsurf::cli::sample_command(argc - 2, argv + 2);
+    if (command == "smooth") return mlsurf::cli::smooth_command(argc - 2, argv + 2);
+    if (command == "resample") return mlsurf::cli::resample_command(argc - 2, argv + 2);
     if (command == "scan") return mlsurf::cli::scan_command(argc - 2, argv + 2);
     if (command == "metrics") return mlsurf::cli::metrics_command(argc - 2, argv + 2);
     if (command == "compare") return mlsurf::cli::compare_command(argc - 2, argv + 2);

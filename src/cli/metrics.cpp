@@ -28,6 +28,10 @@ mesh's triangles comes from a CGAL AABB tree.
 It also prints the reconstruction's topology and its self-intersections
 (CGAL Polygon_mesh_processing).
 
+  --points      RECONSTRUCTION is a point cloud (a smoothing, a
+                resampling): each point's exact distance to REFERENCE's
+                triangles (mean, RMS, max) and the mean angle of its
+                normals to theirs
   --samples N   samples per surface (default 100000)
   --seed S      sampling seed (default 2)
   --no-floor    skip the floor
@@ -50,7 +54,7 @@ void print_metrics(const Surface_metrics& m, const char* label) {
 }
 
 int metrics_command(int argc, char** argv) {
-  Arguments args("metrics", argc, argv, {"--samples", "--seed", "--json", "--threads"}, {"--no-floor"});
+  Arguments args("metrics", argc, argv, {"--samples", "--seed", "--json", "--threads"}, {"--no-floor", "--points"});
   if (args.help()) {
     std::fputs(metrics_help, stdout);
     return 0;
@@ -68,6 +72,27 @@ int metrics_command(int argc, char** argv) {
     require_distinct_files({{"reconstruction", args.positional(0, "RECONSTRUCTION")},
                             {"reference", args.positional(1, "REFERENCE")}},
                            {{"--json", args.get("--json")}});
+  if (args.has("--points")) {
+    const Point_cloud points = read_points(args.positional(0, "RECONSTRUCTION"));
+    const Triangle_mesh reference = read_mesh(args.positional(1, "REFERENCE"));
+    if (args.positionals().size() > 2) throw Error("give two files: POINTS REFERENCE (see --help)");
+    const Point_set_distance d = point_set_distance(points, reference, options.threads);
+    std::printf("points: %zu; distance to the reference: mean %.4g, rms %.4g, max %.4g", d.points, d.mean, d.rms,
+                d.max);
+    if (points.has_normals())
+      std::printf("; normals: mean angle %.2f degrees, oriented consistency %.4f", d.mean_normal_angle,
+                  d.oriented_normal_consistency);
+    std::printf("\n");
+    if (args.has("--json")) {
+      char json[512];
+      std::snprintf(json, sizeof json,
+                    "{\n  \"points\": %zu,\n  \"mean\": %.17g,\n  \"rms\": %.17g,\n  \"max\": %.17g,\n"
+                    "  \"mean_normal_angle\": %.17g,\n  \"oriented_normal_consistency\": %.17g\n}\n",
+                    d.points, d.mean, d.rms, d.max, d.mean_normal_angle, d.oriented_normal_consistency);
+      write_file_atomically(args.get("--json"), json);
+    }
+    return 0;
+  }
   const Triangle_mesh reconstruction = read_mesh(args.positional(0, "RECONSTRUCTION"));
   const Triangle_mesh reference = read_mesh(args.positional(1, "REFERENCE"));
   if (args.positionals().size() > 2) throw Error("give two meshes: RECONSTRUCTION REFERENCE (see --help)");

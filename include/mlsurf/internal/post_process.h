@@ -1,14 +1,12 @@
 // mlsurf: clean-up after marching cubes.
 #pragma once
 #include <mlsurf/internal/grid_values.h>
+#include <mlsurf/internal/zero_set_projection.h>
 #include <mlsurf/types.h>
 
 #include <functional>
 
 namespace mlsurf {
-
-/// f(x), and ∇f(x) into *gradient when it is not null.
-using Value_and_gradient = std::function<double(const Point& x, Vector* gradient)>;
 
 /// \brief Removes the edge-connected components with fewer than
 /// `min_fraction` × (triangles of the largest component) triangles, and the
@@ -16,10 +14,9 @@ using Value_and_gradient = std::function<double(const Point& x, Vector* gradient
 /// \returns the number of components removed.
 std::size_t remove_small_components(Triangle_mesh& mesh, double min_fraction);
 
-/// \brief Moves each vertex towards f = 0 by Newton steps along ∇f
-/// (x ← x − f ∇f / ‖∇f‖²), at most `steps` of them, stopping once |f| is
-/// below 1e-6·max_move; the total move is bounded by `max_move` so a bad
-/// gradient cannot throw a vertex across the shape. Parallel over vertices.
+/// \brief Moves each vertex towards f = 0 by project_onto_zero_set(), at
+/// most `steps` Newton steps, stopping once |f| is below 1e-6·max_move, the
+/// total move bounded by `max_move`. Parallel over vertices.
 void project_to_surface(Triangle_mesh& mesh, const Value_and_gradient& f, int steps, double max_move,
                         int threads = 0);
 

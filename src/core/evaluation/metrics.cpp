@@ -125,6 +125,7 @@ class Triangle_distance {
       const Vector n = CGAL::cross_product(triangle[1] - triangle[0], triangle[2] - triangle[0]);
       normals_.push_back(n / std::sqrt(n.squared_length()));
     }
+    if (triangles_.empty()) throw Error("the mesh has no triangle with an area");
     tree_.insert(triangles_.begin(), triangles_.end());
     tree_.build();
     tree_.accelerate_distance_queries();  // builds the search structure now: queries are then thread-safe
@@ -168,6 +169,33 @@ Surface_metrics compare_meshes(const Triangle_mesh& reconstruction, const Triang
   const std::vector<double> taus = thresholds(options, size);
   return combine("point-to-triangle", options, size, measure(on_reconstruction, to_reference, taus, options.threads),
                  measure(on_reference, to_reconstruction, taus, options.threads));
+}
+
+Point_set_distance point_set_distance(const Point_cloud& points, const Triangle_mesh& reference, int threads) {
+  if (points.size() == 0) throw Error("no points to measure");
+  const Triangle_distance to_reference(reference);
+  const std::size_t n = points.size();
+  std::vector<double> distance(n), cosine(n, 0);
+#pragma omp parallel for schedule(dynamic, 1024) num_threads(team_size(threads))
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i) {
+    const auto [d, normal] = to_reference(points.points[std::size_t(i)]);
+    distance[std::size_t(i)] = d;
+    if (points.has_normals()) cosine[std::size_t(i)] = points.normals[std::size_t(i)] * normal;
+  }
+  Point_set_distance r;
+  r.points = n;
+  double sum = 0, sum_squares = 0, angles = 0, signed_cosines = 0;  // in order: the same on any team
+  for (std::size_t i = 0; i < n; ++i) {
+    sum += distance[i], sum_squares += distance[i] * distance[i];
+    r.max = std::max(r.max, distance[i]);
+    if (!points.has_normals()) continue;
+    angles += std::acos(std::min(1.0, std::abs(cosine[i]))) * 180 / 3.14159265358979323846;
+    signed_cosines += cosine[i];
+  }
+  r.mean = sum / double(n);
+  r.rms = std::sqrt(sum_squares / double(n));
+  if (points.has_normals()) r.mean_normal_angle = angles / double(n), r.oriented_normal_consistency = signed_cosines / double(n);
+  return r;
 }
 
 Surface_metrics sampling_floor(const Triangle_mesh& reference, const Metric_options& options) {

@@ -111,22 +111,9 @@ void project_to_surface(Triangle_mesh& mesh, const Value_and_gradient& f, int st
                         int threads) {
   const std::ptrdiff_t n = std::ptrdiff_t(mesh.vertices.size());
 #pragma omp parallel for schedule(dynamic, 256) num_threads(team_size(threads))
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const Point start = mesh.vertices[std::size_t(i)];
-    Point x = start;
-    for (int s = 0; s < steps; ++s) {
-      Vector g;
-      const double value = f(x, &g);
-      const double g2 = g.squared_length();
-      if (std::abs(value) < 1e-6 * max_move || !(g2 > 0)) break;
-      Point candidate = x - (value / g2) * g;
-      const Vector moved = candidate - start;
-      const double length = std::sqrt(moved.squared_length());
-      if (length > max_move) candidate = start + (max_move / length) * moved;
-      x = candidate;
-    }
-    mesh.vertices[std::size_t(i)] = x;
-  }
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    mesh.vertices[std::size_t(i)] =
+        project_onto_zero_set(f, mesh.vertices[std::size_t(i)], steps, 1e-6 * max_move, max_move).point;
 }
 
 void compute_vertex_normals(Triangle_mesh& mesh, const Cluster_gradient& gradient, double cluster_size,

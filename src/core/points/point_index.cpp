@@ -145,6 +145,24 @@ double mean_spacing(const Neighbour_distances& distances) {
   return counted ? sum / double(counted) : 0;
 }
 
+Spacing_statistics spacing_statistics(const Point_index& index) {
+  Spacing_statistics s;
+  if (index.size() < 2) return s;
+  const Neighbour_distances distances = neighbour_distances(index, 1);
+  s.mean = mean_spacing(distances);
+  double squares = 0;
+  std::size_t counted = 0;
+  for (double d : distances.nearest) {
+    if (!(d > 0)) continue;
+    squares += (d - s.mean) * (d - s.mean);
+    s.smallest = counted ? std::min(s.smallest, d) : d;
+    s.largest = std::max(s.largest, d);
+    ++counted;
+  }
+  s.deviation = counted ? std::sqrt(squares / double(counted)) : 0;
+  return s;
+}
+
 double mean_spacing(const Point_index& index) {
   if (index.size() < 2) return 0;
   return mean_spacing(neighbour_distances(index, 1));

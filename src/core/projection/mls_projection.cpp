@@ -1,0 +1,325 @@
+#include <mlsurf/error.h>
+#include <mlsurf/internal/cell_index.h>
+#include <mlsurf/internal/small_ldlt.h>
+#include <mlsurf/internal/threads.h>
+#include <mlsurf/internal/zero_set_projection.h>
+#include <mlsurf/point_index.h>
+#include <mlsurf/projection.h>
+#include <mlsurf/scale_estimation.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace mlsurf {
+
+namespace {
+
+Eigen::Vector3d vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
+Eigen::Vector3d vec(const Vector& v) { return {v.x(), v.y(), v.z()}; }
+Point point(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Vector vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+double wendland(double r2, double h) {
+  if (!(r2 < h * h)) return 0;
+  double w, g;
+  wendland_weight(r2, h, w, g);
+  return w;
+}
+
+double diagonal_of(const std::vector<Point>& points) {
+  Eigen::Vector3d lo = vec(points[0]), hi = lo;
+  for (const Point& p : points) {
+    lo = lo.cwiseMin(vec(p));
+    hi = hi.cwiseMax(vec(p));
+  }
+  return (hi - lo).norm();
+}
+
+// The basis of Levin's polynomial in plane coordinates (u, v), scaled by h:
+// 1; u, v; u², uv, v²; u³, u²v, uv², v³.
+constexpr int basis_size(int degree) { return (degree + 1) * (degree + 2) / 2; }
+
+template <int Degree>
+void basis(double u, double v, double* b) {
+  b[0] = 1;
+  if constexpr (Degree >= 1) b[1] = u, b[2] = v;
+  if constexpr (Degree >= 2) b[3] = u * u, b[4] = u * v, b[5] = v * v;
+  if constexpr (Degree >= 3) b[6] = u * u * u, b[7] = u * u * v, b[8] = u * v * v, b[9] = v * v * v;
+}
+
+// The weighted least-squares polynomial of `Degree` through the heights
+// (u, v, height, weight) of `samples`: G(0) and ∇G(0) in scaled coordinates.
+// False where the samples cannot carry the degree.
+template <int Degree>
+bool fit_heights(const std::vector<Eigen::Vector4d>& samples, double& g0, double& gu, double& gv) {
+  constexpr int m = basis_size(Degree);
+  if (int(samples.size()) < m) return false;
+  Eigen::Matrix<double, m, m> normal_matrix = Eigen::Matrix<double, m, m>::Zero();
+  Eigen::Matrix<double, m, 1> rhs = Eigen::Matrix<double, m, 1>::Zero();
+  double b[10];
+  for (const Eigen::Vector4d& s : samples) {
+    basis<Degree>(s[0], s[1], b);
+    for (int i = 0; i < m; ++i) {
+      const double wb = s[3] * b[i];
+      rhs[i] += wb * s[2];
+      for (int j = 0; j <= i; ++j) normal_matrix(i, j) += wb * b[j];
+    }
+  }
+  internal::Small_ldlt<m> ldlt;
+  if (!ldlt.factor(normal_matrix, 1e-10)) return false;
+  const Eigen::Matrix<double, m, 1> c = ldlt.solve(rhs);
+  g0 = c[0];
+  gu = Degree >= 1 ? c[1] : 0;
+  gv = Degree >= 1 ? c[2 % m] : 0;
+  return true;
+}
+
+}  // namespace
+
+struct Mls_projection::State {
+  Projection_options options;
+  Point_cloud cloud;
+  Point_index index;
+  double spacing = 0, h = 0;
+  // The points in cells half the support wide, which answer a support query
+  // several times faster than the kd-tree; normals in the cells' order.
+  std::optional<internal::Cell_index> cells;
+  std::vector<Vector> normals;
+  std::optional<Mls_implicit_function_3> function;
+
+  const Point& p(std::size_t j) const { return cells->point(j); }
+
+  State(const Point_cloud& c, const Projection_options& o) : options(o), cloud(c), index(c.points) {}
+
+  int fitted_degree = 2;  // Levin's, resolved from the options and the noise
+  Projected_point levin_project(const Point& x) const;
+  bool pss_step(const Point& x, Projected_point& out, std::vector<std::size_t>& near) const;
+  Projected_point project(const Point& x) const;
+};
+
+// θ(d) = (1 − d²/h²)⁴ within h: compact, three times differentiable, and
+// with no square root, which the plane's passes over every neighbour would
+// otherwise take once a point each.
+double levin_weight(double d2, double h2) {
+  if (!(d2 < h2)) return 0;
+  const double s = 1 - d2 / h2, s2 = s * s;
+  return s2 * s2;
+}
+
+// Levin's projection of x: each step finds the reference plane for the
+// current r by its own fixed-point iteration (weights at q, the weighted
+// plane through their centroid, q moved to r's foot on it), fits the
+// polynomial over it with the same weights, and moves r to q + G(0)·n; the
+// steps repeat until r stays.
+Projected_point Mls_projection::State::levin_project(const Point& x) const {
+  Projected_point result;
+  result.point = x;
+  const double h2 = h * h;
+  Eigen::Vector3d r = vec(x), n = Eigen::Vector3d::Zero();
+  // The neighbours around a centre, as offsets from it; searched again once
+  // r strays a quarter support from it (q stays within the noise of r).
+  std::vector<std::size_t> near;
+  std::vector<Eigen::Vector3d> offsets;
+  Eigen::Vector3d centre = r;
+  const auto gather = [&] {
+    centre = r;
+    cells->within_radius(point(centre), 1.25 * h, near);
+    offsets.resize(near.size());
+    for (std::size_t j = 0; j < near.size(); ++j) offsets[j] = vec(p(near[j])) - centre;
+  };
+  gather();
+  std::vector<double> w(near.size());
+  std::vector<Eigen::Vector4d> samples;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    if ((r - centre).norm() > 0.25 * h) {
+      gather();
+      w.resize(near.size());
+    }
+    // The plane, for this r.
+    const Eigen::Vector3d rc = r - centre;
+    Eigen::Vector3d q = rc;  // relative to centre from here on
+    bool planar = false;
+    for (int plane_step = 0; plane_step < 10; ++plane_step) {
+      double total = 0;
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (std::size_t j = 0; j < near.size(); ++j) {
+        w[j] = levin_weight((offsets[j] - q).squaredNorm(), h2);
+        total += w[j];
+        c += w[j] * offsets[j];
+      }
+      if (!(total > 0)) break;
+      c /= total;
+      Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+      int weighted = 0;
+      for (std::size_t j = 0; j < near.size(); ++j) {
+        if (w[j] == 0) continue;
+        ++weighted;
+        const Eigen::Vector3d d = offsets[j] - c;
+        covariance.selfadjointView<Eigen::Lower>().rankUpdate(d, w[j]);
+      }
+      if (weighted < 3) break;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+      eigen.computeDirect(covariance.selfadjointView<Eigen::Lower>());
+      Eigen::Vector3d normal = eigen.eigenvectors().col(0);
+      if (n.squaredNorm() == 0) {
+        // The first plane's side: the input normals' where there are any.
+        if (!normals.empty()) {
+          Eigen::Vector3d reference = Eigen::Vector3d::Zero();
+          for (std::size_t j = 0; j < near.size(); ++j) reference += w[j] * vec(normals[near[j]]);
+          if (normal.dot(reference) < 0) normal = -normal;
+        }
+      } else if (normal.dot(n) < 0) {
+        normal = -normal;
+      }
+      n = normal;
+      planar = true;
+      const Eigen::Vector3d next = rc + n.dot(c - rc) * n;
+      const double moved = (next - q).norm();
+      q = next;
+      // The plane only frames the polynomial: a ten-thousandth of the
+      // support is ample, and the outer steps settle the fixed point.
+      if (moved < 1e-4 * h) break;
+    }
+    if (!planar) break;
+    // The polynomial over the plane, in the weights at q.
+    const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+    samples.clear();
+    for (std::size_t j = 0; j < near.size(); ++j) {
+      const Eigen::Vector3d d = offsets[j] - q;
+      const double wj = levin_weight(d.squaredNorm(), h2);
+      if (wj > 0) samples.emplace_back(d.dot(e1) / h, d.dot(e2) / h, d.dot(n), wj);
+    }
+    double g0 = 0, gu = 0, gv = 0;
+    bool fitted = false;
+    for (int degree = fitted_degree; degree >= 0 && !fitted; --degree) {
+      switch (degree) {
+        case 3: fitted = fit_heights<3>(samples, g0, gu, gv); break;
+        case 2: fitted = fit_heights<2>(samples, g0, gu, gv); break;
+        case 1: fitted = fit_heights<1>(samples, g0, gu, gv); break;
+        default: fitted = fit_heights<0>(samples, g0, gu, gv); break;
+      }
+    }
+    if (!fitted) break;
+    const Eigen::Vector3d next = centre + q + g0 * n;
+    const double moved = (next - r).norm();
+    r = next;
+    result.point = point(r);
+    result.normal = vector((n - (gu / h) * e1 - (gv / h) * e2).normalized());
+    result.iterations = it + 1;
+    if (moved < options.tolerance * h) {
+      result.converged = true;
+      break;
+    }
+  }
+  result.supported = result.converged || result.iterations == options.max_iterations;
+  return result;
+}
+
+bool Mls_projection::State::pss_step(const Point& x, Projected_point& out, std::vector<std::size_t>& near) const {
+  cells->within_radius(x, h, near);
+  const Eigen::Vector3d xv = vec(x);
+  double total = 0;
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::Zero();
+  for (std::size_t j : near) {
+    const double w = wendland((vec(p(j)) - xv).squaredNorm(), h);
+    total += w;
+    a += w * vec(p(j));
+    n += w * vec(normals[j]);
+  }
+  if (!(total > 0) || !(n.norm() > 0)) return false;
+  a /= total;
+  n.normalize();
+  out.point = point(xv - n.dot(xv - a) * n);
+  out.normal = vector(n);
+  return true;
+}
+
+Projected_point Mls_projection::State::project(const Point& x) const {
+  Projected_point result;
+  result.point = x;
+  if (function) {
+    const Value_and_gradient f = [&](const Point& y, Vector* g) { return function->value_and_gradient(y, g); };
+    const Zero_set_projection z = project_onto_zero_set(f, x, options.max_iterations, options.tolerance * h, h);
+    result.point = z.point;
+    result.iterations = z.steps;
+    result.converged = z.converged;
+    const Vector g = function->gradient(z.point);
+    const double length = std::sqrt(g.squared_length());
+    result.supported = length > 0;
+    if (result.supported) result.normal = g / length;
+    return result;
+  }
+  if (options.method == Projection_options::Method::levin) return levin_project(x);
+  std::vector<std::size_t> near;
+  Projected_point step;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    if (!pss_step(result.point, step, near)) {  // too few points in support
+      result.supported = false;
+      return result;
+    }
+    result.supported = true;
+    const double moved = std::sqrt((step.point - result.point).squared_length());
+    result.point = step.point;
+    result.normal = step.normal;
+    result.iterations = it + 1;
+    if (moved < options.tolerance * h) {
+      result.converged = true;
+      break;
+    }
+  }
+  return result;
+}
+
+Mls_projection::Mls_projection(const Point_cloud& cloud, const Projection_options& options) {
+  options.validate();
+  if (cloud.size() == 0) throw Error("the projection needs points");
+  const bool needs_normals = options.method != Projection_options::Method::levin;
+  if (needs_normals && !cloud.has_valid_normals())
+    throw Error("the " + options.method_name() +
+                " projection needs oriented normals; estimate them first (mlsurf normals, --estimate-normals) or "
+                "use --method levin");
+  state_ = std::make_unique<State>(cloud, options);
+  State& s = *state_;
+  const Scoped_team_size team(options.threads);
+  if (options.method == Projection_options::Method::implicit) {
+    s.function.emplace(cloud, options.function);
+    s.spacing = s.function->mean_spacing();
+    s.h = s.function->support_radius();
+    return;
+  }
+  s.spacing = mlsurf::mean_spacing(s.index);
+  if (!(s.spacing > 0)) throw Error("the projection needs points at more than one place");
+  s.h = options.radius.resolve(s.spacing, diagonal_of(cloud.points));
+  const Noise_estimate noise = estimate_noise(s.index);
+  // On noise, a support of 7σ averages the scatter rather than fitting it.
+  if (!options.radius_given && noise.is_noise()) s.h = std::max(s.h, 7.0 * noise.sigma);
+  s.fitted_degree = options.degree >= 0 ? options.degree : noise.is_noise() ? 2 : 3;
+  s.cells.emplace(cloud.points, s.h / 2);
+  if (cloud.has_normals()) {
+    s.normals.reserve(cloud.size());
+    for (std::uint32_t i : s.cells->order()) s.normals.push_back(cloud.normals[i]);
+  }
+}
+
+Mls_projection::~Mls_projection() = default;
+Mls_projection::Mls_projection(Mls_projection&&) noexcept = default;
+Mls_projection& Mls_projection::operator=(Mls_projection&&) noexcept = default;
+
+Projected_point Mls_projection::project(const Point& x) const { return state_->project(x); }
+
+std::vector<Projected_point> Mls_projection::project(const std::vector<Point>& xs) const {
+  std::vector<Projected_point> out(xs.size());
+  const std::ptrdiff_t n = std::ptrdiff_t(xs.size());
+#pragma omp parallel for schedule(dynamic, 64) num_threads(team_size(state_->options.threads))
+  for (std::ptrdiff_t i = 0; i < n; ++i) out[std::size_t(i)] = state_->project(xs[std::size_t(i)]);
+  return out;
+}
+
+double Mls_projection::radius() const { return state_->h; }
+double Mls_projection::mean_spacing() const { return state_->spacing; }
+const Projection_options& Mls_projection::options() const { return state_->options; }
+
+}  // namespace mlsurf
