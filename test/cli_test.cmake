@@ -4,7 +4,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/cli_support.cmake)
 
 run(0 out --help)
 expect_text("${out}" "reconstruct")
-foreach(command info reconstruct normals sample scan metrics compare view)
+foreach(command info reconstruct normals sample scan smooth resample metrics compare view)
   run(0 out ${command} --help)
   expect_text("${out}" "usage: mlsurf ${command}")
 endforeach()
@@ -239,4 +239,18 @@ foreach(file twice.ply nan.ply plain.ply x.ply x.stl bad.ply poisson_crash.ply m
     message(FATAL_ERROR "a failed run left ${file} behind")
   endif()
 endforeach()
+# Point sets onto their MLS surface: a clean sample stays, the resampling
+# keeps its spacing, and metrics --points measures the result.
+run(0 out smooth builtin:sphere:5000 -o "${WORK}/smooth.ply")
+expect_text("${out}" "5000 points projected [(]levin")
+expect_text("${out}" "distance to the exact sphere: mean [0-9.e-]+ before, [0-9.e-]+ after")
+run(0 out resample builtin:torus:5000 -o "${WORK}/resampled.xyz" --upsample 2)
+expect_text("${out}" "spacing: asked [0-9.e-]+; mean")
+if(NOT EXISTS "${WORK}/resampled.xyz")
+  message(FATAL_ERROR "resample did not write its output")
+endif()
+run(0 out sample "${WORK}/s.ply" -n 2000 -o "${WORK}/on_mesh.xyz")
+run(0 out metrics --points "${WORK}/on_mesh.xyz" "${WORK}/s.ply")
+expect_text("${out}" "points: 2000; distance to the reference: mean [0-9.e-]+")
+
 message(STATUS "cli: all checks passed")

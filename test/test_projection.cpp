@@ -57,11 +57,11 @@ TEST(Projection, NoisySamplesOfSphereAndTorusMoveOntoTheSurface) {
     const auto shape = make_shape(name);
     const Point_cloud cloud = noisy_sample(*shape, 20000, 0.005);
     const double before = mean_distance(*shape, cloud.points);
-    const double by_default = mean_distance(*shape, smooth_point_set(cloud).points);
+    const double by_default = mean_distance(*shape, smooth_point_set(cloud).cloud.points);
     EXPECT_LT(by_default, before / 2.8) << name;
-    const double levin = mean_distance(*shape, smooth_point_set(cloud, with_radius(*shape, 0.005, 14, "levin")).points);
+    const double levin = mean_distance(*shape, smooth_point_set(cloud, with_radius(*shape, 0.005, 14, "levin")).cloud.points);
     EXPECT_LT(levin, before / 5) << name;
-    const double apss = mean_distance(*shape, smooth_point_set(cloud, with_radius(*shape, 0.005, 10, "apss")).points);
+    const double apss = mean_distance(*shape, smooth_point_set(cloud, with_radius(*shape, 0.005, 10, "apss")).cloud.points);
     EXPECT_LT(apss, before / 5) << name;
   }
 }
@@ -70,7 +70,7 @@ TEST(Projection, ACleanSampleStaysWhereItIs) {
   for (const char* name : {"sphere", "torus"}) {
     const auto shape = make_shape(name);
     const Point_cloud cloud = noisy_sample(*shape, 20000, 0);
-    const Point_cloud smoothed = smooth_point_set(cloud);
+    const Point_cloud smoothed = smooth_point_set(cloud).cloud;
     double worst = 0;
     for (std::size_t i = 0; i < cloud.size(); ++i)
       worst = std::max(worst, std::sqrt((smoothed.points[i] - cloud.points[i]).squared_length()));
@@ -108,7 +108,7 @@ TEST(Projection, TheSameAtEveryThreadCount) {
   Projection_options one, two;
   one.threads = 1;
   two.threads = 2;
-  const Point_cloud a = smooth_point_set(cloud, one), b = smooth_point_set(cloud, two);
+  const Point_cloud a = smooth_point_set(cloud, one).cloud, b = smooth_point_set(cloud, two).cloud;
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a.points[i], b.points[i]);
@@ -120,7 +120,7 @@ TEST(Projection, LevinNeedsNoNormalsAndOrientsItsOwnConsistently) {
   const auto shape = make_sphere();
   Point_cloud cloud = noisy_sample(*shape, 5000, 0.001);
   cloud.normals.clear();
-  const Point_cloud smoothed = smooth_point_set(cloud);
+  const Point_cloud smoothed = smooth_point_set(cloud).cloud;
   ASSERT_EQ(smoothed.normals.size(), cloud.size());
   std::size_t outward = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) outward += smoothed.normals[i] * (smoothed.points[i] - CGAL::ORIGIN) > 0;

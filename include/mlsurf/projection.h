@@ -100,13 +100,20 @@ class Mls_projection {
   std::unique_ptr<State> state_;
 };
 
+/// What smooth_point_set() made.
+struct Smoothing {
+  Point_cloud cloud;
+  double radius = 0;            ///< the support h it used, absolute
+  std::size_t unsupported = 0;  ///< points left where they were: too few neighbours
+};
+
 /// \brief Every point of `cloud` projected onto its own MLS surface. The
 /// normals are the projection's, turned to agree with the input's where the
 /// cloud has normals and oriented by orient_normals() where it has none;
 /// `keep_normals` keeps the input's instead. Points whose projection fails
 /// (too few neighbours) keep their place and normal.
-Point_cloud smooth_point_set(const Point_cloud& cloud, const Projection_options& options = {},
-                             bool keep_normals = false);
+Smoothing smooth_point_set(const Point_cloud& cloud, const Projection_options& options = {},
+                           bool keep_normals = false);
 
 /// What resample_point_set() is to make: points `spacing` apart (absolute),
 /// or, where `spacing` is 0, about `count` of them.

@@ -37,14 +37,17 @@ int smooth_command(int argc, char** argv) {
   require_distinct_files({{"input", args.positional(0, "INPUT")}}, {{"the output", output}});
   const Input input = load_input(args.positional(0, "INPUT"));
   const auto start = std::chrono::steady_clock::now();
-  const Point_cloud smoothed = smooth_point_set(input.cloud, options, args.has("--keep-normals"));
+  const Smoothing result = smooth_point_set(input.cloud, options, args.has("--keep-normals"));
+  const Point_cloud& smoothed = result.cloud;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_points(output, smoothed.points, smoothed.normals);
   double moved = 0;
   for (std::size_t i = 0; i < smoothed.size(); ++i)
     moved += std::sqrt((smoothed.points[i] - input.cloud.points[i]).squared_length());
-  std::printf("%zu points projected (%s) in %.2f s, mean move %.3g -> %s\n", smoothed.size(),
-              options.method_name().c_str(), seconds, moved / double(smoothed.size()), output.c_str());
+  std::printf("%zu points projected (%s, radius %.6g) in %.2f s, mean move %.3g -> %s\n", smoothed.size(),
+              options.method_name().c_str(), result.radius, seconds, moved / double(smoothed.size()), output.c_str());
+  if (result.unsupported)
+    std::printf("%zu points had too few neighbours and stayed where they were\n", result.unsupported);
   if (input.shape) {
     double before = 0, after = 0;
     for (std::size_t i = 0; i < smoothed.size(); ++i) {

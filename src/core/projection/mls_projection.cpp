@@ -9,6 +9,8 @@
 
 #include <Eigen/Dense>
 
+#include "../fit/target_clones.h"
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -100,13 +102,46 @@ struct Mls_projection::State {
   Projected_point project(const Point& x) const;
 };
 
-// θ(d) = (1 − d²/h²)⁴ within h: compact, three times differentiable, and
-// with no square root, which the plane's passes over every neighbour would
-// otherwise take once a point each.
-double levin_weight(double d2, double h2) {
-  if (!(d2 < h2)) return 0;
-  const double s = 1 - d2 / h2, s2 = s * s;
-  return s2 * s2;
+// The neighbours of a Levin projection as offsets from a centre, one array
+// per coordinate so that the passes over them vectorise.
+struct Neighbourhood {
+  std::vector<double> x, y, z, w;
+  std::vector<std::size_t> index;
+  void resize(std::size_t n) {
+    x.resize(n), y.resize(n), z.resize(n), w.resize(n);
+  }
+  std::size_t size() const { return x.size(); }
+};
+
+// θ(d) = (1 − d²/h²)⁴ within h, at offsets from q, into nb.w; the weighted
+// moments Σθ, Σθp, Σθppᵀ (lower triangle: xx, yx, zx, yy, zy, zz) about the
+// centre. Compact, three times differentiable, and with no square root or
+// branch, so the pass over every neighbour runs a vector at a time.
+MLSURF_TARGET_CLONES void weigh(Neighbourhood& nb, const Eigen::Vector3d& q, double h2, double moments[10]) {
+  // Four lanes of partial sums, added in a fixed order at the end: the same
+  // result on any machine, and a loop the compiler can run four wide.
+  constexpr int lanes = 4;
+  const double inverse = 1 / h2, qx = q.x(), qy = q.y(), qz = q.z();
+  double sum[10][lanes] = {};
+  const std::size_t n = nb.size();
+  const double* x = nb.x.data();
+  const double* y = nb.y.data();
+  const double* z = nb.z.data();
+  double* w = nb.w.data();
+  std::size_t j = 0;
+  const auto one = [&](std::size_t i, int lane) {
+    const double dx = x[i] - qx, dy = y[i] - qy, dz = z[i] - qz;
+    const double t = std::max(0.0, 1 - (dx * dx + dy * dy + dz * dz) * inverse), t2 = t * t, wi = t2 * t2;
+    w[i] = wi;
+    const double wx = wi * x[i], wy = wi * y[i], wz = wi * z[i];
+    sum[0][lane] += wi, sum[1][lane] += wx, sum[2][lane] += wy, sum[3][lane] += wz;
+    sum[4][lane] += wx * x[i], sum[5][lane] += wy * x[i], sum[6][lane] += wz * x[i];
+    sum[7][lane] += wy * y[i], sum[8][lane] += wz * y[i], sum[9][lane] += wz * z[i];
+  };
+  for (; j + lanes <= n; j += lanes)
+    for (int lane = 0; lane < lanes; ++lane) one(j + std::size_t(lane), lane);
+  for (int lane = 0; j < n; ++j, ++lane) one(j, lane);
+  for (int k = 0; k < 10; ++k) moments[k] = (sum[k][0] + sum[k][1]) + (sum[k][2] + sum[k][3]);
 }
 
 // Levin's projection of x: each step finds the reference plane for the
@@ -119,56 +154,47 @@ Projected_point Mls_projection::State::levin_project(const Point& x) const {
   result.point = x;
   const double h2 = h * h;
   Eigen::Vector3d r = vec(x), n = Eigen::Vector3d::Zero();
-  // The neighbours around a centre, as offsets from it; searched again once
-  // r strays a quarter support from it (q stays within the noise of r).
-  std::vector<std::size_t> near;
-  std::vector<Eigen::Vector3d> offsets;
+  // The neighbours around a centre; searched again once r strays a quarter
+  // support from it (q stays within the noise of r).
+  Neighbourhood nb;
   Eigen::Vector3d centre = r;
   const auto gather = [&] {
     centre = r;
-    cells->within_radius(point(centre), 1.25 * h, near);
-    offsets.resize(near.size());
-    for (std::size_t j = 0; j < near.size(); ++j) offsets[j] = vec(p(near[j])) - centre;
+    cells->within_radius(point(centre), 1.25 * h, nb.index);
+    nb.resize(nb.index.size());
+    for (std::size_t j = 0; j < nb.size(); ++j) {
+      const Point& pj = p(nb.index[j]);
+      nb.x[j] = pj.x() - centre.x(), nb.y[j] = pj.y() - centre.y(), nb.z[j] = pj.z() - centre.z();
+    }
   };
   gather();
-  std::vector<double> w(near.size());
   std::vector<Eigen::Vector4d> samples;
   for (int it = 0; it < options.max_iterations; ++it) {
-    if ((r - centre).norm() > 0.25 * h) {
-      gather();
-      w.resize(near.size());
-    }
+    if ((r - centre).norm() > 0.25 * h) gather();
     // The plane, for this r.
     const Eigen::Vector3d rc = r - centre;
     Eigen::Vector3d q = rc;  // relative to centre from here on
     bool planar = false;
+    double offsets[3] = {0, 0, 0};
     for (int plane_step = 0; plane_step < 10; ++plane_step) {
-      double total = 0;
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (std::size_t j = 0; j < near.size(); ++j) {
-        w[j] = levin_weight((offsets[j] - q).squaredNorm(), h2);
-        total += w[j];
-        c += w[j] * offsets[j];
-      }
-      if (!(total > 0)) break;
-      c /= total;
-      Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-      int weighted = 0;
-      for (std::size_t j = 0; j < near.size(); ++j) {
-        if (w[j] == 0) continue;
-        ++weighted;
-        const Eigen::Vector3d d = offsets[j] - c;
-        covariance.selfadjointView<Eigen::Lower>().rankUpdate(d, w[j]);
-      }
-      if (weighted < 3) break;
+      double m[10];
+      weigh(nb, q, h2, m);
+      if (!(m[0] > 0)) break;
+      const Eigen::Vector3d c = Eigen::Vector3d(m[1], m[2], m[3]) / m[0];
+      Eigen::Matrix3d covariance;
+      covariance << m[4], m[5], m[6], m[5], m[7], m[8], m[6], m[8], m[9];
+      covariance = covariance / m[0] - c * c.transpose();
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
-      eigen.computeDirect(covariance.selfadjointView<Eigen::Lower>());
+      eigen.computeDirect(covariance);
+      // A plane needs three points that are not on a line.
+      if (!(eigen.eigenvalues()(1) > 1e-12 * h2)) break;
       Eigen::Vector3d normal = eigen.eigenvectors().col(0);
       if (n.squaredNorm() == 0) {
         // The first plane's side: the input normals' where there are any.
         if (!normals.empty()) {
           Eigen::Vector3d reference = Eigen::Vector3d::Zero();
-          for (std::size_t j = 0; j < near.size(); ++j) reference += w[j] * vec(normals[near[j]]);
+          for (std::size_t j = 0; j < nb.size(); ++j)
+            if (nb.w[j] > 0) reference += nb.w[j] * vec(normals[nb.index[j]]);
           if (normal.dot(reference) < 0) normal = -normal;
         }
       } else if (normal.dot(n) < 0) {
@@ -176,7 +202,20 @@ Projected_point Mls_projection::State::levin_project(const Point& x) const {
       }
       n = normal;
       planar = true;
-      const Eigen::Vector3d next = rc + n.dot(c - rc) * n;
+      // q's offset from r along n; the iteration on it converges linearly,
+      // so every third offset is Aitken's extrapolation of the last three.
+      double t = n.dot(c - rc);
+      offsets[plane_step % 3] = t;
+      if (plane_step % 3 == 2) {
+        const double d1 = offsets[1] - offsets[0], d2 = offsets[2] - offsets[1];
+        // Only where the last two steps shrink alike: a jump beyond a few
+        // steps' length would leave the neighbourhood.
+        if (std::abs(d2 - d1) > 1e-12 * h) {
+          const double extrapolated = offsets[2] - d2 * d2 / (d2 - d1);
+          if (std::abs(extrapolated - offsets[2]) < 4 * std::abs(d2)) t = extrapolated;
+        }
+      }
+      const Eigen::Vector3d next = rc + t * n;
       const double moved = (next - q).norm();
       q = next;
       // The plane only frames the polynomial: a ten-thousandth of the
@@ -185,12 +224,14 @@ Projected_point Mls_projection::State::levin_project(const Point& x) const {
     }
     if (!planar) break;
     // The polynomial over the plane, in the weights at q.
+    double m[10];
+    weigh(nb, q, h2, m);
     const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
     samples.clear();
-    for (std::size_t j = 0; j < near.size(); ++j) {
-      const Eigen::Vector3d d = offsets[j] - q;
-      const double wj = levin_weight(d.squaredNorm(), h2);
-      if (wj > 0) samples.emplace_back(d.dot(e1) / h, d.dot(e2) / h, d.dot(n), wj);
+    for (std::size_t j = 0; j < nb.size(); ++j) {
+      if (!(nb.w[j] > 0)) continue;
+      const Eigen::Vector3d d = Eigen::Vector3d(nb.x[j], nb.y[j], nb.z[j]) - q;
+      samples.emplace_back(d.dot(e1) / h, d.dot(e2) / h, d.dot(n), nb.w[j]);
     }
     double g0 = 0, gu = 0, gv = 0;
     bool fitted = false;
@@ -294,8 +335,13 @@ Mls_projection::Mls_projection(const Point_cloud& cloud, const Projection_option
   if (!(s.spacing > 0)) throw Error("the projection needs points at more than one place");
   s.h = options.radius.resolve(s.spacing, diagonal_of(cloud.points));
   const Noise_estimate noise = estimate_noise(s.index);
-  // On noise, a support of 7σ averages the scatter rather than fitting it.
-  if (!options.radius_given && noise.is_noise()) s.h = std::max(s.h, 7.0 * noise.sigma);
+  // On noise the support trades the fit's bias, which grows as h² over the
+  // shape's curvature, against the noise it leaves, σ·s/h: the least error
+  // is at h³ ∝ σ·s·L, L the scale of the shape's features, taken as the
+  // diagonal. The factor is the best of the bunny's 100k samples at σ = 0.25%
+  // and 0.5% of the diagonal (doc/smoothing.md).
+  if (!options.radius_given && noise.is_noise())
+    s.h = std::max(s.h, 1.3 * std::cbrt(noise.sigma * s.spacing * diagonal_of(cloud.points)));
   s.fitted_degree = options.degree >= 0 ? options.degree : noise.is_noise() ? 2 : 3;
   s.cells.emplace(cloud.points, s.h / 2);
   if (cloud.has_normals()) {

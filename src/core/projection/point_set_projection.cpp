@@ -11,15 +11,18 @@
 
 namespace mlsurf {
 
-Point_cloud smooth_point_set(const Point_cloud& cloud, const Projection_options& options, bool keep_normals) {
+Smoothing smooth_point_set(const Point_cloud& cloud, const Projection_options& options, bool keep_normals) {
   const Mls_projection projection(cloud, options);
   const std::vector<Projected_point> moved = projection.project(cloud.points);
-  Point_cloud out;
+  Smoothing result;
+  result.radius = projection.radius();
+  Point_cloud& out = result.cloud;
   out.points.resize(cloud.size());
   out.normals.resize(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Projected_point& p = moved[i];
     const Vector original = cloud.has_normals() ? cloud.normals[i] : Vector(0, 0, 0);
+    result.unsupported += !p.supported;
     out.points[i] = p.supported ? p.point : cloud.points[i];
     if (keep_normals || !p.supported) {
       out.normals[i] = original;
@@ -30,7 +33,7 @@ Point_cloud smooth_point_set(const Point_cloud& cloud, const Projection_options&
   }
   if (keep_normals && !cloud.has_normals()) out.normals.clear();
   if (!cloud.has_normals() && !keep_normals) orient_normals(out.points, out.normals);
-  return out;
+  return result;
 }
 
 namespace {
