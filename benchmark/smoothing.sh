@@ -2,7 +2,8 @@
 # Point-set smoothing side by side: mlsurf smooth (Levin's projection, the
 # default, and APSS), PCL's MovingLeastSquares and CGAL's jet smoothing, on
 # the same noisy samples of the shared meshes. Prints a Markdown table: time
-# of the smoothing alone, mean distance of the points to the reference mesh
+# of the whole process (for mlsurf's default and PCL the median of three
+# alternating runs), mean distance of the points to the reference mesh
 # and mean angle of their normals to its triangles (mlsurf metrics --points).
 #
 #   benchmark/smoothing.sh [BUILD_DIR] [OUT_DIR]
@@ -53,7 +54,15 @@ for mesh in bunny fandisk fertility; do
     t_apss=$(seconds "$mlsurf" smooth "$input" -o "$out/$name-apss.xyz" --method apss)
     t_pcl="-" s_pcl="-"
     if [ -n "$pcl" ]; then
-      t_pcl=$(seconds "$pcl" "$input" "$out/$name-pcl.xyz" "$radius" 2)
+      # mlsurf's and PCL's times: medians of three runs each, alternating,
+      # since this VM's speed drifts between runs.
+      levin_runs="$t_levin" pcl_runs=""
+      for run in 1 2 3; do
+        pcl_runs="$pcl_runs $(seconds "$pcl" "$input" "$out/$name-pcl.xyz" "$radius" 2)"
+        [ "$run" = 3 ] || levin_runs="$levin_runs $(seconds "$mlsurf" smooth "$input" -o "$out/$name-levin.xyz")"
+      done
+      t_levin=$(echo $levin_runs | tr ' ' '\n' | sort -n | sed -n 2p)
+      t_pcl=$(echo $pcl_runs | tr ' ' '\n' | sort -n | sed -n 2p)
       s_pcl=$(score "$out/$name-pcl.xyz" "$data/$mesh.off")
     fi
     t_jet=$(seconds "$build/benchmark/cgal_smooth" "$input" "$out/$name-jet.xyz" jet-normals 24)

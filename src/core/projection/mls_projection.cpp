@@ -118,30 +118,36 @@ struct Neighbourhood {
 // centre. Compact, three times differentiable, and with no square root or
 // branch, so the pass over every neighbour runs a vector at a time.
 MLSURF_TARGET_CLONES void weigh(Neighbourhood& nb, const Eigen::Vector3d& q, double h2, double moments[10]) {
-  // Four lanes of partial sums, added in a fixed order at the end: the same
-  // result on any machine, and a loop the compiler can run four wide.
-  constexpr int lanes = 4;
-  const double inverse = 1 / h2, qx = q.x(), qy = q.y(), qz = q.z();
-  double sum[10][lanes] = {};
+  // Four neighbours at a time in GCC's vector type (two SSE2 registers in
+  // the baseline clone, one AVX2 register in the x86-64-v3 one), four lanes
+  // of partial sums added in a fixed order at the end: the same moments on
+  // any machine. The arrays are padded to a multiple of four with far points
+  // of weight 0.
+  typedef double v4 __attribute__((vector_size(32)));
   const std::size_t n = nb.size();
-  const double* x = nb.x.data();
-  const double* y = nb.y.data();
-  const double* z = nb.z.data();
-  double* w = nb.w.data();
-  std::size_t j = 0;
-  const auto one = [&](std::size_t i, int lane) {
-    const double dx = x[i] - qx, dy = y[i] - qy, dz = z[i] - qz;
-    const double t = std::max(0.0, 1 - (dx * dx + dy * dy + dz * dz) * inverse), t2 = t * t, wi = t2 * t2;
-    w[i] = wi;
-    const double wx = wi * x[i], wy = wi * y[i], wz = wi * z[i];
-    sum[0][lane] += wi, sum[1][lane] += wx, sum[2][lane] += wy, sum[3][lane] += wz;
-    sum[4][lane] += wx * x[i], sum[5][lane] += wy * x[i], sum[6][lane] += wz * x[i];
-    sum[7][lane] += wy * y[i], sum[8][lane] += wz * y[i], sum[9][lane] += wz * z[i];
-  };
-  for (; j + lanes <= n; j += lanes)
-    for (int lane = 0; lane < lanes; ++lane) one(j + std::size_t(lane), lane);
-  for (int lane = 0; j < n; ++j, ++lane) one(j, lane);
-  for (int k = 0; k < 10; ++k) moments[k] = (sum[k][0] + sum[k][1]) + (sum[k][2] + sum[k][3]);
+  const std::size_t padded = (n + 3) / 4 * 4;
+  nb.x.resize(padded, 1e300), nb.y.resize(padded, 1e300), nb.z.resize(padded, 1e300), nb.w.resize(padded, 0);
+  const v4 zero = {0, 0, 0, 0}, one = {1, 1, 1, 1};
+  const v4 qx = zero + q.x(), qy = zero + q.y(), qz = zero + q.z(), inverse = zero + 1 / h2;
+  v4 s0 = zero, sx = zero, sy = zero, sz = zero, sxx = zero, syx = zero, szx = zero, syy = zero, szy = zero,
+     szz = zero;
+  for (std::size_t j = 0; j < padded; j += 4) {
+    v4 x, y, z;
+    __builtin_memcpy(&x, nb.x.data() + j, sizeof x);
+    __builtin_memcpy(&y, nb.y.data() + j, sizeof y);
+    __builtin_memcpy(&z, nb.z.data() + j, sizeof z);
+    const v4 dx = x - qx, dy = y - qy, dz = z - qz;
+    v4 t = one - (dx * dx + dy * dy + dz * dz) * inverse;
+    t = t > zero ? t : zero;
+    const v4 t2 = t * t, w = t2 * t2;
+    __builtin_memcpy(nb.w.data() + j, &w, sizeof w);
+    const v4 wx = w * x, wy = w * y, wz = w * z;
+    s0 += w, sx += wx, sy += wy, sz += wz;
+    sxx += wx * x, syx += wy * x, szx += wz * x, syy += wy * y, szy += wz * y, szz += wz * z;
+  }
+  nb.x.resize(n), nb.y.resize(n), nb.z.resize(n), nb.w.resize(n);
+  const v4 sums[10] = {s0, sx, sy, sz, sxx, syx, szx, syy, szy, szz};
+  for (int k = 0; k < 10; ++k) moments[k] = (sums[k][0] + sums[k][1]) + (sums[k][2] + sums[k][3]);
 }
 
 // Levin's projection of x: each step finds the reference plane for the
