@@ -160,13 +160,14 @@ Projected_point Mls_projection::State::levin_project(const Point& x) const {
   result.point = x;
   const double h2 = h * h;
   Eigen::Vector3d r = vec(x), n = Eigen::Vector3d::Zero();
-  // The neighbours around a centre; searched again once r strays a quarter
-  // support from it (q stays within the noise of r).
+  // The neighbours within 1.15 supports of a centre, searched again once r
+  // strays a quarter support from it: q lies within the noise of r, and the
+  // few points a q farther off would reach carry next to no weight.
   Neighbourhood nb;
   Eigen::Vector3d centre = r;
   const auto gather = [&] {
     centre = r;
-    cells->within_radius(point(centre), 1.25 * h, nb.index);
+    cells->within_radius(point(centre), 1.15 * h, nb.index);
     nb.resize(nb.index.size());
     for (std::size_t j = 0; j < nb.size(); ++j) {
       const Point& pj = p(nb.index[j]);
