@@ -5,8 +5,8 @@
 # - every relative link of README.md and doc/*.md names a file that exists,
 #   and every #anchor a heading of that file;
 # - every picture in doc/images is used by a page and made by scripts/pictures;
-# - no page, header, source or test speaks of work sessions or issue numbers
-#   (the history is CHANGES.md's and git's).
+# - no page, header, source or test speaks the work log's words: its sittings
+#   or its issue numbers (the history is CHANGES.md's and git's).
 #
 #   test/check_docs.sh MLSURF SOURCE_DIR
 set -uo pipefail
@@ -59,7 +59,7 @@ for picture in doc/images/*.png; do
 done
 
 # Work-log words.
-hits=$(grep -rniwE 'session|sessions' README.md doc include src test examples --include='*.md' --include='*.h' \
+hits=$(grep -rniwE 'se[s]sions?' README.md doc include src test examples --include='*.md' --include='*.h' \
   --include='*.cpp' --include='*.sh' --include='*.txt' | grep -v '^test/check_docs.sh' || true)
 [ -z "$hits" ] || fail "work-log words:"$'\n'"$hits"
 hits=$(grep -rnE '\b[Ii]ssue #?[0-9]+' README.md doc include src test examples | grep -v '^test/check_docs.sh' || true)

@@ -24,13 +24,14 @@ struct Projection_options {
     /// minimises Σ (n·(pᵢ − q))² θ(‖pᵢ − q‖), and the polynomial G of
     /// `degree` over H fitted to the heights n·(pᵢ − q) with the same
     /// weights; r moves to q + G(0)·n, its normal is H's tilted by ∇G(0).
-    /// The plane's minimisation (weights at q, the weighted plane's normal,
-    /// q moved to r's foot on it) and the projection run as one fixed-point
-    /// iteration. Needs no normals.
+    /// Each step finds the plane by its own fixed-point iteration (weights
+    /// at q, the weighted plane's normal, q moved to r's foot on it) until q
+    /// moves less than 10⁻⁴ h. θ(d) = (1 − d²/h²)⁴. Needs no normals.
     levin,
     /// Adamson and Alexa 2004's simple point-set-surface projection: with
     /// a(x) the weighted mean of the points and n(x) the weighted mean of
-    /// their normals at x, x ← x − (n·(x − a)) n. Needs oriented normals.
+    /// their normals at x (weights θ as levin's), x ← x − (n·(x − a)) n.
+    /// Needs oriented normals.
     pss,
     /// The almost-orthogonal projection onto the zero set of one of mlsurf's
     /// implicit functions (`function`: constraint, normal, IMLS, RIMLS,
@@ -44,8 +45,10 @@ struct Projection_options {
   /// plane); −1, the default: 3 on exact samples, which it then reproduces
   /// more closely, 2 on noisy ones, where a cubic's gradient is noisier.
   int degree = -1;
-  /// The Wendland support h: 6 mean spacings, at least 7σ where the cloud
-  /// is noisy (the rule of the reconstruction's radius).
+  /// The support h of levin and pss: 6 mean spacings, and where the cloud
+  /// is noisy at least 1.3·(σ·s·D)^(1/3) (σ the noise, s the mean spacing, D
+  /// the diagonal), where the fit's bias and the noise it leaves balance
+  /// (doc/smoothing.md). The implicit method takes its function's radius.
   Relative_length radius{Relative_length::Unit::spacing, 6.0};
   bool radius_given = false;  ///< use `radius` as given, without the noise rule
   int max_iterations = 20;    ///< projection steps at most

@@ -1,4 +1,5 @@
 #include <mlsurf/error.h>
+#include <mlsurf/internal/statistics.h>
 #include <mlsurf/io.h>
 #include <mlsurf/point_index.h>
 #include <mlsurf/projection.h>
@@ -16,10 +17,10 @@ namespace mlsurf::cli {
 static const char* resample_help = R"(usage: mlsurf resample INPUT -o OUTPUT (--spacing L | --upsample K) [options]
 
 New points on the MLS surface of INPUT's points, evenly about a spacing
-apart: the nodes of a lattice of half that pitch near the data are
-projected onto the surface (Levin's projection by default), and a
+apart: the input's points are projected onto the surface (Levin's
+projection by default), candidates are laid on each one's tangent plane, a
 Poisson-disk thinning keeps those no closer than 0.85 spacings to one kept
-before. Writes them with their normals in OUTPUT's format and prints their
+before, and the kept ones are projected. Writes them with their normals in OUTPUT's format and prints their
 nearest-neighbour spacing: mean, spread, smallest and largest.
 
   -o, --output FILE  the new points (required)
@@ -47,11 +48,8 @@ int resample_command(int argc, char** argv) {
   const Input input = load_input(args.positional(0, "INPUT"));
   Resampling_target target;
   if (args.has("--spacing")) {
-    const Point_index index(input.cloud.points);
-    const CGAL::Bbox_3 box = CGAL::bbox_3(input.cloud.points.begin(), input.cloud.points.end());
-    const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
-                                      CGAL::square(box.zmax() - box.zmin()));
-    target.spacing = Relative_length::parse(args.get("--spacing")).resolve(mean_spacing(index), diagonal);
+    const Cloud_statistics stats = compute_statistics(input.cloud, Point_index(input.cloud.points));
+    target.spacing = Relative_length::parse(args.get("--spacing")).resolve(stats.mean_spacing, stats.diagonal);
   } else {
     target.count = std::size_t(std::llround(upsample * double(input.cloud.size())));
   }

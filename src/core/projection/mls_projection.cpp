@@ -1,6 +1,7 @@
 #include <mlsurf/error.h>
 #include <mlsurf/internal/cell_index.h>
 #include <mlsurf/internal/small_ldlt.h>
+#include <mlsurf/internal/statistics.h>
 #include <mlsurf/internal/threads.h>
 #include <mlsurf/internal/zero_set_projection.h>
 #include <mlsurf/point_index.h>
@@ -24,20 +25,11 @@ Eigen::Vector3d vec(const Vector& v) { return {v.x(), v.y(), v.z()}; }
 Point point(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 Vector vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-double wendland(double r2, double h) {
-  if (!(r2 < h * h)) return 0;
-  double w, g;
-  wendland_weight(r2, h, w, g);
-  return w;
-}
-
-double diagonal_of(const std::vector<Point>& points) {
-  Eigen::Vector3d lo = vec(points[0]), hi = lo;
-  for (const Point& p : points) {
-    lo = lo.cwiseMin(vec(p));
-    hi = hi.cwiseMax(vec(p));
-  }
-  return (hi - lo).norm();
+// The projection's weight θ(d) = (1 − d²/h²)⁴ within h: compact, three
+// times differentiable, and with no square root (weigh() is its vector form).
+double theta(double d2, double h2) {
+  const double t = std::max(0.0, 1 - d2 / h2), t2 = t * t;
+  return t2 * t2;
 }
 
 // The basis of Levin's polynomial in plane coordinates (u, v), scaled by h:
@@ -74,8 +66,8 @@ bool fit_heights(const std::vector<Eigen::Vector4d>& samples, double& g0, double
   if (!ldlt.factor(normal_matrix, 1e-10)) return false;
   const Eigen::Matrix<double, m, 1> c = ldlt.solve(rhs);
   g0 = c[0];
-  gu = Degree >= 1 ? c[1] : 0;
-  gv = Degree >= 1 ? c[2 % m] : 0;
+  gu = gv = 0;
+  if constexpr (Degree >= 1) gu = c[1], gv = c[2];
   return true;
 }
 
@@ -83,8 +75,6 @@ bool fit_heights(const std::vector<Eigen::Vector4d>& samples, double& g0, double
 
 struct Mls_projection::State {
   Projection_options options;
-  Point_cloud cloud;
-  Point_index index;
   double spacing = 0, h = 0;
   // The points in cells half the support wide, which answer a support query
   // several times faster than the kd-tree; normals in the cells' order.
@@ -94,7 +84,7 @@ struct Mls_projection::State {
 
   const Point& p(std::size_t j) const { return cells->point(j); }
 
-  State(const Point_cloud& c, const Projection_options& o) : options(o), cloud(c), index(c.points) {}
+  explicit State(const Projection_options& o) : options(o) {}
 
   int fitted_degree = 2;  // Levin's, resolved from the options and the noise
   Projected_point levin_project(const Point& x) const;
@@ -113,10 +103,9 @@ struct Neighbourhood {
   std::size_t size() const { return x.size(); }
 };
 
-// θ(d) = (1 − d²/h²)⁴ within h, at offsets from q, into nb.w; the weighted
-// moments Σθ, Σθp, Σθppᵀ (lower triangle: xx, yx, zx, yy, zy, zz) about the
-// centre. Compact, three times differentiable, and with no square root or
-// branch, so the pass over every neighbour runs a vector at a time.
+// θ at offsets from q, into nb.w, and the weighted moments Σθ, Σθp, Σθppᵀ
+// (lower triangle: xx, yx, zx, yy, zy, zz) about the centre; with no square
+// root or branch, so the pass over every neighbour runs a vector at a time.
 MLSURF_TARGET_CLONES void weigh(Neighbourhood& nb, const Eigen::Vector3d& q, double h2, double moments[10]) {
   // Four neighbours at a time in GCC's vector type (two SSE2 registers in
   // the baseline clone, one AVX2 register in the x86-64-v3 one), four lanes
@@ -272,7 +261,7 @@ bool Mls_projection::State::pss_step(const Point& x, Projected_point& out, std::
   double total = 0;
   Eigen::Vector3d a = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::Zero();
   for (std::size_t j : near) {
-    const double w = wendland((vec(p(j)) - xv).squaredNorm(), h);
+    const double w = theta((vec(p(j)) - xv).squaredNorm(), h * h);
     total += w;
     a += w * vec(p(j));
     n += w * vec(normals[j]);
@@ -329,7 +318,7 @@ Mls_projection::Mls_projection(const Point_cloud& cloud, const Projection_option
     throw Error("the " + options.method_name() +
                 " projection needs oriented normals; estimate them first (mlsurf normals, --estimate-normals) or "
                 "use --method levin");
-  state_ = std::make_unique<State>(cloud, options);
+  state_ = std::make_unique<State>(options);
   State& s = *state_;
   const Scoped_team_size team(options.threads);
   if (options.method == Projection_options::Method::implicit) {
@@ -338,17 +327,21 @@ Mls_projection::Mls_projection(const Point_cloud& cloud, const Projection_option
     s.h = s.function->support_radius();
     return;
   }
-  s.spacing = mlsurf::mean_spacing(s.index);
+  // The kd-tree serves the scale and the noise only; the cells answer the
+  // projection's queries.
+  const Point_index index(cloud.points);
+  s.spacing = mlsurf::mean_spacing(index);
   if (!(s.spacing > 0)) throw Error("the projection needs points at more than one place");
-  s.h = options.radius.resolve(s.spacing, diagonal_of(cloud.points));
-  const Noise_estimate noise = estimate_noise(s.index);
+  const double diagonal = compute_shape_statistics(cloud).diagonal;
+  s.h = options.radius.resolve(s.spacing, diagonal);
+  const Noise_estimate noise = estimate_noise(index);
   // On noise the support trades the fit's bias, which grows as h² over the
   // shape's curvature, against the noise it leaves, σ·s/h: the least error
   // is at h³ ∝ σ·s·L, L the scale of the shape's features, taken as the
   // diagonal. The factor is the best of the bunny's 100k samples at σ = 0.25%
   // and 0.5% of the diagonal (doc/smoothing.md).
   if (!options.radius_given && noise.is_noise())
-    s.h = std::max(s.h, 1.3 * std::cbrt(noise.sigma * s.spacing * diagonal_of(cloud.points)));
+    s.h = std::max(s.h, 1.3 * std::cbrt(noise.sigma * s.spacing * diagonal));
   s.fitted_degree = options.degree >= 0 ? options.degree : noise.is_noise() ? 2 : 3;
   s.cells.emplace(cloud.points, s.h / 2);
   if (cloud.has_normals()) {

@@ -38,7 +38,7 @@ Smoothing smooth_point_set(const Point_cloud& cloud, const Projection_options& o
 
 namespace {
 
-// A lattice node or hash cell as one key (21 bits per axis, offset so that
+// A cell of a uniform grid as one key (21 bits per axis, offset so that
 // negative indices sort in order).
 std::uint64_t key_of(long i, long j, long k) {
   const long o = 1L << 20;
