@@ -26,7 +26,8 @@ struct Projection_options {
     /// weights; r moves to q + G(0)·n, its normal is H's tilted by ∇G(0).
     /// Each step finds the plane by its own fixed-point iteration (weights
     /// at q, the weighted plane's normal, q moved to r's foot on it) until q
-    /// moves less than 10⁻⁴ h. θ(d) = (1 − d²/h²)⁴. Needs no normals.
+    /// moves less than `tolerance` × h, the next step starting from the
+    /// last plane. θ(d) = (1 − d²/h²)⁴. Needs no normals.
     levin,
     /// Adamson and Alexa 2004's simple point-set-surface projection: with
     /// a(x) the weighted mean of the points and n(x) the weighted mean of

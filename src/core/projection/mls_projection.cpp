@@ -32,45 +32,6 @@ double theta(double d2, double h2) {
   return t2 * t2;
 }
 
-// The basis of Levin's polynomial in plane coordinates (u, v), scaled by h:
-// 1; u, v; u², uv, v²; u³, u²v, uv², v³.
-constexpr int basis_size(int degree) { return (degree + 1) * (degree + 2) / 2; }
-
-template <int Degree>
-void basis(double u, double v, double* b) {
-  b[0] = 1;
-  if constexpr (Degree >= 1) b[1] = u, b[2] = v;
-  if constexpr (Degree >= 2) b[3] = u * u, b[4] = u * v, b[5] = v * v;
-  if constexpr (Degree >= 3) b[6] = u * u * u, b[7] = u * u * v, b[8] = u * v * v, b[9] = v * v * v;
-}
-
-// The weighted least-squares polynomial of `Degree` through the heights
-// (u, v, height, weight) of `samples`: G(0) and ∇G(0) in scaled coordinates.
-// False where the samples cannot carry the degree.
-template <int Degree>
-bool fit_heights(const std::vector<Eigen::Vector4d>& samples, double& g0, double& gu, double& gv) {
-  constexpr int m = basis_size(Degree);
-  if (int(samples.size()) < m) return false;
-  Eigen::Matrix<double, m, m> normal_matrix = Eigen::Matrix<double, m, m>::Zero();
-  Eigen::Matrix<double, m, 1> rhs = Eigen::Matrix<double, m, 1>::Zero();
-  double b[10];
-  for (const Eigen::Vector4d& s : samples) {
-    basis<Degree>(s[0], s[1], b);
-    for (int i = 0; i < m; ++i) {
-      const double wb = s[3] * b[i];
-      rhs[i] += wb * s[2];
-      for (int j = 0; j <= i; ++j) normal_matrix(i, j) += wb * b[j];
-    }
-  }
-  internal::Small_ldlt<m> ldlt;
-  if (!ldlt.factor(normal_matrix, 1e-10)) return false;
-  const Eigen::Matrix<double, m, 1> c = ldlt.solve(rhs);
-  g0 = c[0];
-  gu = gv = 0;
-  if constexpr (Degree >= 1) gu = c[1], gv = c[2];
-  return true;
-}
-
 }  // namespace
 
 struct Mls_projection::State {
@@ -139,6 +100,98 @@ MLSURF_TARGET_CLONES void weigh(Neighbourhood& nb, const Eigen::Vector3d& q, dou
   for (int k = 0; k < 10; ++k) moments[k] = (sums[k][0] + sums[k][1]) + (sums[k][2] + sums[k][3]);
 }
 
+// Levin's polynomial over the plane has the monomials uᵃvᵇ of the plane
+// coordinates (u, v) over h, in the order of total degree, then falling
+// powers of u: 1; u, v; u², uv, v²; u³, u²v, uv², v³. A lower degree's
+// basis is the start of a higher one's.
+constexpr int monomial(int a, int b) { return (a + b) * (a + b + 1) / 2 + b; }
+constexpr int basis_size(int degree) { return (degree + 1) * (degree + 2) / 2; }
+
+// The plane the polynomial is fitted over: its point q (relative to the
+// neighbourhood's centre), its normal n and its axes over h.
+struct Height_frame {
+  double q[3], n[3], e1[3], e2[3];
+};
+
+// The weighted moments over the plane, with z the height above it:
+// Σθ uᵃvᵇ for a + b ≤ 2·Degree (`moments`, the normal matrix's entries),
+// Σθ z uᵃvᵇ for a + b ≤ Degree (`heights`, its right-hand side); returns how
+// many neighbours have a positive weight. Four at a time, as weigh().
+template <int Degree>
+inline __attribute__((always_inline)) int height_moments(const Neighbourhood& nb, const Height_frame& f,
+                                                         double* moments, double* heights) {
+  typedef double v4 __attribute__((vector_size(32)));
+  constexpr int powers = 2 * Degree + 1, moment_count = basis_size(2 * Degree), height_count = basis_size(Degree);
+  const v4 zero = {0, 0, 0, 0}, one = {1, 1, 1, 1};
+  v4 sums[moment_count], height_sums[height_count], positive = zero;
+  for (v4& m : sums) m = zero;
+  for (v4& m : height_sums) m = zero;
+  const std::size_t n = nb.size();
+  for (std::size_t j = 0; j < n; j += 4) {
+    v4 x, y, z, w;
+    if (j + 4 <= n) {
+      __builtin_memcpy(&x, nb.x.data() + j, sizeof x);
+      __builtin_memcpy(&y, nb.y.data() + j, sizeof y);
+      __builtin_memcpy(&z, nb.z.data() + j, sizeof z);
+      __builtin_memcpy(&w, nb.w.data() + j, sizeof w);
+    } else {  // the last few, padded with points of weight 0 at the centre
+      x = y = z = w = zero;
+      for (std::size_t k = 0; j + k < n; ++k) x[k] = nb.x[j + k], y[k] = nb.y[j + k], z[k] = nb.z[j + k], w[k] = nb.w[j + k];
+    }
+    const v4 dx = x - f.q[0], dy = y - f.q[1], dz = z - f.q[2];
+    const v4 u = dx * f.e1[0] + dy * f.e1[1] + dz * f.e1[2];
+    const v4 v = dx * f.e2[0] + dy * f.e2[1] + dz * f.e2[2];
+    const v4 height = dx * f.n[0] + dy * f.n[1] + dz * f.n[2];
+    positive += w > zero ? one : zero;
+    v4 wu[powers], vp[powers];
+    wu[0] = w, vp[0] = one;
+    for (int k = 1; k < powers; ++k) wu[k] = wu[k - 1] * u, vp[k] = vp[k - 1] * v;
+    for (int total = 0; total < powers; ++total)
+      for (int b = 0; b <= total; ++b) sums[monomial(total - b, b)] += wu[total - b] * vp[b];
+    for (int total = 0; total <= Degree; ++total)
+      for (int b = 0; b <= total; ++b) height_sums[monomial(total - b, b)] += height * wu[total - b] * vp[b];
+  }
+  for (int k = 0; k < moment_count; ++k) moments[k] = (sums[k][0] + sums[k][1]) + (sums[k][2] + sums[k][3]);
+  for (int k = 0; k < height_count; ++k)
+    heights[k] = (height_sums[k][0] + height_sums[k][1]) + (height_sums[k][2] + height_sums[k][3]);
+  return int((positive[0] + positive[1]) + (positive[2] + positive[3]));
+}
+
+MLSURF_TARGET_CLONES int height_moments(const Neighbourhood& nb, const Height_frame& f, int degree, double* moments,
+                                        double* heights) {
+  switch (degree) {
+    case 3: return height_moments<3>(nb, f, moments, heights);
+    case 2: return height_moments<2>(nb, f, moments, heights);
+    case 1: return height_moments<1>(nb, f, moments, heights);
+    default: return height_moments<0>(nb, f, moments, heights);
+  }
+}
+
+// The weighted least-squares polynomial of `Degree` from the moments of
+// height_moments() (of that degree or a higher one): G(0) and ∇G(0) in
+// scaled coordinates. False where the points cannot carry the degree.
+template <int Degree>
+bool fit_heights(const double* moments, const double* heights, int positive, double& g0, double& gu, double& gv) {
+  constexpr int m = basis_size(Degree);
+  if (positive < m) return false;
+  int a[m], b[m];
+  for (int total = 0, i = 0; total <= Degree; ++total)
+    for (int k = 0; k <= total; ++k, ++i) a[i] = total - k, b[i] = k;
+  Eigen::Matrix<double, m, m> normal_matrix;
+  Eigen::Matrix<double, m, 1> rhs;
+  for (int i = 0; i < m; ++i) {
+    rhs[i] = heights[i];
+    for (int j = 0; j <= i; ++j) normal_matrix(i, j) = moments[monomial(a[i] + a[j], b[i] + b[j])];
+  }
+  internal::Small_ldlt<m> ldlt;
+  if (!ldlt.factor(normal_matrix, 1e-10)) return false;
+  const Eigen::Matrix<double, m, 1> c = ldlt.solve(rhs);
+  g0 = c[0];
+  gu = gv = 0;
+  if constexpr (Degree >= 1) gu = c[1], gv = c[2];
+  return true;
+}
+
 // Levin's projection of x: each step finds the reference plane for the
 // current r by its own fixed-point iteration (weights at q, the weighted
 // plane through their centroid, q moved to r's foot on it), fits the
@@ -164,15 +217,19 @@ Projected_point Mls_projection::State::levin_project(const Point& x) const {
     }
   };
   gather();
-  std::vector<Eigen::Vector4d> samples;
-  for (int it = 0; it < options.max_iterations; ++it) {
-    if ((r - centre).norm() > 0.25 * h) gather();
-    // The plane, for this r.
-    const Eigen::Vector3d rc = r - centre;
-    Eigen::Vector3d q = rc;  // relative to centre from here on
+  // q, relative to centre: the plane's point. r moved along a plane's
+  // normal has the same plane (an exact plane makes the projection
+  // idempotent), so each step starts from the last step's settled plane,
+  // and from r itself at first, after a new gather, or where the warm start
+  // finds no plane.
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  bool settled = false;
+  // The plane for r from q's start: false where the points do not span one.
+  const auto find_plane = [&](const Eigen::Vector3d& rc) {
     bool planar = false;
+    settled = false;
     double offsets[3] = {0, 0, 0};
-    for (int plane_step = 0; plane_step < 10; ++plane_step) {
+    for (int plane_step = 0; plane_step < 30; ++plane_step) {
       double m[10];
       weigh(nb, q, h2, m);
       if (!(m[0] > 0)) break;
@@ -214,29 +271,44 @@ Projected_point Mls_projection::State::levin_project(const Point& x) const {
       const Eigen::Vector3d next = rc + t * n;
       const double moved = (next - q).norm();
       q = next;
-      // The plane only frames the polynomial: a ten-thousandth of the
-      // support is ample, and the outer steps settle the fixed point.
-      if (moved < 1e-4 * h) break;
+      // Settled to the steps' tolerance, so that the next step, which
+      // starts from it, finds it again.
+      if (moved < options.tolerance * h) {
+        settled = true;
+        break;
+      }
+    }
+    return planar;
+  };
+  for (int it = 0; it < options.max_iterations; ++it) {
+    bool warm = settled;
+    if ((r - centre).norm() > 0.25 * h) {
+      gather();
+      warm = false;
+    }
+    const Eigen::Vector3d rc = r - centre;
+    if (!warm) q = rc;
+    bool planar = find_plane(rc);
+    if (!planar && warm) {
+      q = rc;
+      planar = find_plane(rc);
     }
     if (!planar) break;
-    // The polynomial over the plane, in the weights at q.
-    double m[10];
-    weigh(nb, q, h2, m);
+    // The polynomial over the plane, in the last pass's weights: at q to
+    // the plane's tolerance.
     const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
-    samples.clear();
-    for (std::size_t j = 0; j < nb.size(); ++j) {
-      if (!(nb.w[j] > 0)) continue;
-      const Eigen::Vector3d d = Eigen::Vector3d(nb.x[j], nb.y[j], nb.z[j]) - q;
-      samples.emplace_back(d.dot(e1) / h, d.dot(e2) / h, d.dot(n), nb.w[j]);
-    }
+    Height_frame frame;
+    for (int k = 0; k < 3; ++k) frame.q[k] = q[k], frame.n[k] = n[k], frame.e1[k] = e1[k] / h, frame.e2[k] = e2[k] / h;
+    double moments[basis_size(6)], heights[basis_size(3)];
+    const int positive = height_moments(nb, frame, fitted_degree, moments, heights);
     double g0 = 0, gu = 0, gv = 0;
     bool fitted = false;
     for (int degree = fitted_degree; degree >= 0 && !fitted; --degree) {
       switch (degree) {
-        case 3: fitted = fit_heights<3>(samples, g0, gu, gv); break;
-        case 2: fitted = fit_heights<2>(samples, g0, gu, gv); break;
-        case 1: fitted = fit_heights<1>(samples, g0, gu, gv); break;
-        default: fitted = fit_heights<0>(samples, g0, gu, gv); break;
+        case 3: fitted = fit_heights<3>(moments, heights, positive, g0, gu, gv); break;
+        case 2: fitted = fit_heights<2>(moments, heights, positive, g0, gu, gv); break;
+        case 1: fitted = fit_heights<1>(moments, heights, positive, g0, gu, gv); break;
+        default: fitted = fit_heights<0>(moments, heights, positive, g0, gu, gv); break;
       }
     }
     if (!fitted) break;
