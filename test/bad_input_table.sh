@@ -170,7 +170,7 @@ row radius_negative fail "bad length '-1'" -- reconstruct builtin:sphere:500 -o 
 row radius_zero fail "bad length '0'" -- reconstruct builtin:sphere:500 -o m.ply --radius 0
 row memory_limit_below_a_byte fail "less than one byte" -- reconstruct builtin:sphere:500 -o m.ply --memory-limit 0.5
 row memory_limit_tiny fail "over the memory limit of 1.0 KiB" -- reconstruct builtin:sphere:500 -o m.ply --memory-limit 1K
-row method_unknown fail "unknown MLS method 'bogus'" -- reconstruct builtin:sphere:500 -o m.ply --method bogus
+row method_unknown fail "unknown method 'bogus'" -- reconstruct builtin:sphere:500 -o m.ply --method bogus
 row degree_five fail "degree must be 0, 1 or 2" -- reconstruct builtin:sphere:500 -o m.ply --degree 5
 row weight_unknown fail "unknown weight 'bogus'" -- reconstruct builtin:sphere:500 -o m.ply --weight bogus
 row neighbours_one fail "k must be in 3\.\.1000" -- normals "$in/tet_sample.xyz" -o n.ply --k 1
@@ -186,7 +186,7 @@ row scan_camera_inside fail "camera distance must exceed 0\.5" -- scan "$in/tet.
 row scan_angle fail "grazing-angle cut must lie in" -- scan "$in/tet.off" --max-angle 100 -o s.ply
 row metrics_no_reference fail "missing REFERENCE" -- metrics "$in/tet.off"
 row metrics_few_samples fail "--samples must be at least 100" -- metrics "$in/tet.off" "$in/tet.off" --samples 10
-row compare_unknown_method fail "unknown MLS method 'bogus'" -- compare builtin:sphere:500 --methods bogus -o cmp
+row compare_unknown_method fail "unknown method 'bogus'" -- compare builtin:sphere:500 --methods bogus -o cmp
 row smooth_unknown_method fail "unknown projection 'bogus'" -- smooth builtin:sphere:500 -o s.ply --method bogus
 row smooth_pss_without_normals fail "needs oriented normals" -- smooth "$in/no_normals.xyz" -o s.ply --method pss
 row smooth_degree_four fail "--degree must be 0, 1, 2 or 3" -- smooth builtin:sphere:500 -o s.ply --degree 4

@@ -26,7 +26,8 @@ const std::map<std::string, std::string> example_values = {
     {"--cell-size", "0.125"},       {"--align", "pca"},          {"--lipschitz", "3"},
     {"--min-component", "0.2"},     {"--threads", "1"},          {"--memory-limit", "2G"},
     {"--normal-method", "jet"},     {"--k", "16"},               {"--orient", "cgal-mst"},
-    {"--viewpoint", "1,2,3"},
+    {"--viewpoint", "1,2,3"},       {"--rbf-kernel", "thin-plate"}, {"--rbf-accuracy", "0.5s"},
+    {"--rbf-centres", "1000"},      {"--mpu-tolerance", "0.1s"},
 };
 
 Arguments parse(const std::vector<std::string>& words) {
@@ -37,9 +38,11 @@ Arguments parse(const std::vector<std::string>& words) {
 }
 
 // What the option needs beside itself to apply: the estimator's options
-// apply only where normals are estimated.
+// apply only where normals are estimated, the RBF's only to the rbf method.
 std::vector<std::string> with_context(const Run_option& o, std::vector<std::string> words) {
   if (o.stage == Stage::normals && std::string(o.flag) != "--estimate-normals") words.push_back("--estimate-normals");
+  if (std::string(o.flag).rfind("--rbf-", 0) == 0) words.insert(words.end(), {"--method", "rbf"});
+  if (std::string(o.flag).rfind("--mpu-", 0) == 0) words.insert(words.end(), {"--method", "mpu"});
   return words;
 }
 
@@ -88,11 +91,12 @@ TEST(RunOptions, UnderPoissonTheFitsOptionsDoNotApply) {
 
 TEST(RunOptions, TheHelpAndTheReportNameEveryOption) {
   const std::string help = run_options_help();
-  const Run_parameters p = parse_run_parameters(parse({"--estimate-normals"}));
-  const std::string json = run_options_json(p, 4);
   for (const Run_option& o : run_options()) {
     if (!*o.flag) continue;
     EXPECT_NE(help.find(std::string("  ") + o.flag), std::string::npos) << o.flag;
+    // In the context where it applies, as the report writes only those.
+    const Run_parameters p = parse_run_parameters(parse(with_context(o, {})));
+    const std::string json = run_options_json(p, 4);
     EXPECT_NE(json.find("\"" + std::string(o.flag + 2) + "\": \"" + o.value(p) + "\""), std::string::npos) << o.flag;
   }
   for (const char* line_start : {"function:\n", "grid:\n", "input:\n", "mesh:\n", "normals:\n"})

@@ -3,6 +3,8 @@
 #include <mlsurf/constraints.h>
 #include <mlsurf/point_cloud.h>
 #include <mlsurf/point_index.h>
+#include <mlsurf/partition_of_unity.h>
+#include <mlsurf/rbf.h>
 #include <mlsurf/scale_estimation.h>
 #include <mlsurf/types.h>
 #include <mlsurf/weights.h>
@@ -24,6 +26,12 @@ struct Mls_options {
     imls,        ///< Kolluri 2005: the weighted mean of S_k(x) (normal MLS at degree 0)
     rimls,       ///< Öztireli, Guennebaud, Gross 2009: IMLS refitted with residual and normal weights
     apss,        ///< Guennebaud, Gross 2007: distance to an algebraic sphere fitted to points and normals
+    /// Carr et al. 2001: one global RBF (Rbf_interpolant) through the
+    /// constraints of Constraint_set, with greedy centres (`rbf`).
+    rbf,
+    /// Ohtake et al. 2003: multi-level partition of unity (Mpu_function),
+    /// local quadrics over an octree blended with Wendland weights (`mpu`).
+    mpu,
     /// The default: apss where the cloud is noisy (Noise_estimate::is_noise()),
     /// constraint where it is not. On exact samples constraint MLS is the
     /// more accurate; on noisy ones it grows bubbles and handles that APSS,
@@ -31,6 +39,10 @@ struct Mls_options {
     automatic
   };
   Method method = Method::automatic;
+  /// Method::rbf's kernel, accuracy and centre limit.
+  Rbf_options rbf;
+  /// Method::mpu's tolerance, ball and depth.
+  Mpu_options mpu;
   /// Polynomial degree 0, 1 or 2 (1, 4 or 10 basis terms; degree 2 has xy, xz, yz)
   /// of the constraint and normal methods (the others ignore it); −1, the
   /// default, picks the method's own (fitted_degree()):
@@ -262,6 +274,10 @@ class Mls_implicit_function_3 {
   std::size_t site_count() const;  ///< 3N − dropped for constraint MLS, N for normal MLS
   /// The constraint set (constraint method), or null (normal method).
   const Constraint_set* constraints() const;
+  /// Method::rbf's global function (else null).
+  const Rbf_interpolant* rbf() const;
+  /// Method::mpu's blend of local fits (else null).
+  const Mpu_function* mpu() const;
 
  private:
   Mls_implicit_function_3(const Point_cloud& cloud, std::unique_ptr<Constraint_set> given,

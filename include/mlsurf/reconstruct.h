@@ -79,6 +79,16 @@ struct Reconstruction_report {
   std::size_t points = 0;
   std::size_t constraints = 0;        ///< fitted sites (3N − 2·dropped for constraint MLS; N for normal MLS)
   std::size_t dropped_offsets = 0;
+  /// Method rbf: its centres, the largest constraint residual and the
+  /// accuracy asked for (absolute), and the fits solved.
+  std::size_t rbf_centres = 0;
+  double rbf_residual = 0, rbf_accuracy = 0;
+  int rbf_rounds = 0;
+  /// Method mpu: its fitted cells, their largest fitting error, the
+  /// tolerance asked for (absolute), and the deepest level.
+  std::size_t mpu_cells = 0;
+  double mpu_error = 0, mpu_tolerance = 0;
+  int mpu_depth = 0;
   double mean_spacing = 0, diagonal = 0, radius = 0, support = 0;
   double hole_margin = 0;             ///< δ of the hole cap; 0 when it is off
   std::array<int, 3> grid_cells{0, 0, 0};

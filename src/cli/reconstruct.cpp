@@ -62,6 +62,13 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
     std::printf(", radius %g, support %g", r.radius, r.support);
     if (r.hole_margin > 0) std::printf(", holes capped beyond %g", r.hole_margin);
     std::printf("\n");
+    if (r.rbf_centres)
+      std::printf("rbf:         %zu centres after %d fits, largest residual %g (%s %g)\n", r.rbf_centres,
+                  r.rbf_rounds, r.rbf_residual, r.rbf_residual <= r.rbf_accuracy ? "within the accuracy" : "above the accuracy",
+                  r.rbf_accuracy);
+    if (r.mpu_cells)
+      std::printf("mpu:         %zu cells to depth %d, largest fitting error %g (tolerance %g)\n", r.mpu_cells,
+                  r.mpu_depth, r.mpu_error, r.mpu_tolerance);
     std::printf("grid:        %d x %d x %d cells, %zu band nodes of %zu (%.1f%%), %.1f MiB\n", r.grid_cells[0],
                 r.grid_cells[1], r.grid_cells[2], r.band_nodes, r.grid_nodes,
                 100.0 * double(r.band_nodes) / double(r.grid_nodes), double(r.grid_memory_bytes) / 1048576.0);

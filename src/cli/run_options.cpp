@@ -72,6 +72,12 @@ std::string yes_no(bool b) { return b ? "true" : "false"; }
 // An option's value only where it applies: the MLS stages' under an MLS
 // method, the estimator's where normals are estimated.
 std::string mls_only(const Run_parameters& p, std::string value) { return p.poisson ? std::string() : value; }
+std::string mpu_only(const Run_parameters& p, std::string value) {
+  return !p.poisson && p.reconstruction.mls.method == Mls_options::Method::mpu ? value : std::string();
+}
+std::string rbf_only(const Run_parameters& p, std::string value) {
+  return !p.poisson && p.reconstruction.mls.method == Mls_options::Method::rbf ? value : std::string();
+}
 std::string estimated_only(const Run_parameters& p, std::string value) {
   return p.estimate_normals ? value : std::string();
 }
@@ -83,8 +89,11 @@ const std::vector<Run_option> table = {
     // function
     {"--method", "M", "function",
      "auto (default), constraint, normal (Shen et al. 2004),\n"
-     "imls (Kolluri 2005), rimls (Oztireli et al. 2009) or apss\n"
-     "(Guennebaud and Gross 2007); poisson runs CGAL's Poisson\n"
+     "imls (Kolluri 2005), rimls (Oztireli et al. 2009), apss\n"
+     "(Guennebaud and Gross 2007), rbf (one global radial\n"
+     "basis function with greedy centres, Carr et al. 2001,\n"
+     "through constraint MLS's constraints) or mpu (multi-level\n"
+     "partition of unity, Ohtake et al. 2003); poisson runs CGAL's Poisson\n"
      "reconstruction instead (with the parameters of CGAL's\n"
      "example; the other options do not apply). auto measures\n"
      "the noise (as 'mlsurf info' prints it) and picks apss\n"
@@ -94,6 +103,33 @@ const std::vector<Run_option> table = {
        if (a.has(f)) p.set_method(a.get(f));
      },
      [](const Run_parameters& p) { return p.method_label(); }},
+    {"--rbf-kernel", "K", "function", "rbf's radial function: biharmonic (r, default),\ntriharmonic (r^3) or thin-plate (r^2 log r)", Stage::fit,
+     [](const Arguments& a, const char* f, Run_parameters& p) {
+       if (a.has(f)) mls(p).rbf.kernel = Rbf_options::parse_kernel(a.get(f));
+     },
+     [](const Run_parameters& p) { return rbf_only(p, Rbf_options::kernel_name(mls(p).rbf.kernel)); }},
+    {"--rbf-accuracy", "L", "function",
+     "rbf: add centres until every constraint is fitted\nwithin L (default 0.1s)", Stage::fit,
+     [](const Arguments& a, const char* f, Run_parameters& p) {
+       if (a.has(f)) mls(p).rbf.accuracy = Relative_length::parse(a.get(f));
+     },
+     [](const Run_parameters& p) { return rbf_only(p, exact(mls(p).rbf.accuracy)); }},
+    {"--rbf-centres", "N", "function",
+     "rbf: at most N centres (default 4000; the dense solve\ncosts N^3/3)", Stage::fit,
+     [](const Arguments& a, const char* f, Run_parameters& p) {
+       if (!a.has(f)) return;
+       const int n = a.get_int(f, 0);
+       if (n < 5) throw Error("--rbf-centres needs at least 5 centres");
+       mls(p).rbf.max_centres = std::size_t(n);
+       mls(p).rbf.initial_centres = std::min(mls(p).rbf.initial_centres, mls(p).rbf.max_centres);
+     },
+     [](const Run_parameters& p) { return rbf_only(p, std::to_string(mls(p).rbf.max_centres)); }},
+    {"--mpu-tolerance", "L", "function",
+     "mpu: split a cell while its fit is farther than L from\na point of its ball (default 0.25s, but at least 4 x the\nnoise sigma where the input is noisy)", Stage::fit,
+     [](const Arguments& a, const char* f, Run_parameters& p) {
+       if (a.has(f)) mls(p).mpu.tolerance = Relative_length::parse(a.get(f));
+     },
+     [](const Run_parameters& p) { return mpu_only(p, exact(mls(p).mpu.tolerance)); }},
     {"--sigma-r", "X", "function", "RIMLS residual weight, x radius (default 0.5)", Stage::fit,
      [](const Arguments& a, const char* f, Run_parameters& p) { mls(p).rimls_sigma_r = a.get_double(f, mls(p).rimls_sigma_r); },
      [](const Run_parameters& p) { return mls_only(p, exact(mls(p).rimls_sigma_r)); }},

@@ -147,6 +147,28 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   const std::vector<double> point_radius = state->point_radii(cloud);
   const double factor = options.weight.support_factor();
   state->support = *std::max_element(point_radius.begin(), point_radius.end()) * factor;
+  // The built-in constraints (ε at most max_epsilon_radius × h), seen by
+  // `use` in the fit's sorted order, then returned in the caller's.
+  const auto build_own_constraints = [&](const auto& use) {
+    double eps = options.epsilon.resolve(state->stats.mean_spacing, state->stats.diagonal);
+    if (options.max_epsilon_radius > 0) eps = std::min(eps, options.max_epsilon_radius * state->h);
+    Constraint_set set = build_constraints(cloud, state->input, eps, options.max_halvings);
+    use(set);
+    for (std::uint32_t& source : set.sources) source = order[source];
+    std::vector<double> caller_epsilons(set.epsilons.size());
+    for (std::size_t q = 0; q < order.size(); ++q) caller_epsilons[order[q]] = set.epsilons[q];
+    set.epsilons = std::move(caller_epsilons);
+    return std::make_unique<Constraint_set>(std::move(set));
+  };
+  if (state->options.method == Mls_options::Method::rbf) {
+    // One global function through the constraints; its sites, for the
+    // support, the far field and the hole cap, are the points.
+    if (given) throw Error("a constraint set is only used by the constraint method");
+    state->constraints = build_own_constraints([&](const Constraint_set& set) {
+      state->rbf = std::make_unique<Rbf_interpolant>(set.positions, set.values, options.rbf,
+                                                     state->stats.mean_spacing, state->stats.diagonal);
+    });
+  }
   if (state->options.method == Mls_options::Method::constraint) {
     if (given) {
       const Constraint_set& set = *given;
@@ -156,14 +178,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
         if (i >= cloud.size()) throw Error("a constraint's source point is not in the cloud");
       state->constraints = std::move(given);
     } else {
-      double eps = options.epsilon.resolve(state->stats.mean_spacing, state->stats.diagonal);
-      if (options.max_epsilon_radius > 0) eps = std::min(eps, options.max_epsilon_radius * state->h);
-      Constraint_set set = build_constraints(cloud, state->input, eps, options.max_halvings);
-      for (std::uint32_t& source : set.sources) source = order[source];
-      std::vector<double> caller_epsilons(set.epsilons.size());
-      for (std::size_t q = 0; q < order.size(); ++q) caller_epsilons[order[q]] = set.epsilons[q];
-      set.epsilons = std::move(caller_epsilons);
-      state->constraints = std::make_unique<Constraint_set>(std::move(set));
+      state->constraints = build_own_constraints([](const Constraint_set&) {});
     }
     const Constraint_set& set = *state->constraints;
     state->index_sites(set.positions);
@@ -183,6 +198,10 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   } else {
     if (given) throw Error("a constraint set is only used by the constraint method");
     // Every other method fits the points themselves, with their normals.
+    if (state->options.method == Mls_options::Method::mpu)
+      state->mpu = std::make_unique<Mpu_function>(cloud.points, cloud.normals, options.mpu, state->stats.mean_spacing,
+                                                  state->stats.diagonal, state->support,
+                                                  state->noise.is_noise() ? state->noise.sigma : 0.0);
     state->index_sites(cloud.points);
     state->sites.reserve(cloud.size());
     for (std::uint32_t j : state->sites_index().order()) {

@@ -207,6 +207,8 @@ double Mls_implicit_function_3::mean_spacing() const { return state_->stats.mean
 double Mls_implicit_function_3::diagonal() const { return state_->stats.diagonal; }
 std::size_t Mls_implicit_function_3::site_count() const { return state_->sites.size(); }
 const Constraint_set* Mls_implicit_function_3::constraints() const { return state_->constraints.get(); }
+const Rbf_interpolant* Mls_implicit_function_3::rbf() const { return state_->rbf.get(); }
+const Mpu_function* Mls_implicit_function_3::mpu() const { return state_->mpu.get(); }
 
 }  // namespace mlsurf
 

@@ -30,6 +30,8 @@ void Mls_options::validate() const {
     throw Error("the hole margin must be positive");
   if (!(noise_radius >= 0) || !std::isfinite(noise_radius))
     throw Error("the noise radius must be zero (off) or positive");
+  if (method == Method::rbf) rbf.validate();
+  if (method == Method::mpu) mpu.validate();
 }
 
 Mls_options::Method Mls_options::parse_method(const std::string& name) {
@@ -38,8 +40,10 @@ Mls_options::Method Mls_options::parse_method(const std::string& name) {
   if (name == "imls") return Method::imls;
   if (name == "rimls") return Method::rimls;
   if (name == "apss") return Method::apss;
+  if (name == "rbf") return Method::rbf;
+  if (name == "mpu") return Method::mpu;
   if (name == "auto") return Method::automatic;
-  throw Error("unknown MLS method '" + name + "'; use auto, constraint, normal, imls, rimls or apss");
+  throw Error("unknown method '" + name + "'; use auto, constraint, normal, imls, rimls, apss, rbf or mpu");
 }
 
 const char* Mls_options::method_name(Method method) {
@@ -49,6 +53,8 @@ const char* Mls_options::method_name(Method method) {
     case Method::imls: return "imls";
     case Method::rimls: return "rimls";
     case Method::apss: return "apss";
+    case Method::rbf: return "rbf";
+    case Method::mpu: return "mpu";
     case Method::automatic: return "auto";
   }
   return "?";

@@ -23,7 +23,9 @@ struct Mls_implicit_function_3::State {
   double h = 0, support = 0;
   Point_index input;
   std::vector<Vector> normals;
-  std::unique_ptr<Constraint_set> constraints;  // constraint method only
+  std::unique_ptr<Constraint_set> constraints;  // constraint and rbf methods only
+  std::unique_ptr<Rbf_interpolant> rbf;         // rbf method only: the fit, everywhere in support
+  std::unique_ptr<Mpu_function> mpu;            // mpu method only: the fit, within the support
   std::unique_ptr<internal::Cell_index> site_index;  // over `sites`, in its order
   internal::Site_array sites;
   static constexpr std::size_t far_field_neighbours = 8;

@@ -43,7 +43,11 @@ std::string Reconstruction_report::to_json() const {
   s << "{\n  \"method\": \"" << method << "\",\n  \"automatic_method\": " << (automatic_method ? "true" : "false")
     << ",\n  \"noise\": " << noise << ",\n  \"noise_growth\": " << noise_growth
     << ",\n  \"normal_disagreement\": " << normal_disagreement << ",\n  \"points\": " << points << ",\n  \"constraints\": " << constraints
-    << ",\n  \"dropped_offsets\": " << dropped_offsets << ",\n  \"mean_spacing\": " << mean_spacing
+    << ",\n  \"dropped_offsets\": " << dropped_offsets << ",\n  \"rbf_centres\": " << rbf_centres
+    << ",\n  \"rbf_residual\": " << rbf_residual << ",\n  \"rbf_accuracy\": " << rbf_accuracy
+    << ",\n  \"rbf_rounds\": " << rbf_rounds << ",\n  \"mpu_cells\": " << mpu_cells
+    << ",\n  \"mpu_error\": " << mpu_error << ",\n  \"mpu_tolerance\": " << mpu_tolerance
+    << ",\n  \"mpu_depth\": " << mpu_depth << ",\n  \"mean_spacing\": " << mean_spacing
     << ",\n  \"diagonal\": " << diagonal << ",\n  \"radius\": " << radius << ",\n  \"support\": " << support
     << ",\n  \"hole_margin\": " << hole_margin
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
@@ -199,6 +203,18 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
   report.points = cloud.size();
   report.constraints = function->site_count();
   report.dropped_offsets = function->constraints() ? function->constraints()->dropped_offsets : 0;
+  if (const Rbf_interpolant* rbf = function->rbf()) {
+    report.rbf_centres = rbf->centre_count();
+    report.rbf_residual = rbf->max_residual();
+    report.rbf_accuracy = rbf->accuracy();
+    report.rbf_rounds = rbf->rounds();
+  }
+  if (const Mpu_function* mpu = function->mpu()) {
+    report.mpu_cells = mpu->cell_count();
+    report.mpu_error = mpu->max_error();
+    report.mpu_tolerance = mpu->tolerance();
+    report.mpu_depth = mpu->depth();
+  }
   report.mean_spacing = function->mean_spacing();
   report.diagonal = function->diagonal();
   report.radius = function->radius();

@@ -1,0 +1,311 @@
+// Multi-level partition of unity: the octree of local fits and their blend.
+#include <mlsurf/error.h>
+#include <mlsurf/internal/small_ldlt.h>
+#include <mlsurf/partition_of_unity.h>
+#include <mlsurf/point_index.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mlsurf {
+
+void Mpu_options::validate() const {
+  if (!(tolerance.value > 0) || !std::isfinite(tolerance.value)) throw Error("the MPU tolerance must be positive");
+  if (min_points < 6) throw Error("the MPU needs at least 6 points per ball (a quadric has 6 coefficients)");
+  if (!(ball >= 0.5) || !(ball <= 4)) throw Error("the MPU ball must be 0.5 to 4 cell diagonals");
+  if (max_depth < 1 || max_depth > 20) throw Error("the MPU depth must be 1 to 20");
+}
+
+namespace {
+
+Eigen::Vector3d vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
+Eigen::Vector3d vec(const Vector& v) { return {v.x(), v.y(), v.z()}; }
+
+// Wendland's (1 − t)⁴(4t + 1) at t = r/R, and its derivative in t.
+double wendland(double t, double* slope) {
+  if (t >= 1) {
+    if (slope) *slope = 0;
+    return 0;
+  }
+  const double s = 1 - t, s3 = s * s * s;
+  if (slope) *slope = -20 * t * s3;
+  return s3 * s * (4 * t + 1);
+}
+
+// A cell's local fit: Q(x) = (x − o)·n − h(u, v), (u, v) = ((x − o)·e₁,
+// (x − o)·e₂)/R and h = c₀ + c₁u + c₂v + c₃u² + c₄uv + c₅v².
+struct Local_fit {
+  Eigen::Vector3d o, n, e1, e2;
+  double c[6] = {0, 0, 0, 0, 0, 0};
+  double R = 1;
+
+  double value(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {
+    const Eigen::Vector3d d = x - o;
+    const double u = d.dot(e1) / R, v = d.dot(e2) / R;
+    const double h = c[0] + c[1] * u + c[2] * v + c[3] * u * u + c[4] * u * v + c[5] * v * v;
+    if (gradient) {
+      const double hu = c[1] + 2 * c[3] * u + c[4] * v, hv = c[2] + c[4] * u + 2 * c[5] * v;
+      *gradient = n - (hu * e1 + hv * e2) / R;
+    }
+    return d.dot(n) - h;
+  }
+};
+
+}  // namespace
+
+struct Mpu_function::State {
+  Mpu_options options;
+  double tolerance = 0, reach = 0, max_error = 0;
+  int depth = 0;
+  struct Cell {
+    Eigen::Vector3d centre;
+    double half = 0;          // half the side
+    int children = -1;        // index of the first of eight, or −1 for a leaf
+    int fit = -1;             // index into fits, or −1
+    double reach = 0;         // the largest ball radius in the subtree (for pruning)
+  };
+  std::vector<Cell> cells;
+  std::vector<Local_fit> fits;
+
+  // The blend at x from the subtree of cell `c`.
+  void blend(int c, const Eigen::Vector3d& x, double& sw, double& swq, Eigen::Vector3d* sg, Eigen::Vector3d* swg) const {
+    const Cell& cell = cells[std::size_t(c)];
+    // Prune: x farther from the cell's box than any ball in it reaches.
+    const Eigen::Vector3d d = ((x - cell.centre).cwiseAbs().array() - cell.half).max(0.0).matrix();
+    if (d.squaredNorm() >= cell.reach * cell.reach) return;
+    if (cell.children >= 0) {
+      for (int k = 0; k < 8; ++k) blend(cell.children + k, x, sw, swq, sg, swg);
+      return;
+    }
+    if (cell.fit < 0) return;
+    const Local_fit& fit = fits[std::size_t(cell.fit)];
+    const double r = (x - cell.centre).norm(), t = r / fit.R;
+    if (t >= 1) return;
+    double slope;
+    const double w = wendland(t, sg ? &slope : nullptr);
+    Eigen::Vector3d gq;
+    const double q = fit.value(x, sg ? &gq : nullptr);
+    sw += w, swq += w * q;
+    if (sg) {
+      const Eigen::Vector3d gw = r > 0 ? Eigen::Vector3d(slope / (r * fit.R) * (x - cell.centre)) : Eigen::Vector3d::Zero();
+      *sg += gw;                 // Σ∇w
+      *swg += gw * q + w * gq;   // Σ∇(wQ)
+    }
+  }
+};
+
+namespace {
+
+// What fitting one cell found.
+struct Cell_result {
+  bool fitted = false;
+  bool split = false;
+  double error = 0;
+  Local_fit fit;
+};
+
+// The bivariate quadric of the points in the ball of the cell (centre,
+// half side), grown to min_points where it holds fewer.
+Cell_result fit_cell(const Point_index& index, const std::vector<Vector>& normals, const Mpu_options& options,
+                     double tolerance, double reach, const Eigen::Vector3d& centre, double half, int depth,
+                     std::vector<std::size_t>& near) {
+  Cell_result result;
+  const Point c(centre.x(), centre.y(), centre.z());
+  double R = options.ball * 2 * half * std::sqrt(3.0);
+  const double nearest = (vec(index.point(index.nearest(c))) - centre).norm();
+  if (nearest > R + reach) return result;  // too far from the data to matter
+  index.within_radius(c, R, near);
+  bool grown = false;
+  if (near.size() < options.min_points) {
+    index.k_nearest(c, options.min_points, near);
+    double farthest = 0;
+    for (std::size_t i : near) farthest = std::max(farthest, (vec(index.point(i)) - centre).norm());
+    R = farthest * 1.05;
+    grown = true;
+  }
+  if (grown) {
+    // A grown ball does not split, and on a sparse sample it reaches across
+    // thin parts: it fits the sheet of the point nearest its centre only,
+    // the points whose normals agree with that point's.
+    const Eigen::Vector3d towards = vec(normals[near.front()]);
+    near.erase(std::remove_if(near.begin(), near.end(), [&](std::size_t i) { return !(vec(normals[i]).dot(towards) > 0); }),
+               near.end());
+  }
+  // Weights, the mean normal and the weighted centroid.
+  Eigen::Vector3d mean_normal = Eigen::Vector3d::Zero(), o = Eigen::Vector3d::Zero();
+  double total = 0;
+  std::vector<double> w(near.size());
+  for (std::size_t q = 0; q < near.size(); ++q) {
+    w[q] = wendland((vec(index.point(near[q])) - centre).norm() / R, nullptr);
+    total += w[q];
+    mean_normal += w[q] * vec(normals[near[q]]);
+    o += w[q] * vec(index.point(near[q]));
+  }
+  if (!(total > 0) || !(mean_normal.norm() > 1e-6 * total)) {
+    result.split = !grown && depth < options.max_depth;
+    if (!result.split) {
+      // Normals that cancel at the deepest level: the nearest point's plane.
+      const std::size_t i = index.nearest(c);
+      result.fit.o = vec(index.point(i));
+      result.fit.n = vec(normals[i]).normalized();
+      result.fit.e1 = result.fit.n.unitOrthogonal(), result.fit.e2 = result.fit.n.cross(result.fit.e1);
+      result.fit.R = R;
+      result.fitted = true;
+    }
+    return result;
+  }
+  Local_fit& fit = result.fit;
+  fit.n = mean_normal.normalized();
+  fit.o = o / total;
+  fit.e1 = fit.n.unitOrthogonal(), fit.e2 = fit.n.cross(fit.e1);
+  fit.R = R;
+  // Two sheets or a crease in the ball: its normals more than 90° apart.
+  bool consistent = true;
+  for (std::size_t i : near) consistent = consistent && vec(normals[i]).dot(fit.n) > 0;
+  // The weighted least-squares heights, at the highest degree the points carry.
+  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
+  for (std::size_t q = 0; q < near.size(); ++q) {
+    const Eigen::Vector3d d = vec(index.point(near[q])) - fit.o;
+    const double u = d.dot(fit.e1) / R, v = d.dot(fit.e2) / R;
+    const double b[6] = {1, u, v, u * u, u * v, v * v};
+    for (int i = 0; i < 6; ++i) {
+      rhs[i] += w[q] * b[i] * d.dot(fit.n);
+      for (int j = 0; j <= i; ++j) M(i, j) += w[q] * b[i] * b[j];
+    }
+  }
+  bool solved = false;
+  {
+    internal::Small_ldlt<6> ldlt;
+    if (near.size() >= 6 && ldlt.factor(M, 1e-10)) {
+      const Eigen::Matrix<double, 6, 1> x = ldlt.solve(rhs);
+      for (int i = 0; i < 6; ++i) fit.c[i] = x[i];
+      solved = x.allFinite();
+    }
+  }
+  if (!solved) {
+    internal::Small_ldlt<3> ldlt;
+    const Eigen::Matrix<double, 3, 3> M3 = M.topLeftCorner<3, 3>();
+    if (near.size() >= 3 && ldlt.factor(M3, 1e-10)) {
+      const Eigen::Matrix<double, 3, 1> x = ldlt.solve(Eigen::Matrix<double, 3, 1>(rhs.head<3>()));
+      for (int i = 0; i < 6; ++i) fit.c[i] = i < 3 ? x[i] : 0;
+      solved = x.allFinite();
+    }
+  }
+  if (!solved) {
+    for (double& coefficient : fit.c) coefficient = 0;
+    fit.c[0] = rhs[0] / M(0, 0);
+  }
+  // Taubin's distance |Q|/‖∇Q‖ at every point of the ball.
+  for (std::size_t i : near) {
+    Eigen::Vector3d g;
+    const double q = fit.value(vec(index.point(i)), &g);
+    result.error = std::max(result.error, std::abs(q) / std::max(g.norm(), 1e-12));
+  }
+  result.split = !grown && depth < options.max_depth && (!consistent || result.error > tolerance);
+  result.fitted = !result.split;
+  return result;
+}
+
+}  // namespace
+
+Mpu_function::Mpu_function(const std::vector<Point>& points, const std::vector<Vector>& normals,
+                           const Mpu_options& options, double spacing, double diagonal, double reach,
+                           double noise)
+    : state_(std::make_unique<State>()) {
+  options.validate();
+  if (normals.size() != points.size()) throw Error("the MPU needs one normal per point");
+  if (points.size() < options.min_points)
+    throw Error("the MPU needs at least " + std::to_string(options.min_points) + " points");
+  State& s = *state_;
+  s.options = options;
+  s.tolerance = std::max(options.tolerance.resolve(spacing, diagonal), 4 * noise);
+  // On noise a ball averages it only with the points within about 5σ
+  // (Normal_estimation_options::auto_k()'s count).
+  if (noise > 0 && spacing > 0)
+    s.options.min_points = std::max(s.options.min_points,
+                                    std::size_t(std::min(25 * 3.14159265358979 * std::pow(noise / spacing, 2), 400.0)));
+  s.reach = reach;
+  const Point_index index(points);
+  Eigen::AlignedBox3d box;
+  for (const Point& p : points) box.extend(vec(p));
+  State::Cell root;
+  root.centre = box.center();
+  root.half = 0.5 * box.sizes().maxCoeff() * 1.01 + 1e-12;
+  s.cells.push_back(root);
+  // Level by level, the cells of a level in parallel; their children are
+  // appended in cell order, so the tree is the same at any thread count.
+  std::vector<int> level{0};
+  for (int depth = 0; !level.empty(); ++depth) {
+    std::vector<Cell_result> results(level.size());
+    const std::ptrdiff_t count = std::ptrdiff_t(level.size());
+#pragma omp parallel
+    {
+      std::vector<std::size_t> near;
+#pragma omp for schedule(dynamic, 16)
+      for (std::ptrdiff_t q = 0; q < count; ++q) {
+        const State::Cell& cell = s.cells[std::size_t(level[std::size_t(q)])];
+        results[std::size_t(q)] = fit_cell(index, normals, s.options, s.tolerance, reach, cell.centre, cell.half, depth, near);
+      }
+    }
+    std::vector<int> next;
+    for (std::size_t q = 0; q < level.size(); ++q) {
+      const int c = level[q];
+      const Cell_result& r = results[q];
+      if (r.split) {
+        const int first = int(s.cells.size());
+        s.cells[std::size_t(c)].children = first;
+        const double half = s.cells[std::size_t(c)].half / 2;
+        const Eigen::Vector3d centre = s.cells[std::size_t(c)].centre;
+        for (int k = 0; k < 8; ++k) {
+          State::Cell child;
+          child.half = half;
+          child.centre = centre + half * Eigen::Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+          s.cells.push_back(child);
+          next.push_back(first + k);
+        }
+      } else if (r.fitted) {
+        s.cells[std::size_t(c)].fit = int(s.fits.size());
+        s.cells[std::size_t(c)].reach = r.fit.R;
+        s.fits.push_back(r.fit);
+        s.max_error = std::max(s.max_error, r.error);
+        s.depth = std::max(s.depth, depth);
+      }
+    }
+    level = std::move(next);
+  }
+  // Each cell's reach: the largest ball in its subtree, children first.
+  for (std::size_t c = s.cells.size(); c-- > 0;) {
+    State::Cell& cell = s.cells[c];
+    if (cell.children >= 0)
+      for (int k = 0; k < 8; ++k) cell.reach = std::max(cell.reach, s.cells[std::size_t(cell.children + k)].reach);
+  }
+  if (s.fits.empty()) throw Error("the MPU found no cell to fit");
+}
+
+Mpu_function::~Mpu_function() = default;
+Mpu_function::Mpu_function(Mpu_function&&) noexcept = default;
+Mpu_function& Mpu_function::operator=(Mpu_function&&) noexcept = default;
+
+bool Mpu_function::evaluate(const Point& x, double& value, Vector* gradient) const {
+  double sw = 0, swq = 0;
+  Eigen::Vector3d sg = Eigen::Vector3d::Zero(), swg = Eigen::Vector3d::Zero();
+  state_->blend(0, vec(x), sw, swq, gradient ? &sg : nullptr, gradient ? &swg : nullptr);
+  if (!(sw > 0)) return false;
+  value = swq / sw;
+  if (gradient) {
+    const Eigen::Vector3d g = (swg - value * sg) / sw;
+    *gradient = Vector(g.x(), g.y(), g.z());
+  }
+  return true;
+}
+
+std::size_t Mpu_function::cell_count() const { return state_->fits.size(); }
+double Mpu_function::max_error() const { return state_->max_error; }
+double Mpu_function::tolerance() const { return state_->tolerance; }
+int Mpu_function::depth() const { return state_->depth; }
+
+}  // namespace mlsurf
