@@ -13,7 +13,7 @@ build=${1:-build}
 out=${2:-out/comparison}
 data=../shared/data/meshes
 mlsurf=$build/src/mlsurf
-methods=constraint,normal,rimls,apss,rbf,poisson
+methods=constraint,normal,rimls,apss,rbf,csrbf,mpu,poisson
 [ -x "$mlsurf" ] || { echo "build the CLI first: cmake --build $build --target mlsurf_cli" >&2; exit 1; }
 [ -d "$data" ] || { echo "no $data: the shared meshes are needed" >&2; exit 1; }
 mkdir -p "$out"

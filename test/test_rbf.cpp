@@ -1,9 +1,11 @@
 // The global RBF: it interpolates its centres, reproduces its polynomial,
 // its greedy fit reaches the accuracy with fewer centres than constraints,
-// and its meshes lie on the analytic surfaces and are closed.
+// and its meshes lie on the analytic surfaces and are closed; the compactly
+// supported RBF interpolates every point.
 #include <mlsurf/constraints.h>
 #include <mlsurf/error.h>
 #include <mlsurf/io.h>
+#include <mlsurf/mls_implicit_function.h>
 #include <mlsurf/reconstruct.h>
 #include <mlsurf/rbf.h>
 #include <mlsurf/shapes.h>
@@ -140,6 +142,65 @@ TEST(Rbf, AssignmentFilesClosedAndManifold) {
   for (const char* name : {"sphere.off", "cat.off", "luigi.off", "bunny-1000.off", "hound.off"}) {
     MLSURF_REQUIRE_DATA(path, std::string("assignment/") + name);
     const Reconstruction r = reconstruct_rbf(read_points(path));
+    EXPECT_TRUE(r.report.topology.watertight()) << name << ": " << r.report.topology.summary();
+  }
+}
+
+// The compactly supported RBF interpolates every point: f(pⱼ) = 0 to the
+// solve's precision, with plain and with adaptive radii.
+TEST(Csrbf, InterpolatesEveryPoint) {
+  const auto torus = make_torus();
+  const Point_cloud cloud = sample_shape(*torus, {3000, 74});
+  for (bool adaptive : {false, true}) {
+    Mls_options o;
+    o.method = Mls_options::Method::csrbf;
+    o.adaptive_radius = adaptive;
+    o.cap_holes = false;  // the fit itself: no cap, no far-field prior
+    o.far_field_weight = 0;
+    const Mls_implicit_function_3 f(cloud, o);
+    EXPECT_GT(f.csrbf_iterations(), 0);
+    double worst = 0;
+    for (const Point& p : cloud.points) worst = std::max(worst, std::abs(f(p)));
+    EXPECT_LT(worst, 1e-4 * f.mean_spacing()) << (adaptive ? "adaptive" : "plain");
+    // Off the surface it has the sign of the side.
+    const Point outside(1.4 + 0.3 * f.mean_spacing(), 0, 0), inside(1.4 - 0.3 * f.mean_spacing(), 0, 0);
+    EXPECT_GT(f(outside), 0);
+    EXPECT_LT(f(inside), 0);
+  }
+}
+
+TEST(Csrbf, GradientMatchesFiniteDifferences) {
+  const auto sphere = make_sphere();
+  Mls_options o;
+  o.method = Mls_options::Method::csrbf;
+  o.cap_holes = false;
+  const Mls_implicit_function_3 f(sample_shape(*sphere, {2000, 75}), o);
+  const double e = 1e-6;
+  for (const Point& x : {Point(0, 0, 1.01), Point(0.6, 0.6, 0.53), Point(-0.7, 0.1, -0.7)}) {
+    const Vector g = f.gradient(x);
+    const double fd[3] = {(f(x + Vector(e, 0, 0)) - f(x - Vector(e, 0, 0))) / (2 * e),
+                          (f(x + Vector(0, e, 0)) - f(x - Vector(0, e, 0))) / (2 * e),
+                          (f(x + Vector(0, 0, e)) - f(x - Vector(0, 0, e))) / (2 * e)};
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(g[k], fd[k], 1e-5) << k;
+  }
+}
+
+TEST(Csrbf, MeshesLieOnTheSphereAndTorusAndTheAssignmentFilesClose) {
+  for (const char* name : {"sphere", "torus"}) {
+    const auto shape = make_shape(name);
+    Reconstruction_options o;
+    o.mls.method = Mls_options::Method::csrbf;
+    const Reconstruction r = reconstruct_surface(sample_shape(*shape, {5000, 76}), o);
+    EXPECT_TRUE(r.report.topology.watertight()) << name;
+    EXPECT_EQ(r.report.topology.genus(), std::string(name) == "torus" ? 1 : 0) << name;
+    EXPECT_EQ(r.report.topology.components, 1u) << name;
+    EXPECT_LT(test::mean_error(r.mesh, *shape), 0.05 * r.report.mean_spacing) << name;
+  }
+  for (const char* name : {"sphere.off", "cat.off", "luigi.off", "bunny-1000.off", "hound.off"}) {
+    MLSURF_REQUIRE_DATA(path, std::string("assignment/") + name);
+    Reconstruction_options o;
+    o.mls.method = Mls_options::Method::csrbf;
+    const Reconstruction r = reconstruct_surface(read_points(path), o);
     EXPECT_TRUE(r.report.topology.watertight()) << name << ": " << r.report.topology.summary();
   }
 }

@@ -29,6 +29,11 @@ struct Mls_options {
     /// Carr et al. 2001: one global RBF (Rbf_interpolant) through the
     /// constraints of Constraint_set, with greedy centres (`rbf`).
     rbf,
+    /// A compactly supported RBF (Ohtake, Belyaev, Seidel 2003, with the
+    /// points' tangent planes as local bases): f = Σ wᵢ(x)((x − pᵢ)·nᵢ + λᵢ)
+    /// / Σ wᵢ(x) with the weight's Wendland function, λ from the sparse
+    /// system f(pⱼ) = 0, so f interpolates every point.
+    csrbf,
     /// Ohtake et al. 2003: multi-level partition of unity (Mpu_function),
     /// local quadrics over an octree blended with Wendland weights (`mpu`).
     mpu,
@@ -278,6 +283,10 @@ class Mls_implicit_function_3 {
   const Rbf_interpolant* rbf() const;
   /// Method::mpu's blend of local fits (else null).
   const Mpu_function* mpu() const;
+  /// Method::csrbf's solve: conjugate-gradient iterations and the relative
+  /// residual it reached (0, 0 for the other methods).
+  int csrbf_iterations() const;
+  double csrbf_residual() const;
 
  private:
   Mls_implicit_function_3(const Point_cloud& cloud, std::unique_ptr<Constraint_set> given,

@@ -89,6 +89,9 @@ struct Reconstruction_report {
   std::size_t mpu_cells = 0;
   double mpu_error = 0, mpu_tolerance = 0;
   int mpu_depth = 0;
+  /// Method csrbf: the solve's iterations and relative residual.
+  int csrbf_iterations = 0;
+  double csrbf_residual = 0;
   double mean_spacing = 0, diagonal = 0, radius = 0, support = 0;
   double hole_margin = 0;             ///< δ of the hole cap; 0 when it is off
   std::array<int, 3> grid_cells{0, 0, 0};

@@ -66,6 +66,9 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
       std::printf("rbf:         %zu centres after %d fits, largest residual %g (%s %g)\n", r.rbf_centres,
                   r.rbf_rounds, r.rbf_residual, r.rbf_residual <= r.rbf_accuracy ? "within the accuracy" : "above the accuracy",
                   r.rbf_accuracy);
+    if (r.csrbf_iterations)
+      std::printf("csrbf:       %d conjugate-gradient iterations, relative residual %.2g\n", r.csrbf_iterations,
+                  r.csrbf_residual);
     if (r.mpu_cells)
       std::printf("mpu:         %zu cells to depth %d, largest fitting error %g (tolerance %g)\n", r.mpu_cells,
                   r.mpu_depth, r.mpu_error, r.mpu_tolerance);

@@ -23,8 +23,8 @@ namespace mlsurf::viewer {
 
 namespace {
 
-const char* method_labels[] = {"auto", "constraint", "normal", "imls", "rimls", "apss", "rbf", "mpu", "poisson"};
-constexpr int method_count = 9;
+const char* method_labels[] = {"auto", "constraint", "normal", "imls", "rimls", "apss", "rbf", "csrbf", "mpu", "poisson"};
+constexpr int method_count = 10;
 
 int method_index(const std::string& label) {
   for (int i = 0; i < method_count; ++i)

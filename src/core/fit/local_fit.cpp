@@ -143,7 +143,8 @@ double Mls_implicit_function_3::State::fitted(const Point& x, const Candidate_si
   gather(x, candidates, nb);
   if (nb.count == 0) return far_field(x, gradient);
   using Method = Mls_options::Method;
-  const bool polynomial = options.method != Method::rimls && options.method != Method::apss && !rbf && !mpu;
+  const bool polynomial = options.method == Method::constraint || options.method == Method::normal ||
+                          options.method == Method::imls;
   // The polynomial fits' sums once, at the fitted degree: the total weight
   // W is their first (the same bits as weight_sum()), and a fallback to a
   // lower degree reads its own sums among them.
@@ -172,6 +173,10 @@ double Mls_implicit_function_3::State::fitted(const Point& x, const Candidate_si
       if (rbf) value = rbf->value(x, gradient ? &g_global : nullptr);
       else if (!mpu->evaluate(x, value, gradient ? &g_global : nullptr)) return far_field(x, gradient);
       if (gradient) *gradient = g_global;
+    } else if (options.method == Method::csrbf) {
+      Vector g_csrbf;
+      if (!csrbf_value(candidates, nb, value, gradient ? &g_csrbf : nullptr)) return far_field(x, gradient);
+      if (gradient) *gradient = g_csrbf;
     } else if (options.method == Method::apss) {
       if (!internal::apss(nb, support, value)) return far_field(x, gradient);
       if (gradient) *gradient = apss_gradient(x, candidates);

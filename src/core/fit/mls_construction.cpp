@@ -211,6 +211,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
       state->sites.push_back({p.x(), p.y(), p.z(), 0, n.x(), n.y(), n.z(), h, CGAL::square(h * factor)});
     }
   }
+  if (state->options.method == Mls_options::Method::csrbf) state->solve_csrbf();
   state->zero_sites_are_points = !given_constraints;
   state->smallest_support = *std::min_element(point_radius.begin(), point_radius.end()) * factor;
   state->typical_weight = state->typical_weight_sum();

@@ -209,6 +209,8 @@ std::size_t Mls_implicit_function_3::site_count() const { return state_->sites.s
 const Constraint_set* Mls_implicit_function_3::constraints() const { return state_->constraints.get(); }
 const Rbf_interpolant* Mls_implicit_function_3::rbf() const { return state_->rbf.get(); }
 const Mpu_function* Mls_implicit_function_3::mpu() const { return state_->mpu.get(); }
+int Mls_implicit_function_3::csrbf_iterations() const { return state_->csrbf_iterations; }
+double Mls_implicit_function_3::csrbf_residual() const { return state_->csrbf_residual; }
 
 }  // namespace mlsurf
 

@@ -42,8 +42,9 @@ Mls_options::Method Mls_options::parse_method(const std::string& name) {
   if (name == "apss") return Method::apss;
   if (name == "rbf") return Method::rbf;
   if (name == "mpu") return Method::mpu;
+  if (name == "csrbf") return Method::csrbf;
   if (name == "auto") return Method::automatic;
-  throw Error("unknown method '" + name + "'; use auto, constraint, normal, imls, rimls, apss, rbf or mpu");
+  throw Error("unknown method '" + name + "'; use auto, constraint, normal, imls, rimls, apss, rbf, csrbf or mpu");
 }
 
 const char* Mls_options::method_name(Method method) {
@@ -55,6 +56,7 @@ const char* Mls_options::method_name(Method method) {
     case Method::apss: return "apss";
     case Method::rbf: return "rbf";
     case Method::mpu: return "mpu";
+    case Method::csrbf: return "csrbf";
     case Method::automatic: return "auto";
   }
   return "?";

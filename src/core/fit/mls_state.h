@@ -26,6 +26,10 @@ struct Mls_implicit_function_3::State {
   std::unique_ptr<Constraint_set> constraints;  // constraint and rbf methods only
   std::unique_ptr<Rbf_interpolant> rbf;         // rbf method only: the fit, everywhere in support
   std::unique_ptr<Mpu_function> mpu;            // mpu method only: the fit, within the support
+  // csrbf method only: each site's d holds its coefficient λ (point sites'
+  // values are otherwise unused), and the solve's iterations and residual.
+  int csrbf_iterations = 0;
+  double csrbf_residual = 0;
   std::unique_ptr<internal::Cell_index> site_index;  // over `sites`, in its order
   internal::Site_array sites;
   static constexpr std::size_t far_field_neighbours = 8;
@@ -99,6 +103,11 @@ struct Mls_implicit_function_3::State {
   void gather(const Point& x, const internal::Candidate_sites& candidates, internal::Support_sites& nb) const;
   // The weighted fit at x (or the far field where it is ill-posed).
   double fitted(const Point& x, const internal::Candidate_sites& candidates, internal::Support_sites& nb, Vector* gradient) const;
+  // The compactly supported RBF (csrbf.cpp): the coefficients into the
+  // sites' d, and f from the sites in support (false where there are none).
+  void solve_csrbf();
+  bool csrbf_value(const internal::Candidate_sites& candidates, const internal::Support_sites& nb, double& value,
+                   Vector* gradient) const;
   // APSS's gradient, by central differences over the same candidate sites.
   Vector apss_gradient(const Point& x, const internal::Candidate_sites& candidates) const;
 

@@ -47,7 +47,8 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"rbf_residual\": " << rbf_residual << ",\n  \"rbf_accuracy\": " << rbf_accuracy
     << ",\n  \"rbf_rounds\": " << rbf_rounds << ",\n  \"mpu_cells\": " << mpu_cells
     << ",\n  \"mpu_error\": " << mpu_error << ",\n  \"mpu_tolerance\": " << mpu_tolerance
-    << ",\n  \"mpu_depth\": " << mpu_depth << ",\n  \"mean_spacing\": " << mean_spacing
+    << ",\n  \"mpu_depth\": " << mpu_depth << ",\n  \"csrbf_iterations\": " << csrbf_iterations
+    << ",\n  \"csrbf_residual\": " << csrbf_residual << ",\n  \"mean_spacing\": " << mean_spacing
     << ",\n  \"diagonal\": " << diagonal << ",\n  \"radius\": " << radius << ",\n  \"support\": " << support
     << ",\n  \"hole_margin\": " << hole_margin
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
@@ -209,6 +210,8 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
     report.rbf_accuracy = rbf->accuracy();
     report.rbf_rounds = rbf->rounds();
   }
+  report.csrbf_iterations = function->csrbf_iterations();
+  report.csrbf_residual = function->csrbf_residual();
   if (const Mpu_function* mpu = function->mpu()) {
     report.mpu_cells = mpu->cell_count();
     report.mpu_error = mpu->max_error();
