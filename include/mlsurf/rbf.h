@@ -28,8 +28,8 @@ struct Rbf_options {
   Relative_length accuracy{Relative_length::Unit::spacing, 0.1};
   /// Centres of the first fit, an even subset of the constraints.
   std::size_t initial_centres = 600;
-  /// At most this many centres: the dense solve costs n³/3 and n² doubles
-  /// (4000: about 10 s and 128 MiB on two cores). The fit ends there with
+  /// At most this many centres: the dense solve costs n³/3 operations and
+  /// 2n² doubles (4000: a few seconds and 256 MiB on two cores). The fit ends there with
   /// the accuracy it reached (Rbf_interpolant::max_residual()).
   std::size_t max_centres = 4000;
 

@@ -128,13 +128,13 @@ void Rbf_interpolant::State::fit(const std::vector<Eigen::Vector3d>& centres, co
     if (!(std::abs(R(k, k)) > 1e-10 * std::abs(R(0, 0))))
       throw Error("the RBF's centres lie on a plane; a degree-1 polynomial is not determined by them");
   const Eigen::Map<const Eigen::VectorXd> d(values.data(), n);
-  // B = QᵀAQ; its trailing block is Q₂ᵀAQ₂.
-  Eigen::MatrixXd B = qr.householderQ().adjoint() * A;
-  B = B * qr.householderQ();
+  // A becomes QᵀAQ in place; its trailing block is Q₂ᵀAQ₂.
+  A.applyOnTheLeft(qr.householderQ().adjoint());
+  A.applyOnTheRight(qr.householderQ());
   const double sign = definite_sign(options.kernel);
   const Eigen::VectorXd e = qr.householderQ().adjoint() * d;
-  Eigen::MatrixXd K = sign * B.bottomRightCorner(m, m);
-  B.resize(0, 0);
+  Eigen::MatrixXd K = sign * A.bottomRightCorner(m, m);
+  A.resize(0, 0);
   Eigen::VectorXd mu;
   Eigen::LLT<Eigen::MatrixXd> llt(K);
   if (llt.info() == Eigen::Success) {
@@ -144,18 +144,25 @@ void Rbf_interpolant::State::fit(const std::vector<Eigen::Vector3d>& centres, co
     if (ldlt.info() != Eigen::Success) throw Error("the RBF system is singular: centres too close together");
     mu = ldlt.solve(sign * e.tail(m));
   }
+  K.resize(0, 0);
   Eigen::VectorXd padded = Eigen::VectorXd::Zero(n);
   padded.tail(m) = mu;
   const Eigen::VectorXd l = qr.householderQ() * padded;  // λ = Q₂μ
-  // R c = Q₁ᵀ(d − Aλ).
-  const Eigen::VectorXd rest = qr.householderQ().adjoint() * (d - A * l);
-  const Eigen::Vector4d c = R.triangularView<Eigen::Upper>().solve(rest.head(4));
-  if (!l.allFinite() || !c.allFinite()) throw Error("the RBF fit is not finite: centres too close together");
   cx.resize(std::size_t(n)), cy.resize(std::size_t(n)), cz.resize(std::size_t(n)), lambda.resize(std::size_t(n));
   for (Eigen::Index i = 0; i < n; ++i) {
     cx[std::size_t(i)] = centres[i].x(), cy[std::size_t(i)] = centres[i].y(), cz[std::size_t(i)] = centres[i].z();
     lambda[std::size_t(i)] = l[i];
   }
+  // R c = Q₁ᵀ(d − Aλ), Aλ summed afresh (A is gone: two n × n matrices
+  // at most, not three).
+  Eigen::VectorXd rest(n);
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index i = 0; i < n; ++i)
+    rest[i] = d[i] - kernel_sum(options.kernel, cx.data(), cy.data(), cz.data(), lambda.data(), lambda.size(),
+                                centres[i].data(), nullptr);
+  rest = qr.householderQ().adjoint() * rest;
+  const Eigen::Vector4d c = R.triangularView<Eigen::Upper>().solve(rest.head(4));
+  if (!l.allFinite() || !c.allFinite()) throw Error("the RBF fit is not finite: centres too close together");
   for (int k = 0; k < 4; ++k) polynomial[k] = c[k];
 }
 
