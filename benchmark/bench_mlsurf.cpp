@@ -1,6 +1,6 @@
 // Micro-benchmarks: kd-tree queries, the noise estimate, the outlier screen,
 // normal orientation, MLS evaluations per method and degree on hound.off,
-// and marching cubes.
+// the fits that solve a system (RBF, csrbf, MPU), and marching cubes.
 // Run: build/benchmark/bench_mlsurf
 #include <mlsurf/io.h>
 #include <mlsurf/marching_cubes.h>
@@ -119,10 +119,11 @@ BENCHMARK(BM_estimate_normals)
     ->Iterations(1);
 
 // The options of a benchmark's args: method (0 constraint, 1 normal, 2 imls,
-// 3 rimls, 4 apss), degree; and its label.
+// 3 rimls, 4 apss, 5 rbf, 6 csrbf, 7 mpu), degree; and its label.
 Mls_options benchmark_options(const benchmark::State& state) {
   using Method = Mls_options::Method;
-  const Method methods[] = {Method::constraint, Method::normal, Method::imls, Method::rimls, Method::apss};
+  const Method methods[] = {Method::constraint, Method::normal, Method::imls, Method::rimls,
+                            Method::apss,       Method::rbf,    Method::csrbf, Method::mpu};
   Mls_options o;
   o.method = methods[state.range(0)];
   o.degree = int(state.range(1));
@@ -135,7 +136,7 @@ std::string benchmark_label(const benchmark::State& state, const Mls_options& o)
 }
 
 // One evaluation of f (through operator()) per iteration; args: method
-// (0 constraint, 1 normal, 2 imls, 3 rimls, 4 apss), degree.
+// and degree as benchmark_options() reads them.
 void BM_mls_evaluate(benchmark::State& state) {
   const Mls_options o = benchmark_options(state);
   const Mls_implicit_function_3 f(input(), o);
@@ -150,7 +151,30 @@ BENCHMARK(BM_mls_evaluate)
     ->Args({2, 0})
     ->Args({3, 0})
     ->Args({4, 0})
+    ->Args({5, 0})
+    ->Args({6, 0})
+    ->Args({7, 0})
     ->Unit(benchmark::kMicrosecond);
+
+// Building the function, where the methods that solve a system do their
+// work: args method (as benchmark_options(), 5 rbf, 6 csrbf, 7 mpu, or 0
+// constraint MLS for the ratio), torus sample size.
+void BM_fit(benchmark::State& state) {
+  const Point_cloud cloud = sample_shape(*make_torus(), {std::size_t(state.range(1)), 1});
+  Mls_options o = benchmark_options(state);
+  o.degree = -1;  // the method's own
+  for (auto _ : state) {
+    const Mls_implicit_function_3 f(cloud, o);
+    benchmark::DoNotOptimize(f.radius());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(1));
+  state.SetLabel(Mls_options::method_name(o.method));
+}
+BENCHMARK(BM_fit)
+    ->ArgsProduct({{0, 5, 6, 7}, {10000, 30000}})
+    ->ArgNames({"method", "points"})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 // Evaluations as the grid makes them: one brick of 8³ nodes, one cell per
 // mean spacing, around an input point, through evaluate_cluster() (one
