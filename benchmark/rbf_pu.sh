@@ -6,8 +6,7 @@
 #   for, and Chamfer-L1 / F@1% against the mesh;
 # - mpu beside the default (constraint MLS) on the 1M-point sample, side
 #   by side, alternating, the median of three runs each: time and memory
-#   and their ratios; then csrbf on the same file, one run (it takes three
-#   minutes).
+#   and their ratios; then csrbf on the same file, one run.
 #
 #   benchmark/rbf_pu.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail

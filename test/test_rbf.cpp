@@ -147,21 +147,24 @@ TEST(Rbf, AssignmentFilesClosedAndManifold) {
 }
 
 // The compactly supported RBF interpolates every point: f(pⱼ) = 0 to the
-// solve's precision, with plain and with adaptive radii.
+// solve's precision without regularisation, with plain and with adaptive
+// radii, and within a hundredth of a spacing with the default μ.
 TEST(Csrbf, InterpolatesEveryPoint) {
   const auto torus = make_torus();
   const Point_cloud cloud = sample_shape(*torus, {3000, 74});
+  for (double mu : {0.0, Mls_options().csrbf_regularisation})
   for (bool adaptive : {false, true}) {
     Mls_options o;
     o.method = Mls_options::Method::csrbf;
     o.adaptive_radius = adaptive;
+    o.csrbf_regularisation = mu;
     o.cap_holes = false;  // the fit itself: no cap, no far-field prior
     o.far_field_weight = 0;
     const Mls_implicit_function_3 f(cloud, o);
     EXPECT_GT(f.csrbf_iterations(), 0);
     double worst = 0;
     for (const Point& p : cloud.points) worst = std::max(worst, std::abs(f(p)));
-    EXPECT_LT(worst, 1e-4 * f.mean_spacing()) << (adaptive ? "adaptive" : "plain");
+    EXPECT_LT(worst, (mu == 0 ? 1e-4 : 1e-2) * f.mean_spacing()) << (adaptive ? "adaptive" : "plain") << " mu " << mu;
     // Off the surface it has the sign of the side.
     const Point outside(1.4 + 0.3 * f.mean_spacing(), 0, 0), inside(1.4 - 0.3 * f.mean_spacing(), 0, 0);
     EXPECT_GT(f(outside), 0);

@@ -18,7 +18,8 @@ using internal::Support_sites;
 // f(x) = Σᵢ wᵢ(x) (gᵢ(x) + λᵢ), gᵢ(x) = (x − pᵢ)·nᵢ: row j of the system
 // f(pⱼ) = 0 is Σᵢ wᵢ(pⱼ) λᵢ = −Σᵢ wᵢ(pⱼ) gᵢ(pⱼ). The rows come from the
 // same gather the evaluation uses, so f at a point is what the solve made
-// it. With one radius for every site the matrix is symmetric and, for the
+// it. μ = Mls_options::csrbf_regularisation on the diagonal (w(0) = 1)
+// bounds the condition where two points nearly coincide. With one radius for every site the matrix is symmetric and, for the
 // Wendland weight, positive definite: conjugate gradients, preconditioned
 // by an incomplete Cholesky factor (on luigi.off 35 iterations against 374
 // with the diagonal; hound.off, whose shells overlap, converged only with
@@ -58,6 +59,7 @@ void Mls_implicit_function_3::State::solve_csrbf() {
     triplets.reserve(entries);
     for (std::size_t j = 0; j < n; ++j) {
       for (const auto& [i, w] : rows[j]) triplets.emplace_back(int(j), i, w);
+      triplets.emplace_back(int(j), int(j), options.csrbf_regularisation);
       std::vector<std::pair<int, double>>().swap(rows[j]);
     }
     A.setFromTriplets(triplets.begin(), triplets.end());

@@ -32,6 +32,8 @@ void Mls_options::validate() const {
     throw Error("the noise radius must be zero (off) or positive");
   if (method == Method::rbf) rbf.validate();
   if (method == Method::mpu) mpu.validate();
+  if (!(csrbf_regularisation >= 0) || !std::isfinite(csrbf_regularisation))
+    throw Error("the csrbf regularisation must be zero (exact interpolation) or positive");
 }
 
 Mls_options::Method Mls_options::parse_method(const std::string& name) {
