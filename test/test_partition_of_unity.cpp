@@ -59,13 +59,33 @@ TEST(PartitionOfUnity, ReproducesAPlane) {
   EXPECT_LT(f.max_error(), 1e-9);
 }
 
-TEST(PartitionOfUnity, SplitsUntilTheSphereIsFittedToItsTolerance) {
-  const auto sphere = make_sphere();
-  const Point_cloud cloud = sample_shape(*sphere, {20000, 82});
+TEST(PartitionOfUnity, ReproducesASphereQuadric) {
+  // The general quadric through points and normals of a sphere is
+  // (‖x − c‖² − r²)/(2r) in every cell, so the blend is that too.
+  const auto sphere = make_sphere(1.0);
+  const Point_cloud cloud = sample_shape(*sphere, {5000, 86});
+  const Mpu_function f = fit(cloud, 1e-6, 0.1);
+  EXPECT_LT(f.max_error(), 1e-9);
+  std::mt19937 rng(87);
+  std::normal_distribution<double> g(0, 1);
+  std::uniform_real_distribution<double> offset(-0.08, 0.08);
+  for (int i = 0; i < 200; ++i) {
+    Vector d(g(rng), g(rng), g(rng));
+    d = d / std::sqrt(d.squared_length());
+    const Point x = CGAL::ORIGIN + (1 + offset(rng)) * d;
+    double value;
+    ASSERT_TRUE(f.evaluate(x, value));
+    EXPECT_NEAR(value, ((x - CGAL::ORIGIN).squared_length() - 1) / 2, 1e-9);
+  }
+}
+
+TEST(PartitionOfUnity, SplitsUntilTheTorusIsFittedToItsTolerance) {
+  const auto torus = make_torus();
+  const Point_cloud cloud = sample_shape(*torus, {20000, 82});
   for (double tolerance : {1e-3, 1e-4}) {
     const Mpu_function f = fit(cloud, tolerance, 0.1);
-    // The sphere's quadric is no height function of degree 2 over a plane,
-    // so the cells must shrink: deeper for the finer tolerance.
+    // A torus is no quadric, so the cells must shrink: deeper for the
+    // finer tolerance.
     EXPECT_GT(f.depth(), 1);
     double worst = 0;
     for (const Point& p : cloud.points) {

@@ -31,7 +31,9 @@ struct Mpu_options {
 ///
 /// Each cell fits, in its ball, a quadratic height function over the plane
 /// of the points' weighted mean normal (Ohtake's bivariate quadric): Q(x) =
-/// (x − o)·n − h(u, v), negative inside. A cell splits while the fit is
+/// (x − o)·n − h(u, v), negative inside; where that misses the tolerance,
+/// a general quadric through the points and along their normals that
+/// meets it and fits a hundred times better (a sphere, a cylinder). A cell splits while the fit is
 /// farther than the tolerance from one of its points or its normals point
 /// more than 90° apart (two sheets, or a crease), down to max_depth; at
 /// that depth it keeps the fit it has. Cells whose ball lies farther than

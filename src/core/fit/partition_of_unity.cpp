@@ -35,14 +35,28 @@ double wendland(double t, double* slope) {
   return s3 * s * (4 * t + 1);
 }
 
-// A cell's local fit: Q(x) = (x − o)·n − h(u, v), (u, v) = ((x − o)·e₁,
-// (x − o)·e₂)/R and h = c₀ + c₁u + c₂v + c₃u² + c₄uv + c₅v².
+// A cell's local fit. The bivariate quadric: Q(x) = (x − o)·n − h(u, v),
+// (u, v) = ((x − o)·e₁, (x − o)·e₂)/R and h = c₀ + c₁u + c₂v + c₃u² +
+// c₄uv + c₅v². The general quadric (`general`): Q(x) = R q(d), d = (x −
+// o)/R, q = c₀ + c₁dx + c₂dy + c₃dz + c₄dx² + c₅dy² + c₆dz² + c₇dxdy +
+// c₈dxdz + c₉dydz, fitted to q(pᵢ) = 0 and ∇q(pᵢ) = nᵢ, which a sphere or
+// a cylinder meets exactly.
 struct Local_fit {
   Eigen::Vector3d o, n, e1, e2;
-  double c[6] = {0, 0, 0, 0, 0, 0};
+  double c[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   double R = 1;
+  bool general = false;
 
   double value(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {
+    if (general) {
+      const Eigen::Vector3d d = (x - o) / R;
+      if (gradient)
+        *gradient = Eigen::Vector3d(c[1] + 2 * c[4] * d.x() + c[7] * d.y() + c[8] * d.z(),
+                                    c[2] + 2 * c[5] * d.y() + c[7] * d.x() + c[9] * d.z(),
+                                    c[3] + 2 * c[6] * d.z() + c[8] * d.x() + c[9] * d.y());
+      return R * (c[0] + c[1] * d.x() + c[2] * d.y() + c[3] * d.z() + c[4] * d.x() * d.x() + c[5] * d.y() * d.y() +
+                  c[6] * d.z() * d.z() + c[7] * d.x() * d.y() + c[8] * d.x() * d.z() + c[9] * d.y() * d.z());
+    }
     const Eigen::Vector3d d = x - o;
     const double u = d.dot(e1) / R, v = d.dot(e2) / R;
     const double h = c[0] + c[1] * u + c[2] * v + c[3] * u * u + c[4] * u * v + c[5] * v * v;
@@ -53,6 +67,47 @@ struct Local_fit {
     return d.dot(n) - h;
   }
 };
+
+// The largest Taubin distance |Q|/‖∇Q‖ of `fit` at the points `near`.
+double fitting_error(const Local_fit& fit, const Point_index& index, const std::vector<std::size_t>& near) {
+  double error = 0;
+  for (std::size_t i : near) {
+    Eigen::Vector3d g;
+    const double q = fit.value(vec(index.point(i)), &g);
+    error = std::max(error, std::abs(q) / std::max(g.norm(), 1e-12));
+  }
+  return error;
+}
+
+// The general quadric through the points and along their normals, with
+// weights w; false where the system is singular.
+bool fit_general_quadric(const Point_index& index, const std::vector<Vector>& normals,
+                         const std::vector<std::size_t>& near, const std::vector<double>& w, Local_fit& fit) {
+  Eigen::Matrix<double, 10, 10> M = Eigen::Matrix<double, 10, 10>::Zero();
+  Eigen::Matrix<double, 10, 1> rhs = Eigen::Matrix<double, 10, 1>::Zero();
+  for (std::size_t q = 0; q < near.size(); ++q) {
+    const Eigen::Vector3d d = (vec(index.point(near[q])) - fit.o) / fit.R, n = vec(normals[near[q]]);
+    // The value row and the three gradient rows.
+    const double rows[4][10] = {
+        {1, d.x(), d.y(), d.z(), d.x() * d.x(), d.y() * d.y(), d.z() * d.z(), d.x() * d.y(), d.x() * d.z(), d.y() * d.z()},
+        {0, 1, 0, 0, 2 * d.x(), 0, 0, d.y(), d.z(), 0},
+        {0, 0, 1, 0, 0, 2 * d.y(), 0, d.x(), 0, d.z()},
+        {0, 0, 0, 1, 0, 0, 2 * d.z(), 0, d.x(), d.y()}};
+    const double targets[4] = {0, n.x(), n.y(), n.z()};
+    for (int r = 0; r < 4; ++r)
+      for (int i = 0; i < 10; ++i) {
+        rhs[i] += w[q] * rows[r][i] * targets[r];
+        for (int j = 0; j <= i; ++j) M(i, j) += w[q] * rows[r][i] * rows[r][j];
+      }
+  }
+  internal::Small_ldlt<10> ldlt;
+  if (!ldlt.factor(M, 1e-12)) return false;
+  const Eigen::Matrix<double, 10, 1> x = ldlt.solve(rhs);
+  if (!x.allFinite()) return false;
+  for (int i = 0; i < 10; ++i) fit.c[i] = x[i];
+  fit.general = true;
+  return true;
+}
 
 }  // namespace
 
@@ -199,11 +254,15 @@ Cell_result fit_cell(const Point_index& index, const std::vector<Vector>& normal
     for (double& coefficient : fit.c) coefficient = 0;
     fit.c[0] = rhs[0] / M(0, 0);
   }
-  // Taubin's distance |Q|/‖∇Q‖ at every point of the ball.
-  for (std::size_t i : near) {
-    Eigen::Vector3d g;
-    const double q = fit.value(vec(index.point(i)), &g);
-    result.error = std::max(result.error, std::abs(q) / std::max(g.norm(), 1e-12));
+  result.error = fitting_error(fit, index, near);
+  // Where the height function does not fit one sheet, the general quadric
+  // may: it keeps a sphere or a cylinder whole instead of splitting it.
+  if (consistent && result.error > tolerance && near.size() >= 10) {
+    Local_fit general = fit;
+    if (fit_general_quadric(index, normals, near, w, general)) {
+      const double error = fitting_error(general, index, near);
+      if (error <= tolerance && error < 0.01 * result.error) fit = general, result.error = error;
+    }
   }
   result.split = !grown && depth < options.max_depth && (!consistent || result.error > tolerance);
   result.fitted = !result.split;
