@@ -1,5 +1,6 @@
 // mlsurf: multi-level partition of unity implicits (Ohtake et al. 2003).
 #pragma once
+#include <mlsurf/point_index.h>
 #include <mlsurf/types.h>
 #include <mlsurf/weights.h>
 
@@ -47,6 +48,10 @@ class Mpu_function {
   /// splitting where they average the noise rather than fit it.
   /// \throws Error on fewer than min_points points, or a size mismatch.
   Mpu_function(const std::vector<Point>& points, const std::vector<Vector>& normals, const Mpu_options& options,
+               double spacing, double diagonal, double reach, double noise = 0);
+  /// The same over an index of the points one already has (normals in its
+  /// points' order); the index is used during construction only.
+  Mpu_function(const Point_index& index, const std::vector<Vector>& normals, const Mpu_options& options,
                double spacing, double diagonal, double reach, double noise = 0);
   ~Mpu_function();
   Mpu_function(Mpu_function&&) noexcept;

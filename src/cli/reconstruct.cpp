@@ -57,7 +57,9 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
         std::printf("noise:       none found (the scatter grows %.2fx from 24 to 96 neighbours: the shape's)\n",
                     r.noise_growth);
     }
-    std::printf("function:    %s MLS%s, %zu sites", r.method.c_str(), r.automatic_method ? " (auto)" : "", r.constraints);
+    const bool mls = r.method != "rbf" && r.method != "csrbf" && r.method != "mpu";
+    std::printf("function:    %s%s%s, %zu sites", r.method.c_str(), mls ? " MLS" : "", r.automatic_method ? " (auto)" : "",
+                r.constraints);
     if (r.dropped_offsets) std::printf(" (%zu points kept no offsets)", r.dropped_offsets);
     std::printf(", radius %g, support %g", r.radius, r.support);
     if (r.hole_margin > 0) std::printf(", holes capped beyond %g", r.hole_margin);

@@ -64,49 +64,42 @@ void Mls_implicit_function_3::State::solve_csrbf() {
     }
     A.setFromTriplets(triplets.begin(), triplets.end());
   }
+  // One solve to a relative residual of 1e-7; the hint says what to change
+  // where it stops short.
   Eigen::VectorXd lambda;
-  const double tolerance = 1e-7;
-  if (!options.adaptive_radius) {
-    const Eigen::SparseMatrix<double, Eigen::ColMajor, int> lower = A.triangularView<Eigen::Lower>();
-    Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::ColMajor, int>, Eigen::Lower,
-                             Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>> cg;
-    cg.setTolerance(tolerance);
-    cg.setMaxIterations(2000);
-    cg.compute(lower);
-    lambda = cg.solve(rhs);
-    csrbf_iterations = int(cg.iterations());
-    csrbf_residual = cg.error();
-    if (cg.info() != Eigen::Success && !(cg.error() < 1e-5))
+  const auto solve = [&](auto& solver, const auto& matrix, const char* hint) {
+    solver.setTolerance(1e-7);
+    solver.setMaxIterations(2000);
+    solver.compute(matrix);
+    lambda = solver.solve(rhs);
+    csrbf_iterations = int(solver.iterations());
+    csrbf_residual = solver.error();
+    if (solver.info() != Eigen::Success && !(solver.error() < 1e-5))
       throw Error("the compactly supported RBF's system did not converge (relative residual " +
-                  std::to_string(cg.error()) + "): a smaller --radius makes it better conditioned");
+                  std::to_string(solver.error()) + "): " + hint);
+  };
+  if (!options.adaptive_radius) {
+    using Lower = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+    Eigen::ConjugateGradient<Lower, Eigen::Lower, Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>> cg;
+    solve(cg, Lower(A.triangularView<Eigen::Lower>()), "a smaller --radius makes it better conditioned");
   } else {
     Eigen::BiCGSTAB<decltype(A)> bicg;
-    bicg.setTolerance(tolerance);
-    bicg.setMaxIterations(2000);
-    bicg.compute(A);
-    lambda = bicg.solve(rhs);
-    csrbf_iterations = int(bicg.iterations());
-    csrbf_residual = bicg.error();
-    if (bicg.info() != Eigen::Success && !(bicg.error() < 1e-5))
-      throw Error("the compactly supported RBF's system did not converge (relative residual " +
-                  std::to_string(bicg.error()) + "); try without --adaptive-radius");
+    solve(bicg, A, "try without --adaptive-radius");
   }
   if (!lambda.allFinite()) throw Error("the compactly supported RBF's solve is not finite");
   for (std::size_t i = 0; i < n; ++i) sites[i].d = lambda[Eigen::Index(i)];
 }
 
-// f and ∇f from the sites in support, normalised by the total weight W
-// (the same zero set; f then reads as a distance near the surface, as the
-// other fits do): f = Σ w (g + λ) / W, ∇f = (Σ [∇w (g + λ) + w n] − f ∇W) / W,
-// ∇w = g_w (x − c) = −s g_w u. False where no site is in support.
-bool Mls_implicit_function_3::State::csrbf_value(const Candidate_sites& candidates, const Support_sites& nb,
-                                                 double& value, Vector* gradient) const {
-  double sum = 0, total = 0, g[3] = {0, 0, 0}, gw[3] = {0, 0, 0};
+// f and ∇f from the sites in support, normalised by their total weight W
+// (the caller's: the same zero set, and f then reads as a distance near the
+// surface, as the other fits do): f = Σ w (g + λ) / W,
+// ∇f = (Σ [∇w (g + λ) + w n] − f ∇W) / W, ∇w = g_w (x − c) = −s g_w u.
+double Mls_implicit_function_3::State::csrbf_value(const Candidate_sites& candidates, const Support_sites& nb,
+                                                   double total, Vector* gradient) const {
+  double sum = 0, g[3] = {0, 0, 0}, gw[3] = {0, 0, 0};
   for (std::size_t q = 0; q < nb.count; ++q) {
-    const double lambda = candidates.d[std::size_t(nb.candidate[q])];
-    const double a = nb.d[q] + lambda;
+    const double a = nb.d[q] + candidates.d[std::size_t(nb.candidate[q])];  // g + λ
     sum += nb.w[q] * a;
-    total += nb.w[q];
     if (gradient)
       for (int k = 0; k < 3; ++k) {
         const double dw = -support * nb.g[q] * nb.u[k][q];
@@ -114,10 +107,9 @@ bool Mls_implicit_function_3::State::csrbf_value(const Candidate_sites& candidat
         gw[k] += dw;
       }
   }
-  if (!(total > 0)) return false;
-  value = sum / total;
+  const double value = sum / total;
   if (gradient) *gradient = Vector((g[0] - value * gw[0]) / total, (g[1] - value * gw[1]) / total, (g[2] - value * gw[2]) / total);
-  return true;
+  return value;
 }
 
 }  // namespace mlsurf

@@ -168,15 +168,13 @@ double Mls_implicit_function_3::State::fitted(const Point& x, const Candidate_si
   }
   if (!polynomial) {
     double value = 0, g[3] = {0, 0, 0};
-    if (rbf || mpu) {
-      Vector g_global;
-      if (rbf) value = rbf->value(x, gradient ? &g_global : nullptr);
-      else if (!mpu->evaluate(x, value, gradient ? &g_global : nullptr)) return far_field(x, gradient);
-      if (gradient) *gradient = g_global;
+    if (rbf) {
+      value = rbf->value(x, gradient);
+    } else if (mpu) {
+      if (!mpu->evaluate(x, value, gradient)) return far_field(x, gradient);
     } else if (options.method == Method::csrbf) {
-      Vector g_csrbf;
-      if (!csrbf_value(candidates, nb, value, gradient ? &g_csrbf : nullptr)) return far_field(x, gradient);
-      if (gradient) *gradient = g_csrbf;
+      if (!(total > 0)) return far_field(x, gradient);  // all weights vanished numerically
+      value = csrbf_value(candidates, nb, total, gradient);
     } else if (options.method == Method::apss) {
       if (!internal::apss(nb, support, value)) return far_field(x, gradient);
       if (gradient) *gradient = apss_gradient(x, candidates);

@@ -199,7 +199,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
     if (given) throw Error("a constraint set is only used by the constraint method");
     // Every other method fits the points themselves, with their normals.
     if (state->options.method == Mls_options::Method::mpu)
-      state->mpu = std::make_unique<Mpu_function>(cloud.points, cloud.normals, options.mpu, state->stats.mean_spacing,
+      state->mpu = std::make_unique<Mpu_function>(state->input, cloud.normals, options.mpu, state->stats.mean_spacing,
                                                   state->stats.diagonal, state->support,
                                                   state->noise.is_noise() ? state->noise.sigma : 0.0);
     state->index_sites(cloud.points);

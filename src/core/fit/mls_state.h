@@ -104,10 +104,10 @@ struct Mls_implicit_function_3::State {
   // The weighted fit at x (or the far field where it is ill-posed).
   double fitted(const Point& x, const internal::Candidate_sites& candidates, internal::Support_sites& nb, Vector* gradient) const;
   // The compactly supported RBF (csrbf.cpp): the coefficients into the
-  // sites' d, and f from the sites in support (false where there are none).
+  // sites' d, and f from the sites in support, whose total weight is `total` > 0.
   void solve_csrbf();
-  bool csrbf_value(const internal::Candidate_sites& candidates, const internal::Support_sites& nb, double& value,
-                   Vector* gradient) const;
+  double csrbf_value(const internal::Candidate_sites& candidates, const internal::Support_sites& nb, double total,
+                     Vector* gradient) const;
   // APSS's gradient, by central differences over the same candidate sites.
   Vector apss_gradient(const Point& x, const internal::Candidate_sites& candidates) const;
 

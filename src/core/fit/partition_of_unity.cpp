@@ -3,6 +3,7 @@
 #include <mlsurf/internal/small_ldlt.h>
 #include <mlsurf/partition_of_unity.h>
 #include <mlsurf/point_index.h>
+#include <mlsurf/weights.h>
 
 #include <Eigen/Dense>
 
@@ -23,17 +24,6 @@ namespace {
 
 Eigen::Vector3d vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Vector3d vec(const Vector& v) { return {v.x(), v.y(), v.z()}; }
-
-// Wendland's (1 − t)⁴(4t + 1) at t = r/R, and its derivative in t.
-double wendland(double t, double* slope) {
-  if (t >= 1) {
-    if (slope) *slope = 0;
-    return 0;
-  }
-  const double s = 1 - t, s3 = s * s * s;
-  if (slope) *slope = -20 * t * s3;
-  return s3 * s * (4 * t + 1);
-}
 
 // A cell's local fit. The bivariate quadric: Q(x) = (x − o)·n − h(u, v),
 // (u, v) = ((x − o)·e₁, (x − o)·e₂)/R and h = c₀ + c₁u + c₂v + c₃u² +
@@ -137,17 +127,17 @@ struct Mpu_function::State {
     }
     if (cell.fit < 0) return;
     const Local_fit& fit = fits[std::size_t(cell.fit)];
-    const double r = (x - cell.centre).norm(), t = r / fit.R;
-    if (t >= 1) return;
-    double slope;
-    const double w = wendland(t, sg ? &slope : nullptr);
+    const double r2 = (x - cell.centre).squaredNorm();
+    if (r2 >= fit.R * fit.R) return;
+    double w, g;
+    wendland_weight(r2, fit.R, w, g);
     Eigen::Vector3d gq;
     const double q = fit.value(x, sg ? &gq : nullptr);
     sw += w, swq += w * q;
     if (sg) {
-      const Eigen::Vector3d gw = r > 0 ? Eigen::Vector3d(slope / (r * fit.R) * (x - cell.centre)) : Eigen::Vector3d::Zero();
-      *sg += gw;                 // Σ∇w
-      *swg += gw * q + w * gq;   // Σ∇(wQ)
+      const Eigen::Vector3d gw = g * (x - cell.centre);  // ∇w
+      *sg += gw;
+      *swg += gw * q + w * gq;  // ∇(wQ)
     }
   }
 };
@@ -194,7 +184,10 @@ Cell_result fit_cell(const Point_index& index, const std::vector<Vector>& normal
   double total = 0;
   std::vector<double> w(near.size());
   for (std::size_t q = 0; q < near.size(); ++q) {
-    w[q] = wendland((vec(index.point(near[q])) - centre).norm() / R, nullptr);
+    const double r2 = (vec(index.point(near[q])) - centre).squaredNorm();
+    double slope;
+    w[q] = 0;
+    if (r2 < R * R) wendland_weight(r2, R, w[q], slope);
     total += w[q];
     mean_normal += w[q] * vec(normals[near[q]]);
     o += w[q] * vec(index.point(near[q]));
@@ -274,7 +267,12 @@ Cell_result fit_cell(const Point_index& index, const std::vector<Vector>& normal
 Mpu_function::Mpu_function(const std::vector<Point>& points, const std::vector<Vector>& normals,
                            const Mpu_options& options, double spacing, double diagonal, double reach,
                            double noise)
+    : Mpu_function(Point_index(points), normals, options, spacing, diagonal, reach, noise) {}
+
+Mpu_function::Mpu_function(const Point_index& index, const std::vector<Vector>& normals, const Mpu_options& options,
+                           double spacing, double diagonal, double reach, double noise)
     : state_(std::make_unique<State>()) {
+  const std::vector<Point>& points = index.points();
   options.validate();
   if (normals.size() != points.size()) throw Error("the MPU needs one normal per point");
   if (points.size() < options.min_points)
@@ -288,7 +286,6 @@ Mpu_function::Mpu_function(const std::vector<Point>& points, const std::vector<V
     s.options.min_points = std::max(s.options.min_points,
                                     std::size_t(std::min(25 * 3.14159265358979 * std::pow(noise / spacing, 2), 400.0)));
   s.reach = reach;
-  const Point_index index(points);
   Eigen::AlignedBox3d box;
   for (const Point& p : points) box.extend(vec(p));
   State::Cell root;
