@@ -60,6 +60,7 @@ TEST(AutomaticMethod, NoisySamplesGetApssWithARadiusThatAveragesTheNoise) {
   Reconstruction_options plain;
   plain.mls.method = Method::constraint;
   plain.mls.noise_radius = 0;
+  plain.wider_radii.clear();  // at that radius alone: wider ones close the handles too
   const Reconstruction constraint = reconstruct_surface(noisy, plain);
   EXPECT_GT(constraint.report.topology.genus(), 1) << constraint.report.topology.summary();
   EXPECT_LT(test::mean_error(automatic.mesh, *torus), test::mean_error(constraint.mesh, *torus));

@@ -310,11 +310,11 @@ TEST(Reconstruct, TheMeshFollowsTheScale) {
 }
 
 TEST(Reconstruct, AssignmentFilesGiveOneClosedManifoldComponent) {
-  // Default parameters, no per-file tuning. Not asserted: luigi's genus, and
-  // hound's, whose mesh is six overlapping shells (body, head, jaw, eyes),
-  // with tunnels where they meet at the default radius (doc/how-it-works.md).
+  // Default parameters, no per-file tuning. Not asserted: luigi's genus.
+  // hound's mesh is six overlapping shells (body, head, jaw, eyes), with
+  // tunnels where they meet at the first radius; the wider ones close them.
   const std::pair<const char*, int> files[] = {{"sphere.off", 0}, {"cat.off", 0},   {"luigi.off", -1},
-                                               {"hound.off", -1}, {"horse.off", 0}, {"bunny-1000.off", 0}};
+                                               {"hound.off", 0},  {"horse.off", 0}, {"bunny-1000.off", 0}};
   for (const auto& [name, genus] : files) {
     MLSURF_REQUIRE_DATA(path, std::string("assignment/") + name);
     const Reconstruction r = reconstruct_surface(read_points(path));
@@ -323,6 +323,41 @@ TEST(Reconstruct, AssignmentFilesGiveOneClosedManifoldComponent) {
     EXPECT_EQ(t.components, 1u) << name << ": " << t.summary();
     if (genus >= 0) EXPECT_EQ(t.genus(), genus) << name << ": " << t.summary();
   }
+}
+
+TEST(Reconstruct, WiderRadiiCloseTheFitsHandlesButNotTheShapes) {
+  // Constraint MLS at the clean-data radius on noise of about 1.6 spacings
+  // grows handles; a wider support averages them away, and the run keeps it.
+  Sample_options noisy;
+  noisy.count = 40000;
+  noisy.noise = 0.005;
+  const Point_cloud cloud = sample_shape(*make_torus(), noisy);
+  Reconstruction_options o;
+  o.mls.method = Mls_options::Method::constraint;
+  o.mls.noise_radius = 0;
+  Reconstruction_options once = o;
+  once.wider_radii.clear();
+  const Reconstruction plain = reconstruct_surface(cloud, once);
+  ASSERT_GT(plain.report.topology.genus(), 1) << plain.report.topology.summary();
+  EXPECT_TRUE(plain.report.radius_trials.empty());
+  const Reconstruction widened = reconstruct_surface(cloud, o);
+  EXPECT_TRUE(widened.report.topology.watertight()) << widened.report.topology.summary();
+  EXPECT_EQ(widened.report.topology.genus(), 1) << widened.report.topology.summary();
+  ASSERT_GE(widened.report.radius_trials.size(), 2u);
+  EXPECT_EQ(widened.report.radius_trials[0].genus, plain.report.topology.genus());
+  EXPECT_DOUBLE_EQ(widened.report.radius_trials[0].radius, plain.report.radius);
+  EXPECT_GT(widened.report.radius, plain.report.radius);
+  EXPECT_EQ(widened.function->radius(), widened.report.radius);
+
+  // A tunnel of the shape two spacings across survives the wider supports:
+  // the first radius is kept after one trial that has as many handles.
+  const Point_cloud narrow = sample_shape(*make_torus(1.0, 0.97), {20000, 3});
+  const Reconstruction kept = reconstruct_surface(narrow);
+  EXPECT_LT(2 * 0.03 / kept.report.mean_spacing, 3.0) << "the hole is this many spacings wide";
+  EXPECT_EQ(kept.report.topology.genus(), 1) << kept.report.topology.summary();
+  ASSERT_EQ(kept.report.radius_trials.size(), 2u);
+  EXPECT_EQ(kept.report.radius_trials[1].genus, 1);
+  EXPECT_DOUBLE_EQ(kept.report.radius, kept.report.radius_trials[0].radius);
 }
 
 TEST(Reconstruct, AssignmentSphereIsCloseToItsOwnMesh) {

@@ -28,6 +28,7 @@ const std::map<std::string, std::string> example_values = {
     {"--normal-method", "jet"},     {"--k", "16"},               {"--orient", "cgal-mst"},
     {"--viewpoint", "1,2,3"},       {"--rbf-kernel", "thin-plate"}, {"--rbf-accuracy", "0.5s"},
     {"--rbf-centres", "1000"},      {"--mpu-tolerance", "0.1s"},
+    {"--wider-radii", "1.5"},
 };
 
 Arguments parse(const std::vector<std::string>& words) {
@@ -79,6 +80,10 @@ TEST(RunOptions, AGivenRadiusOrEpsilonIsUsedAsGiven) {
   EXPECT_EQ(p.reconstruction.mls.noise_radius, 0);
   EXPECT_EQ(p.reconstruction.mls.max_epsilon_radius, 0);
   EXPECT_EQ(p.reconstruction.mls.radius.value, 8);
+  EXPECT_TRUE(p.reconstruction.wider_radii.empty()) << "a given radius is fitted alone";
+  const Run_parameters both = parse_run_parameters(parse({"--radius", "8s", "--wider-radii", "1.25,1.5"}));
+  EXPECT_EQ(both.reconstruction.wider_radii, (std::vector<double>{1.25, 1.5}));
+  EXPECT_TRUE(parse_run_parameters(parse({"--wider-radii", "none"})).reconstruction.wider_radii.empty());
 }
 
 TEST(RunOptions, UnderPoissonTheFitsOptionsDoNotApply) {
@@ -110,6 +115,8 @@ TEST(RunOptions, BadValuesAndCombinationsAreRefused) {
   EXPECT_THROW(parse_run_parameters(parse({"--memory-limit", "0.5"})), Error);
   EXPECT_THROW(parse_run_parameters(parse({"--degree", "two"})), Error);
   EXPECT_THROW(parse_run_parameters(parse({"--method", "marching"})), Error);
+  for (const char* factors : {"0.8", "1.5,1.2", "1.5,", "x", ""})
+    EXPECT_THROW(parse_run_parameters(parse({"--wider-radii", factors})), Error) << factors;
 }
 
 TEST(RunOptions, TheNormalEstimatorsOptionsTakeTheirCommandsName) {

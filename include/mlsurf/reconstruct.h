@@ -53,6 +53,19 @@ struct Reconstruction_options {
   /// Checked before anything is allocated; a grid that needs more fails with
   /// an Error that names the resolution that fits.
   std::size_t memory_limit = 0;
+  /// Where the mesh has handles (genus > 0), refit at the radius times each
+  /// of these in turn, keeping a wider run while it has fewer handles and
+  /// stopping at the first that has not (widen_radius_stage()). A tunnel of
+  /// the shape survives a wider support (a torus sample whose hole is two
+  /// spacings across keeps it at 10 spacings), the handles a fit grows
+  /// where sheets nearly touch or a scan's views disagree do not: hound.off
+  /// genus 19, 6, 0 at 6, 8, 10 spacings, a 10-view scan of daratech 18, 8,
+  /// 8, and no other row of doc/scans.md changes. It costs a run per factor
+  /// tried, and nothing on a mesh of genus 0. Applies to constraint MLS,
+  /// RIMLS, APSS and csrbf (rbf and mpu have no radius; normal MLS and
+  /// IMLS, degree-0 fits, shrink thin parts as it grows); empty: off.
+  /// Leave it empty when the radius is given, to fit at that radius alone.
+  std::vector<double> wider_radii = {4.0 / 3, 5.0 / 3};
   int threads = 0;     ///< worker threads of every stage, the function's construction too (0: all cores); the result does not depend on them
   bool dense = false;  ///< evaluate every grid node exactly (reference mode; memory ∝ R³)
   Progress progress;
@@ -93,6 +106,13 @@ struct Reconstruction_report {
   int csrbf_iterations = 0;
   double csrbf_residual = 0;
   double mean_spacing = 0, diagonal = 0, radius = 0, support = 0;
+  /// Where Reconstruction_options::wider_radii ran: each radius fitted, the
+  /// first run's included, with its mesh's genus; `radius` is the one kept.
+  struct Radius_trial {
+    double radius = 0;
+    int genus = 0;
+  };
+  std::vector<Radius_trial> radius_trials;
   double hole_margin = 0;             ///< δ of the hole cap; 0 when it is off
   std::array<int, 3> grid_cells{0, 0, 0};
   std::size_t grid_nodes = 0;         ///< all nodes of the grid
@@ -152,6 +172,13 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
 /// Marching cubes, small components, projection, vertex normals, topology.
 Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_3& function,
                          const Reconstruction_options& options, Reconstruction_report& report);
+/// Where `result`'s mesh has handles and options.wider_radii asks for it,
+/// refits `cloud` (clean_stage()'s) at each wider radius in turn and keeps
+/// the run with fewer handles (function, values, mesh and report), adding
+/// the retries' time as the stage "wider_radii". Returns whether `result`
+/// changed. A wider run that fails (over options.memory_limit, say) ends
+/// the search with `result` as it was.
+bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result);
 /// @}
 
 }  // namespace mlsurf

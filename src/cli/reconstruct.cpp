@@ -64,6 +64,13 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
     std::printf(", radius %g, support %g", r.radius, r.support);
     if (r.hole_margin > 0) std::printf(", holes capped beyond %g", r.hole_margin);
     std::printf("\n");
+    if (r.radius_trials.size() > 1) {  // the handle check refitted at wider radii
+      std::printf("radius:     ");
+      for (std::size_t i = 0; i < r.radius_trials.size(); ++i)
+        std::printf("%s %g (%.3gs) genus %d", i ? "," : "", r.radius_trials[i].radius,
+                    r.radius_trials[i].radius / r.mean_spacing, r.radius_trials[i].genus);
+      std::printf("; kept %g: the handles a wider support closes are the fit's\n", r.radius);
+    }
     if (r.rbf_centres)
       std::printf("rbf:         %zu centres after %d fits, largest residual %g (%s %g)\n", r.rbf_centres,
                   r.rbf_rounds, r.rbf_residual, r.rbf_residual <= r.rbf_accuracy ? "within the accuracy" : "above the accuracy",

@@ -55,6 +55,29 @@ Point parse_point(const std::string& text, const char* flag) {
   return Point(c[0], c[1], c[2]);
 }
 
+// "1.33,1.67" or "none": factors above 1, increasing (validate() checks).
+std::vector<double> parse_factors(const std::string& text, const char* flag) {
+  std::vector<double> factors;
+  if (text == "none") return factors;
+  std::stringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    std::size_t used = 0;
+    double value = 0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !(value > 1) || !std::isfinite(value) ||
+        (!factors.empty() && value <= factors.back()))
+      throw Error("bad " + std::string(flag) + " '" + text + "'; give increasing factors above 1, such as 1.33,1.67, or none");
+    factors.push_back(value);
+  }
+  if (factors.empty() || text.back() == ',') throw Error("bad " + std::string(flag) + " '" + text + "'; give factors such as 1.33,1.67, or none");
+  return factors;
+}
+
 // Values as text, exactly: two runs differ in an option exactly when its
 // texts differ.
 std::string exact(double x) {
@@ -163,10 +186,24 @@ const std::vector<Run_option> table = {
        if (!a.has(f)) return;
        mls(p).radius = Relative_length::parse(a.get(f));
        mls(p).noise_radius = 0;  // a value asked for is used as given
+       p.reconstruction.wider_radii.clear();
      },
      [](const Run_parameters& p) { return mls_only(p, exact(mls(p).radius)); }},
     {"", nullptr, "function", "", Stage::fit, nullptr,
      [](const Run_parameters& p) { return mls_only(p, exact(mls(p).noise_radius)); }},
+    {"--wider-radii", "F,F", "function",
+     "where the mesh has handles, refit at the radius times\n"
+     "each factor in turn and keep a run with fewer\n"
+     "(default 1.33,1.67; 'none' fits once; none with --radius)",
+     Stage::fit,
+     [](const Arguments& a, const char* f, Run_parameters& p) {
+       if (a.has(f)) p.reconstruction.wider_radii = parse_factors(a.get(f), f);
+     },
+     [](const Run_parameters& p) {
+       std::string text;
+       for (double factor : p.reconstruction.wider_radii) text += (text.empty() ? "" : ",") + exact(factor);
+       return mls_only(p, text.empty() ? "none" : text);
+     }},
     {"--adaptive-radius", nullptr, "function",
      "grow each point's radius up to 3x where the sampling\n"
      "is sparse (default: one radius everywhere)",

@@ -18,7 +18,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 Pipeline::Pipeline(Point_cloud input) : input_(std::move(input)) {}
 
 Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progress& progress) {
-  const int first = have_last_ ? std::min(valid_stages_, first_changed_stage(last_, parameters)) : 0;
+  int first = have_last_ ? std::min(valid_stages_, first_changed_stage(last_, parameters)) : 0;
+  if (widened_ && first > int(Stage::fit)) first = int(Stage::fit);
+  widened_ = false;
   last_ = parameters;
   have_last_ = true;
   valid_stages_ = first;
@@ -64,8 +66,20 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
       } else if (stage == Stage::sample) {
         current_.values = sample_stage(*fitted_cloud_, *current_.function, options, report_);
       } else {
-        current_.mesh =
-            std::make_shared<const Triangle_mesh>(mesh_stage(*current_.values, *current_.function, options, report_));
+        Reconstruction run;
+        run.mesh = mesh_stage(*current_.values, *current_.function, options, report_);
+        run.report = std::move(report_);
+        run.function = current_.function;
+        run.values = current_.values;
+        // A wider radius that fits fewer handles replaces the function and
+        // the grid too, so the next change refits from the radius asked for.
+        if (widen_radius_stage(*fitted_cloud_, options, run)) {
+          current_.function = run.function;
+          current_.values = run.values;
+          widened_ = true;
+        }
+        report_ = std::move(run.report);
+        current_.mesh = std::make_shared<const Triangle_mesh>(std::move(run.mesh));
       }
       stage_times_[s] = report_.stages;
       ++runs_[s];

@@ -62,6 +62,7 @@ class Pipeline {
   Pipeline_result current_;
   std::shared_ptr<const Point_cloud> fitted_cloud_;  // current_.cloud without duplicates and outliers (clean_stage)
   Reconstruction_report report_;                // every stage's fields, as last computed
+  bool widened_ = false;  // the cached function is widen_radius_stage()'s, not the parameters' own
   std::vector<Stage_time> stage_times_[stage_count];
 };
 

@@ -29,6 +29,9 @@ void Reconstruction_options::validate() const {
                 ": more threads than cores only add overhead");
   if (!(lipschitz >= 0) || !std::isfinite(lipschitz)) throw Error("lipschitz must be 0 (off) or positive");
   outliers.validate();
+  for (std::size_t i = 0; i < wider_radii.size(); ++i)
+    if (!(wider_radii[i] > (i ? wider_radii[i - 1] : 1.0)) || !std::isfinite(wider_radii[i]))
+      throw Error("wider_radii must be factors above 1, each larger than the one before");
 }
 
 double Reconstruction_report::total_seconds() const {
@@ -50,6 +53,10 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"mpu_depth\": " << mpu_depth << ",\n  \"csrbf_iterations\": " << csrbf_iterations
     << ",\n  \"csrbf_residual\": " << csrbf_residual << ",\n  \"mean_spacing\": " << mean_spacing
     << ",\n  \"diagonal\": " << diagonal << ",\n  \"radius\": " << radius << ",\n  \"support\": " << support
+    << ",\n  \"radius_trials\": [";
+  for (std::size_t i = 0; i < radius_trials.size(); ++i)
+    s << (i ? ", " : "") << "{\"radius\": " << radius_trials[i].radius << ", \"genus\": " << radius_trials[i].genus << "}";
+  s << "]"
     << ",\n  \"hole_margin\": " << hole_margin
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
@@ -344,13 +351,77 @@ const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_op
   return *points;
 }
 
+namespace {
+
+// The stages after clean_stage(), into `result`.
+void fit_sample_mesh(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result) {
+  result.function = fit_stage(cloud, options, result.report);
+  result.values = sample_stage(cloud, *result.function, options, result.report);
+  result.mesh = mesh_stage(*result.values, *result.function, options, result.report);
+}
+
+// The methods whose handles a wider radius closes without losing the
+// shape: not rbf and mpu, which have no radius, nor normal MLS and IMLS,
+// whose degree-0 fits shrink thin parts as the support grows (hound.off:
+// F@1% 0.973 at 6 spacings, 0.927 at 8; constraint MLS 0.9724 and 0.9713).
+bool widens_without_shrinking(Mls_options::Method method) {
+  using M = Mls_options::Method;
+  return method != M::rbf && method != M::mpu && method != M::normal && method != M::imls;
+}
+
+}  // namespace
+
+bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result) {
+  options.validate();
+  result.report.radius_trials.clear();
+  const Mls_implicit_function_3& first = *result.function;
+  if (options.wider_radii.empty() || !widens_without_shrinking(first.options().method) ||
+      !result.report.topology.watertight() || result.report.topology.genus() <= 0)
+    return false;
+  const auto start = std::chrono::steady_clock::now();
+  const double radius = first.radius();
+  std::vector<Reconstruction_report::Radius_trial> trials{{radius, result.report.topology.genus()}};
+  Reconstruction kept;
+  for (double factor : options.wider_radii) {
+    Reconstruction_options wider = options;
+    wider.mls.radius = Relative_length{Relative_length::Unit::absolute, radius * factor};
+    wider.mls.noise_radius = 0;  // the radius above is the noise rule's already
+    wider.wider_radii.clear();
+    Reconstruction trial;
+    trial.report.merged_duplicates = result.report.merged_duplicates;
+    trial.report.removed_outliers = result.report.removed_outliers;
+    try {
+      fit_sample_mesh(cloud, wider, trial);
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const Error&) {  // the wider band over the memory limit, say: keep what there is
+      break;
+    }
+    const Mesh_topology& topology = trial.report.topology;
+    const Mesh_topology& best = kept.function ? kept.report.topology : result.report.topology;
+    trials.push_back({trial.report.radius, topology.genus()});
+    if (!topology.watertight() || topology.genus() < 0 || topology.genus() >= best.genus() ||
+        topology.components > best.components)
+      break;
+    kept = std::move(trial);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const bool changed = bool(kept.function);
+  if (changed) {
+    kept.report.stages = std::move(result.report.stages);
+    result = std::move(kept);
+  }
+  result.report.stages.push_back({"wider_radii", seconds});
+  result.report.radius_trials = std::move(trials);
+  return changed;
+}
+
 Reconstruction reconstruct_surface(const Point_cloud& input, const Reconstruction_options& options) {
   Reconstruction result;
   Point_cloud cleaned;
   const Point_cloud& cloud = clean_stage(input, options, result.report, cleaned);
-  result.function = fit_stage(cloud, options, result.report);
-  result.values = sample_stage(cloud, *result.function, options, result.report);
-  result.mesh = mesh_stage(*result.values, *result.function, options, result.report);
+  fit_sample_mesh(cloud, options, result);
+  widen_radius_stage(cloud, options, result);
   result.report.peak_memory_bytes = peak_memory_bytes();
   report_progress(options, "done", 1);
   return result;
