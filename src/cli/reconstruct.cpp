@@ -69,7 +69,10 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
       for (std::size_t i = 0; i < r.radius_trials.size(); ++i)
         std::printf("%s %g (%.3gs) genus %d", i ? "," : "", r.radius_trials[i].radius,
                     r.radius_trials[i].radius / r.mean_spacing, r.radius_trials[i].genus);
-      std::printf("; kept %g: the handles a wider support closes are the fit's\n", r.radius);
+      if (r.radius == r.radius_trials[0].radius)
+        std::printf("; kept %g: a wider support keeps the handles, so they are the shape's\n", r.radius);
+      else
+        std::printf("; kept %g: the handles a wider support closes were the fit's\n", r.radius);
     }
     if (r.rbf_centres)
       std::printf("rbf:         %zu centres after %d fits, largest residual %g (%s %g)\n", r.rbf_centres,

@@ -31,7 +31,8 @@ onto the window to open another.
 
 options:
   --method M         auto (default: apss for noisy input, else constraint),
-                     constraint, normal, imls, rimls, apss, poisson
+                     constraint, normal, imls, rimls, apss, rbf, csrbf,
+                     mpu, poisson
   --second M         a second pane with method M, same input, shared camera
   --view N           the first view, 1-4 (default 4)
   --slice AXIS,POS   grid view: cut across grid axis 0, 1 or 2 at POS in 0..1
