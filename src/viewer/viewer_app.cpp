@@ -303,6 +303,7 @@ class Viewer_app {
     if (ImGui::SliderFloat("radius", &radius, 2, 40, "%.1f spacings")) {
       mls.radius.unit = Relative_length::Unit::spacing;
       mls.radius.value = radius;
+      parameters_.reconstruction.wider_radii.clear();  // the slider's radius alone, as with --radius
     }
     float epsilon = float(mls.epsilon.value);
     if (ImGui::SliderFloat("epsilon", &epsilon, 0.0005f, 0.05f, "%.4f diagonals", ImGuiSliderFlags_Logarithmic)) {
