@@ -378,7 +378,7 @@ bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& 
   if (options.wider_radii.empty() || !widens_without_shrinking(first.options().method) ||
       !result.report.topology.watertight() || result.report.topology.genus() <= 0)
     return false;
-  const auto start = std::chrono::steady_clock::now();
+  Stopwatch watch(result.report);  // result.report is assigned to, not replaced: the watch stays on it
   const double radius = first.radius();
   std::vector<Reconstruction_report::Radius_trial> trials{{radius, result.report.topology.genus()}};
   Reconstruction kept;
@@ -400,18 +400,17 @@ bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& 
     const Mesh_topology& topology = trial.report.topology;
     const Mesh_topology& best = kept.function ? kept.report.topology : result.report.topology;
     trials.push_back({trial.report.radius, topology.genus()});
-    if (!topology.watertight() || topology.genus() < 0 || topology.genus() >= best.genus() ||
+    if (!topology.watertight() || topology.genus() >= best.genus() ||
         topology.components > best.components)
       break;
     kept = std::move(trial);
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool changed = bool(kept.function);
   if (changed) {
     kept.report.stages = std::move(result.report.stages);
     result = std::move(kept);
   }
-  result.report.stages.push_back({"wider_radii", seconds});
+  watch.lap("wider_radii");
   result.report.radius_trials = std::move(trials);
   return changed;
 }
