@@ -10,7 +10,7 @@
 #
 # Inputs: 100k samples (mlsurf sample, seed 1) of bunny, fandisk and
 # fertility with Gaussian noise of 0.25% and 0.5% of the diagonal. PCL gets
-# mlsurf's own support radius (the one `mlsurf smooth` prints), order 2 and
+# mlsurf's noise-rule support radius (the first `mlsurf smooth` tries), order 2 and
 # both cores; CGAL's jet_smooth_point_set and jet_estimate_normals 24
 # neighbours (the CGAL examples' count). PCL is Debian's libpcl-dev, which
 # this script installs if it can and builds against in OUT_DIR/pcl
@@ -50,7 +50,10 @@ for mesh in bunny fandisk fertility; do
     input=$out/$name.xyz
     [ -f "$input" ] || "$mlsurf" sample "$data/$mesh.off" -n 100000 --seed 1 --noise "$noise" -o "$input" > /dev/null
     t_levin=$(seconds "$mlsurf" smooth "$input" -o "$out/$name-levin.xyz")
-    radius=$(sed -n 's/.*radius \([0-9.e+-]*\)).*/\1/p' "$out/run.log")
+    # PCL gets the noise rule's support, the first mlsurf tries before it
+    # widens: on fertility at σ = 0.25%, PCL's best of 0.8 to 1.25 times it.
+    radius=$(sed -n 's/.*tried \([0-9.e+-]*\) .*/\1/p' "$out/run.log")
+    [ -n "$radius" ] || radius=$(sed -n 's/.*radius \([0-9.e+-]*\)).*/\1/p' "$out/run.log")
     t_apss=$(seconds "$mlsurf" smooth "$input" -o "$out/$name-apss.xyz" --method apss)
     t_pcl="-" s_pcl="-"
     if [ -n "$pcl" ]; then

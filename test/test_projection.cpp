@@ -47,23 +47,51 @@ Projection_options with_radius(const Analytic_shape& shape, double noise, double
 
 }  // namespace
 
-// σ = 0.5% of the diagonal is more than a spacing here. With the default
-// support (7σ, the measured best on the bunny's details) the mean distance
-// falls about 3×; smooth shapes gain from wider supports, and at 14σ
-// (Levin) or 10σ (APSS, which also reads the exact normals) it falls at
-// least 5×.
+// σ = 0.5% of the diagonal is more than a spacing here. The support rule
+// (8σ here) suits detailed shapes; these smooth ones gain from a wider
+// support, which the risk estimate finds (2× the rule, 16σ), and APSS, which
+// also reads the exact normals, at 10σ.
 TEST(Projection, NoisySamplesOfSphereAndTorusMoveOntoTheSurface) {
   for (const char* name : {"sphere", "torus"}) {
     const auto shape = make_shape(name);
     const Point_cloud cloud = noisy_sample(*shape, 20000, 0.005);
     const double before = mean_distance(*shape, cloud.points);
     const double by_default = mean_distance(*shape, smooth_point_set(cloud).cloud.points);
-    EXPECT_LT(by_default, before / 2.8) << name;
-    const double levin = mean_distance(*shape, smooth_point_set(cloud, with_radius(*shape, 0.005, 14, "levin")).cloud.points);
-    EXPECT_LT(levin, before / 5) << name;
+    EXPECT_LT(by_default, before / 5) << name;
     const double apss = mean_distance(*shape, smooth_point_set(cloud, with_radius(*shape, 0.005, 10, "apss")).cloud.points);
     EXPECT_LT(apss, before / 5) << name;
   }
+}
+
+// The support Levin's projection keeps on noise is the trial whose smoothed
+// points lie nearest the true surface (in mean squared distance, within 5%
+// of the nearest trial's), on a smooth sphere and torus, where it widens,
+// and on a box, whose edges stop it.
+TEST(Projection, TheRiskEstimateKeepsTheSupportNearestTheTrueSurface) {
+  for (const char* name : {"sphere", "torus", "box"}) {
+    const auto shape = make_shape(name);
+    for (double noise : {0.0025, 0.005}) {
+      const Point_cloud cloud = noisy_sample(*shape, 10000, noise);
+      const Mls_projection projection(cloud);
+      const std::vector<Support_trial>& trials = projection.support_trials();
+      ASSERT_GE(trials.size(), 2u) << name << " " << noise;
+      double kept = 0, nearest = HUGE_VAL;
+      for (const Support_trial& trial : trials) {
+        Projection_options o;
+        o.radius = {Relative_length::Unit::absolute, trial.radius};
+        o.radius_given = true;
+        double squared = 0;
+        for (const Point& p : smooth_point_set(cloud, o).cloud.points) squared += CGAL::square(shape->signed_distance(p));
+        nearest = std::min(nearest, squared);
+        if (trial.radius == projection.radius()) kept = squared;
+      }
+      EXPECT_GT(kept, 0) << name << " " << noise << ": the kept support is one of the trials";
+      EXPECT_LE(kept, 1.05 * nearest) << name << " " << noise;
+    }
+  }
+  // An exact sample takes the rule's support, with no trials.
+  const Point_cloud clean = noisy_sample(*make_shape("sphere"), 10000, 0);
+  EXPECT_TRUE(Mls_projection(clean).support_trials().empty());
 }
 
 TEST(Projection, ACleanSampleStaysWhereItIs) {

@@ -48,8 +48,11 @@ struct Projection_options {
   int degree = -1;
   /// The support h of levin and pss: 6 mean spacings, and where the cloud
   /// is noisy at least 1.3·(σ·s·D)^(1/3) (σ the noise, s the mean spacing, D
-  /// the diagonal), where the fit's bias and the noise it leaves balance
-  /// (doc/smoothing.md). The implicit method takes its function's radius.
+  /// the diagonal), where the fit's bias and the noise it leaves balance on
+  /// a detailed shape. levin then widens it by 2^(1/4) at a time, up to 2×,
+  /// while Stein's risk estimate on 1000 of the points falls, so that a
+  /// smoother shape averages more noise away (doc/smoothing.md). The
+  /// implicit method takes its function's radius.
   Relative_length radius{Relative_length::Unit::spacing, 6.0};
   bool radius_given = false;  ///< use `radius` as given, without the noise rule
   int max_iterations = 20;    ///< projection steps at most
@@ -65,6 +68,15 @@ struct Projection_options {
   /// with that function. \throws Error on anything else
   void set_method(const std::string& name);
   std::string method_name() const;
+};
+
+/// One support Levin's projection tried on a noisy cloud, and Stein's
+/// unbiased estimate of its mean squared error along the normal, less a
+/// constant: the trials compare by it, but it is no error of its own, since
+/// it subtracts σ², which the noise reading knows to a few percent only.
+struct Support_trial {
+  double radius = 0;  ///< absolute
+  double risk = 0;    ///< squared length
 };
 
 /// A projected point: where it went and its unit normal there.
@@ -96,6 +108,10 @@ class Mls_projection {
   std::vector<Projected_point> project(const std::vector<Point>& xs) const;
 
   double radius() const;        ///< h, absolute
+  /// For levin on a noisy cloud with the default support: the supports
+  /// tried, the rule's first, and the risk estimate of each (radius() is the
+  /// one of least risk). Empty otherwise.
+  const std::vector<Support_trial>& support_trials() const;
   double mean_spacing() const;  ///< of the cloud
   const Projection_options& options() const;
 
@@ -108,6 +124,7 @@ class Mls_projection {
 struct Smoothing {
   Point_cloud cloud;
   double radius = 0;            ///< the support h it used, absolute
+  std::vector<Support_trial> support_trials;  ///< as Mls_projection::support_trials()
   std::size_t unsupported = 0;  ///< points left where they were: too few neighbours
 };
 

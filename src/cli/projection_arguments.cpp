@@ -18,9 +18,11 @@ const char* projection_options_help() {
                      tangent plane; or the zero set of an MLS function:
                      auto, constraint, normal, imls, rimls, apss (these two
                      and the implicit ones need oriented normals)
-  --radius L         support radius (default 6s, but at least 7 x the noise
-                     sigma where the input is noisy; s = x mean spacing,
-                     d = x diagonal, a = absolute)
+  --radius L         support radius (default 6s; on noisy input levin and pss
+                     take at least 1.3 (sigma s d)^(1/3), and levin widens
+                     that up to 2x while Stein's risk estimate falls; the
+                     MLS functions at least 7 x the noise sigma; s = x mean
+                     spacing, d = x diagonal, a = absolute)
   --degree D         levin's polynomial degree 0..3 (default 3 on exact
                      samples, 2 on noisy ones)
   --iterations N     projection steps at most (default 20)

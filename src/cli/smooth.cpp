@@ -46,6 +46,11 @@ int smooth_command(int argc, char** argv) {
     moved += std::sqrt((smoothed.points[i] - input.cloud.points[i]).squared_length());
   std::printf("%zu points projected (%s, radius %.6g) in %.2f s, mean move %.3g -> %s\n", smoothed.size(),
               options.method_name().c_str(), result.radius, seconds, moved / double(smoothed.size()), output.c_str());
+  if (result.support_trials.size() > 1) {
+    std::printf("support: widened from the noise rule's while Stein's risk estimate fell: tried");
+    for (const Support_trial& t : result.support_trials) std::printf(" %.4g", t.radius);
+    std::printf(", kept %.4g\n", result.radius);
+  }
   if (result.unsupported)
     std::printf("%zu points had too few neighbours and stayed where they were\n", result.unsupported);
   if (input.shape) {

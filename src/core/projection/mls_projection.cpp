@@ -46,9 +46,16 @@ struct Mls_projection::State {
   const Point& p(std::size_t j) const { return cells->point(j); }
 
   explicit State(const Projection_options& o) : options(o) {}
+  // h = support, and the cells and normals for it.
+  void index(const Point_cloud& cloud, double support);
+  std::vector<Support_trial> trials;
+  double risk(const std::vector<Point>& pilots, double sigma) const;
+  void widen_by_risk(const Point_cloud& cloud, double sigma);
 
   int fitted_degree = 2;  // Levin's, resolved from the options and the noise
-  Projected_point levin_project(const Point& x) const;
+  // `leverage`, where given, receives ∂G(0)/∂zₓ at the last step: how much
+  // x's own height, were x one of the points, moves its projection.
+  Projected_point levin_project(const Point& x, double* leverage = nullptr) const;
   bool pss_step(const Point& x, Projected_point& out, std::vector<std::size_t>& near) const;
   Projected_point project(const Point& x) const;
 };
@@ -170,8 +177,11 @@ MLSURF_TARGET_CLONES int height_moments(const Neighbourhood& nb, const Height_fr
 // The weighted least-squares polynomial of `Degree` from the moments of
 // height_moments() (of that degree or a higher one): G(0) and ∇G(0) in
 // scaled coordinates. False where the points cannot carry the degree.
+// `inverse00`, where given, receives (M⁻¹)₀₀ of the normal matrix M: a
+// height's weight in G(0) per unit of its own weight at u = v = 0.
 template <int Degree>
-bool fit_heights(const double* moments, const double* heights, int positive, double& g0, double& gu, double& gv) {
+bool fit_heights(const double* moments, const double* heights, int positive, double& g0, double& gu, double& gv,
+                 double* inverse00 = nullptr) {
   constexpr int m = basis_size(Degree);
   if (positive < m) return false;
   int a[m], b[m];
@@ -187,6 +197,7 @@ bool fit_heights(const double* moments, const double* heights, int positive, dou
   if (!ldlt.factor(normal_matrix, 1e-10)) return false;
   const Eigen::Matrix<double, m, 1> c = ldlt.solve(rhs);
   g0 = c[0];
+  if (inverse00) inverse00[0] = ldlt.solve(Eigen::Matrix<double, m, 1>(Eigen::Matrix<double, m, 1>::Unit(0)))[0];
   gu = gv = 0;
   if constexpr (Degree >= 1) gu = c[1], gv = c[2];
   return true;
@@ -197,7 +208,7 @@ bool fit_heights(const double* moments, const double* heights, int positive, dou
 // plane through their centroid, q moved to r's foot on it), fits the
 // polynomial over it with the same weights, and moves r to q + G(0)·n; the
 // steps repeat until r stays.
-Projected_point Mls_projection::State::levin_project(const Point& x) const {
+Projected_point Mls_projection::State::levin_project(const Point& x, double* leverage) const {
   Projected_point result;
   result.point = x;
   const double h2 = h * h;
@@ -301,17 +312,19 @@ Projected_point Mls_projection::State::levin_project(const Point& x) const {
     for (int k = 0; k < 3; ++k) frame.q[k] = q[k], frame.n[k] = n[k], frame.e1[k] = e1[k] / h, frame.e2[k] = e2[k] / h;
     double moments[basis_size(6)], heights[basis_size(3)];
     const int positive = height_moments(nb, frame, fitted_degree, moments, heights);
-    double g0 = 0, gu = 0, gv = 0;
+    double g0 = 0, gu = 0, gv = 0, inverse00 = 0;
+    double* const inverse = leverage ? &inverse00 : nullptr;
     bool fitted = false;
     for (int degree = fitted_degree; degree >= 0 && !fitted; --degree) {
       switch (degree) {
-        case 3: fitted = fit_heights<3>(moments, heights, positive, g0, gu, gv); break;
-        case 2: fitted = fit_heights<2>(moments, heights, positive, g0, gu, gv); break;
-        case 1: fitted = fit_heights<1>(moments, heights, positive, g0, gu, gv); break;
-        default: fitted = fit_heights<0>(moments, heights, positive, g0, gu, gv); break;
+        case 3: fitted = fit_heights<3>(moments, heights, positive, g0, gu, gv, inverse); break;
+        case 2: fitted = fit_heights<2>(moments, heights, positive, g0, gu, gv, inverse); break;
+        case 1: fitted = fit_heights<1>(moments, heights, positive, g0, gu, gv, inverse); break;
+        default: fitted = fit_heights<0>(moments, heights, positive, g0, gu, gv, inverse); break;
       }
     }
     if (!fitted) break;
+    if (leverage) *leverage = theta((vec(x) - centre - q).squaredNorm(), h2) * inverse00;
     const Eigen::Vector3d next = centre + q + g0 * n;
     const double moved = (next - r).norm();
     r = next;
@@ -344,6 +357,61 @@ bool Mls_projection::State::pss_step(const Point& x, Projected_point& out, std::
   out.point = point(xv - n.dot(xv - a) * n);
   out.normal = vector(n);
   return true;
+}
+
+// Stein's unbiased estimate of the mean squared error of Levin's projection
+// at the cloud's own points `pilots`, noise σ along the normal: for a point
+// with height z above the true surface, moved by e to its estimate, whose
+// height depends on z with slope ∂G(0)/∂z (the leverage), the expected
+// squared error is E[e² + 2σ²·leverage − σ²]. Points without a projection
+// are left out. Deterministic: each pilot on its own, summed in order.
+double Mls_projection::State::risk(const std::vector<Point>& pilots, double sigma) const {
+  std::vector<double> terms(pilots.size(), 0);
+  std::vector<char> counted(pilots.size(), 0);
+  const std::ptrdiff_t n = std::ptrdiff_t(pilots.size());
+#pragma omp parallel for schedule(dynamic, 16) num_threads(team_size(options.threads))
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Point& x = pilots[std::size_t(i)];
+    double leverage = 0;
+    const Projected_point r = levin_project(x, &leverage);
+    if (!r.supported) continue;
+    terms[std::size_t(i)] = (r.point - x).squared_length() + 2 * sigma * sigma * leverage - sigma * sigma;
+    counted[std::size_t(i)] = 1;
+  }
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < pilots.size(); ++i)
+    if (counted[i]) sum += terms[i], ++count;
+  return count > 0 ? sum / double(count) : HUGE_VAL;
+}
+
+// The support rule's h suits detailed shapes (it is the bunny's best); a
+// smoother shape averages more noise away under a wider one before the
+// fit's bias catches up. So the support widens by 2^(1/4) at a time, up to
+// 2×, while Stein's risk estimate on 1000 of the cloud's points, spread in
+// the cells' spatial order, falls. It never narrows: below the rule the
+// estimate was measured to mislead (at σ = 0.5% of the diagonal it preferred
+// 0.8× on fandisk and fertility, where 1× is nearer; doc/smoothing.md).
+void Mls_projection::State::widen_by_risk(const Point_cloud& cloud, double sigma) {
+  constexpr std::size_t pilot_count = 1000;
+  constexpr int rungs = 4;
+  std::vector<Point> pilots;
+  const std::size_t stride = std::max<std::size_t>(1, cloud.size() / pilot_count);
+  for (std::size_t i = 0; i < cloud.size(); i += stride) pilots.push_back(p(i));
+  const double rule = h;
+  double best = rule, least = risk(pilots, sigma);
+  trials.push_back({rule, least});
+  for (int k = 1; k <= rungs; ++k) {
+    State wider(options);
+    wider.spacing = spacing;
+    wider.fitted_degree = fitted_degree;
+    wider.index(cloud, rule * std::pow(2.0, k / 4.0));
+    const double r = wider.risk(pilots, sigma);
+    trials.push_back({wider.h, r});
+    if (!(r < least)) break;
+    best = wider.h, least = r;
+  }
+  if (best != rule) index(cloud, best);
 }
 
 Projected_point Mls_projection::State::project(const Point& x) const {
@@ -415,10 +483,18 @@ Mls_projection::Mls_projection(const Point_cloud& cloud, const Projection_option
   if (!options.radius_given && noise.is_noise())
     s.h = std::max(s.h, 1.3 * std::cbrt(noise.sigma * s.spacing * diagonal));
   s.fitted_degree = options.degree >= 0 ? options.degree : noise.is_noise() ? 2 : 3;
-  s.cells.emplace(cloud.points, s.h / 2);
+  s.index(cloud, s.h);
+  if (!options.radius_given && noise.is_noise() && options.method == Projection_options::Method::levin)
+    s.widen_by_risk(cloud, noise.sigma);
+}
+
+void Mls_projection::State::index(const Point_cloud& cloud, double support) {
+  h = support;
+  cells.emplace(cloud.points, h / 2);
+  normals.clear();
   if (cloud.has_normals()) {
-    s.normals.reserve(cloud.size());
-    for (std::uint32_t i : s.cells->order()) s.normals.push_back(cloud.normals[i]);
+    normals.reserve(cloud.size());
+    for (std::uint32_t i : cells->order()) normals.push_back(cloud.normals[i]);
   }
 }
 
@@ -437,6 +513,7 @@ std::vector<Projected_point> Mls_projection::project(const std::vector<Point>& x
 }
 
 double Mls_projection::radius() const { return state_->h; }
+const std::vector<Support_trial>& Mls_projection::support_trials() const { return state_->trials; }
 double Mls_projection::mean_spacing() const { return state_->spacing; }
 const Projection_options& Mls_projection::options() const { return state_->options; }
 

@@ -16,6 +16,7 @@ Smoothing smooth_point_set(const Point_cloud& cloud, const Projection_options& o
   const std::vector<Projected_point> moved = projection.project(cloud.points);
   Smoothing result;
   result.radius = projection.radius();
+  result.support_trials = projection.support_trials();
   Point_cloud& out = result.cloud;
   out.points.resize(cloud.size());
   out.normals.resize(cloud.size());
