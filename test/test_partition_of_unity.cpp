@@ -1,5 +1,5 @@
-// Multi-level partition of unity: it reproduces a sampled plane and a
-// sampled sphere's quadric, splits to its tolerance, is the same at any
+// Multi-level partition of unity: it reproduces a sampled plane, a sampled
+// sphere's quadric and a sampled box's edges and corners, splits to its tolerance, is the same at any
 // thread count, and its meshes lie on the analytic surfaces and are closed.
 #include <mlsurf/error.h>
 #include <mlsurf/io.h>
@@ -77,6 +77,41 @@ TEST(PartitionOfUnity, ReproducesASphereQuadric) {
     ASSERT_TRUE(f.evaluate(x, value));
     EXPECT_NEAR(value, ((x - CGAL::ORIGIN).squared_length() - 1) / 2, 1e-9);
   }
+}
+
+// A box's faces are planes: where its creases and corners get a fit per
+// face, joined by max, the function vanishes on every edge and corner to
+// rounding, with a few hundred cells. Without those fits the quadrics round
+// the edges off, and the cells split to the depth limit along them.
+TEST(PartitionOfUnity, ReproducesABoxsEdgesAndCorners) {
+  const auto box = make_box();  // half sides 1, 0.7, 0.5
+  Sample_options so;
+  so.count = 20000;
+  so.seed = 3;
+  const Point_cloud cloud = sample_shape(*box, so);
+  const double spacing = 0.0125;
+  double worst[2] = {0, 0};
+  std::size_t cells[2] = {0, 0};
+  for (int sharp = 0; sharp < 2; ++sharp) {
+    Mpu_options o;
+    o.sharp_angle = sharp ? 30 : 0;
+    const Mpu_function f(cloud.points, cloud.normals, o, spacing, 2.5, 3 * spacing);
+    cells[sharp] = f.cell_count();
+    for (int i = 0; i <= 50; ++i) {
+      const double t = -1 + 2.0 * i / 50;
+      for (const Point& x : {Point(t, 0.7, 0.5), Point(t, -0.7, -0.5), Point(1, 0.7 * t, -0.5), Point(-1, -0.7, 0.5 * t),
+                             Point(1, 0.7, 0.5), Point(-1, -0.7, -0.5)}) {
+        double value;
+        ASSERT_TRUE(f.evaluate(x, value));
+        worst[sharp] = std::max(worst[sharp], std::abs(value));
+      }
+    }
+    if (sharp) EXPECT_GT(f.sharp_cell_count(), 0u);
+  }
+  EXPECT_LT(worst[1], 1e-12);
+  EXPECT_GT(worst[0], 0.1 * spacing);
+  EXPECT_LT(cells[1], 500u);
+  EXPECT_GT(cells[0], 20 * cells[1]);
 }
 
 TEST(PartitionOfUnity, SplitsUntilTheTorusIsFittedToItsTolerance) {

@@ -27,7 +27,7 @@ const std::map<std::string, std::string> example_values = {
     {"--min-component", "0.2"},     {"--threads", "1"},          {"--memory-limit", "2G"},
     {"--normal-method", "jet"},     {"--k", "16"},               {"--orient", "cgal-mst"},
     {"--viewpoint", "1,2,3"},       {"--rbf-kernel", "thin-plate"}, {"--rbf-accuracy", "0.5s"},
-    {"--rbf-centres", "1000"},      {"--mpu-tolerance", "0.1s"},
+    {"--rbf-centres", "1000"},      {"--mpu-tolerance", "0.1s"}, {"--mpu-sharp-angle", "40"},
     {"--wider-radii", "1.5"},
 };
 

@@ -22,6 +22,10 @@ struct Mpu_options {
   /// A cell's ball has this × the cell's diagonal as its radius (Ohtake's α).
   double ball = 0.75;
   int max_depth = 12;
+  /// A ball that neither quadric fits, whose normals fall into two or three
+  /// clusters at least this many degrees apart, is a crease or a corner: it
+  /// fits each cluster's sheet and joins them sharply (0: never).
+  double sharp_angle = 30;
 
   void validate() const;  ///< \throws Error
 };
@@ -34,7 +38,10 @@ struct Mpu_options {
 /// of the points' weighted mean normal (Ohtake's bivariate quadric): Q(x) =
 /// (x − o)·n − h(u, v), negative inside; where that misses the tolerance,
 /// a general quadric through the points and along their normals that
-/// meets it and fits a hundred times better (a sphere, a cylinder). A cell splits while the fit is
+/// meets it and fits a hundred times better (a sphere, a cylinder); where
+/// neither does and the ball (of at most 1000 points) holds a crease or a
+/// corner, one height function per cluster of its normals, joined by max
+/// (convex) or min (concave), so the edge stays sharp. A cell splits while the fit is
 /// farther than the tolerance from one of its points or its normals point
 /// more than 90° apart (two sheets, or a crease), down to max_depth; at
 /// that depth it keeps the fit it has. Cells whose ball lies farther than
@@ -63,6 +70,7 @@ class Mpu_function {
 
   std::size_t cell_count() const;  ///< fitted leaves
   double max_error() const;        ///< the largest fitting error of a leaf
+  std::size_t sharp_cell_count() const;  ///< leaves that fit a crease or a corner
   double tolerance() const;        ///< the tolerance asked for, absolute
   int depth() const;               ///< of the deepest leaf
 

@@ -97,9 +97,10 @@ struct Reconstruction_report {
   std::size_t rbf_centres = 0;
   double rbf_residual = 0, rbf_accuracy = 0;
   int rbf_rounds = 0;
-  /// Method mpu: its fitted cells, their largest fitting error, the
-  /// tolerance asked for (absolute), and the deepest level.
-  std::size_t mpu_cells = 0;
+  /// Method mpu: its fitted cells, those that fit a crease or a corner,
+  /// their largest fitting error, the tolerance asked for (absolute), and
+  /// the deepest level.
+  std::size_t mpu_cells = 0, mpu_sharp_cells = 0;
   double mpu_error = 0, mpu_tolerance = 0;
   int mpu_depth = 0;
   /// Method csrbf: the solve's iterations and relative residual.

@@ -82,8 +82,8 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
       std::printf("csrbf:       %d conjugate-gradient iterations, relative residual %.2g\n", r.csrbf_iterations,
                   r.csrbf_residual);
     if (r.mpu_cells)
-      std::printf("mpu:         %zu cells to depth %d, largest fitting error %g (tolerance %g)\n", r.mpu_cells,
-                  r.mpu_depth, r.mpu_error, r.mpu_tolerance);
+      std::printf("mpu:         %zu cells (%zu at creases or corners) to depth %d, largest fitting error %g (tolerance %g)\n",
+                  r.mpu_cells, r.mpu_sharp_cells, r.mpu_depth, r.mpu_error, r.mpu_tolerance);
     std::printf("grid:        %d x %d x %d cells, %zu band nodes of %zu (%.1f%%), %.1f MiB\n", r.grid_cells[0],
                 r.grid_cells[1], r.grid_cells[2], r.band_nodes, r.grid_nodes,
                 100.0 * double(r.band_nodes) / double(r.grid_nodes), double(r.grid_memory_bytes) / 1048576.0);

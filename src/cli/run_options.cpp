@@ -155,6 +155,10 @@ const std::vector<Run_option> table = {
        if (a.has(f)) mls(p).mpu.tolerance = Relative_length::parse(a.get(f));
      },
      [](const Run_parameters& p) { return mpu_only(p, exact(mls(p).mpu.tolerance)); }},
+    {"--mpu-sharp-angle", "A", "function",
+     "mpu: a ball whose normals fall into two or three clusters\nat least A degrees apart, and that no quadric fits, joins\none fit per cluster sharply (default 30; 0: never)", Stage::fit,
+     [](const Arguments& a, const char* f, Run_parameters& p) { mls(p).mpu.sharp_angle = a.get_double(f, mls(p).mpu.sharp_angle); },
+     [](const Run_parameters& p) { return mpu_only(p, exact(mls(p).mpu.sharp_angle)); }},
     {"--sigma-r", "X", "function", "RIMLS residual weight, x radius (default 0.5)", Stage::fit,
      [](const Arguments& a, const char* f, Run_parameters& p) { mls(p).rimls_sigma_r = a.get_double(f, mls(p).rimls_sigma_r); },
      [](const Run_parameters& p) { return mls_only(p, exact(mls(p).rimls_sigma_r)); }},

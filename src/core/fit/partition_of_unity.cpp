@@ -18,6 +18,7 @@ void Mpu_options::validate() const {
   if (min_points < 6) throw Error("the MPU needs at least 6 points per ball (a quadric has 6 coefficients)");
   if (!(ball >= 0.5) || !(ball <= 4)) throw Error("the MPU ball must be 0.5 to 4 cell diagonals");
   if (max_depth < 1 || max_depth > 20) throw Error("the MPU depth must be 1 to 20");
+  if (!(sharp_angle >= 0) || !(sharp_angle < 90)) throw Error("the MPU sharp angle must be 0 (off) to below 90 degrees");
 }
 
 namespace {
@@ -31,13 +32,30 @@ Eigen::Vector3d vec(const Vector& v) { return {v.x(), v.y(), v.z()}; }
 // o)/R, q = c₀ + c₁dx + c₂dy + c₃dz + c₄dx² + c₅dy² + c₆dz² + c₇dxdy +
 // c₈dxdz + c₉dydz, fitted to q(pᵢ) = 0 and ∇q(pᵢ) = nᵢ, which a sphere or
 // a cylinder meets exactly.
+//
+// At a crease or a corner (`pieces`, Ohtake's sharp features): one height
+// function per sheet, Q = max of them where the sheets meet convexly (the
+// solid is the intersection of their insides), min where concavely (the
+// union), so the fit keeps the edge sharp.
 struct Local_fit {
   Eigen::Vector3d o, n, e1, e2;
   double c[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   double R = 1;
   bool general = false;
+  std::vector<Local_fit> pieces;
+  bool intersection = true;  // of the pieces: max; otherwise min
 
   double value(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {
+    if (!pieces.empty()) {
+      std::size_t chosen = 0;
+      double q = pieces[0].value(x, nullptr);
+      for (std::size_t k = 1; k < pieces.size(); ++k) {
+        const double qk = pieces[k].value(x, nullptr);
+        if (intersection ? qk > q : qk < q) q = qk, chosen = k;
+      }
+      if (gradient) pieces[chosen].value(x, gradient);
+      return q;
+    }
     if (general) {
       const Eigen::Vector3d d = (x - o) / R;
       if (gradient)
@@ -99,12 +117,147 @@ bool fit_general_quadric(const Point_index& index, const std::vector<Vector>& no
   return true;
 }
 
+// The weighted least-squares heights over the plane of `fit` (o, n, e₁, e₂,
+// R set), at the highest degree the points carry: a quadric, a plane, or the
+// plane through o.
+void fit_heights(const Point_index& index, const std::vector<std::size_t>& near, const std::vector<double>& w,
+                 Local_fit& fit) {
+  const double R = fit.R;
+  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
+  for (std::size_t q = 0; q < near.size(); ++q) {
+    const Eigen::Vector3d d = vec(index.point(near[q])) - fit.o;
+    const double u = d.dot(fit.e1) / R, v = d.dot(fit.e2) / R;
+    const double b[6] = {1, u, v, u * u, u * v, v * v};
+    for (int i = 0; i < 6; ++i) {
+      rhs[i] += w[q] * b[i] * d.dot(fit.n);
+      for (int j = 0; j <= i; ++j) M(i, j) += w[q] * b[i] * b[j];
+    }
+  }
+  bool solved = false;
+  {
+    internal::Small_ldlt<6> ldlt;
+    if (near.size() >= 6 && ldlt.factor(M, 1e-10)) {
+      const Eigen::Matrix<double, 6, 1> x = ldlt.solve(rhs);
+      for (int i = 0; i < 6; ++i) fit.c[i] = x[i];
+      solved = x.allFinite();
+    }
+  }
+  if (!solved) {
+    internal::Small_ldlt<3> ldlt;
+    const Eigen::Matrix<double, 3, 3> M3 = M.topLeftCorner<3, 3>();
+    if (near.size() >= 3 && ldlt.factor(M3, 1e-10)) {
+      const Eigen::Matrix<double, 3, 1> x = ldlt.solve(Eigen::Matrix<double, 3, 1>(rhs.head<3>()));
+      for (int i = 0; i < 6; ++i) fit.c[i] = i < 3 ? x[i] : 0;
+      solved = x.allFinite();
+    }
+  }
+  if (!solved) {
+    for (double& coefficient : fit.c) coefficient = 0;
+    fit.c[0] = rhs[0] / M(0, 0);
+  }
+}
+
+// Ohtake's sharp features: the ball's normals fall into two clusters (a
+// crease) or three (a corner) whose means lie at least `sharp_angle` apart;
+// each cluster gets its own height function, and the pieces combine by max
+// where every pair meets convexly (each cluster's centroid below the
+// other's plane) or by min where every pair meets concavely. False where the
+// normals do not cluster so, two clusters face more than 150° apart, a cluster has fewer than 6 points, or the
+// pieces meet both ways.
+bool fit_sharp_feature(const Point_index& index, const std::vector<Vector>& normals,
+                       const std::vector<std::size_t>& near, const std::vector<double>& w, double sharp_angle,
+                       double R, Local_fit& fit) {
+  const double separated = std::cos(sharp_angle * 3.14159265358979 / 180);
+  // Seeds: the normal farthest from the ball's mean, then the one farthest
+  // from that; a third where a normal lies far from both clusters' means.
+  std::vector<Eigen::Vector3d> means;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t q = 0; q < near.size(); ++q) mean += w[q] * vec(normals[near[q]]);
+  const auto farthest_from = [&](const std::vector<Eigen::Vector3d>& from) {
+    std::size_t best = 0;
+    double lowest = HUGE_VAL;
+    for (std::size_t q = 0; q < near.size(); ++q) {
+      double nearest = -HUGE_VAL;
+      for (const Eigen::Vector3d& m : from) nearest = std::max(nearest, vec(normals[near[q]]).dot(m));
+      if (w[q] > 0 && nearest < lowest) lowest = nearest, best = q;
+    }
+    return std::make_pair(best, lowest);
+  };
+  means.push_back(vec(normals[near[farthest_from({mean.normalized()}).first]]));
+  means.push_back(vec(normals[near[farthest_from({means[0]}).first]]));
+  // Cluster means lie within the normals' cone: where its widest pair is
+  // narrower than the angle, as in most balls of a smooth shape, no
+  // clusters are far enough apart.
+  if (!(means[0].dot(means[1]) < separated)) return false;
+  std::vector<int> cluster(near.size());
+  // Lloyd's steps on the unit normals, first with two clusters, then with a
+  // third where some normal lies farther than the angle from both.
+  for (int round = 0; round < 2; ++round) {
+    for (int step = 0; step < 4; ++step) {
+      for (std::size_t q = 0; q < near.size(); ++q) {
+        int best = 0;
+        for (int k = 1; k < int(means.size()); ++k)
+          if (vec(normals[near[q]]).dot(means[std::size_t(k)]) > vec(normals[near[q]]).dot(means[std::size_t(best)])) best = k;
+        cluster[q] = best;
+      }
+      for (Eigen::Vector3d& m : means) m.setZero();
+      for (std::size_t q = 0; q < near.size(); ++q) means[std::size_t(cluster[q])] += w[q] * vec(normals[near[q]]);
+      for (Eigen::Vector3d& m : means) {
+        if (!(m.norm() > 0)) return false;
+        m.normalize();
+      }
+    }
+    if (round == 1) break;
+    const auto [far, closeness] = farthest_from(means);
+    if (!(closeness < separated)) break;
+    means.push_back(vec(normals[near[far]]));
+  }
+  // Sheets facing nearly opposite ways are two sides of a thin part, which
+  // splitting separates: no crease of a solid turns by more than 150°.
+  const double opposite = std::cos(150 * 3.14159265358979 / 180);
+  for (std::size_t a = 0; a < means.size(); ++a)
+    for (std::size_t b = a + 1; b < means.size(); ++b) {
+      const double cosine = means[a].dot(means[b]);
+      if (!(cosine < separated) || !(cosine > opposite)) return false;
+    }
+  // Each cluster's height function over its own plane.
+  fit.pieces.assign(means.size(), Local_fit());
+  for (std::size_t k = 0; k < means.size(); ++k) {
+    std::vector<std::size_t> members;
+    std::vector<double> weights;
+    Eigen::Vector3d o = Eigen::Vector3d::Zero();
+    double total = 0;
+    for (std::size_t q = 0; q < near.size(); ++q)
+      if (cluster[q] == int(k) && w[q] > 0) {
+        members.push_back(near[q]), weights.push_back(w[q]);
+        o += w[q] * vec(index.point(near[q])), total += w[q];
+      }
+    if (members.size() < 6) return false;
+    Local_fit& piece = fit.pieces[k];
+    piece.o = o / total, piece.n = means[k], piece.R = R;
+    piece.e1 = piece.n.unitOrthogonal(), piece.e2 = piece.n.cross(piece.e1);
+    fit_heights(index, members, weights, piece);
+  }
+  bool convex = true, concave = true;
+  for (std::size_t a = 0; a < means.size(); ++a)
+    for (std::size_t b = 0; b < means.size(); ++b)
+      if (a != b) {
+        const double side = (fit.pieces[b].o - fit.pieces[a].o).dot(fit.pieces[a].n);
+        convex = convex && side < 0, concave = concave && side > 0;
+      }
+  if (convex == concave) return false;
+  fit.intersection = convex;
+  return true;
+}
+
 }  // namespace
 
 struct Mpu_function::State {
   Mpu_options options;
   double tolerance = 0, reach = 0, max_error = 0;
   int depth = 0;
+  std::size_t sharp_cells = 0;
   struct Cell {
     Eigen::Vector3d centre;
     double half = 0;          // half the side
@@ -144,10 +297,14 @@ struct Mpu_function::State {
 
 namespace {
 
+// The most points a ball may hold for a sharp-feature fit.
+constexpr std::size_t sharp_points = 1000;
+
 // What fitting one cell found.
 struct Cell_result {
   bool fitted = false;
   bool split = false;
+  bool sharp = false;  // the fit is a crease's or a corner's
   double error = 0;
   Local_fit fit;
 };
@@ -213,40 +370,7 @@ Cell_result fit_cell(const Point_index& index, const std::vector<Vector>& normal
   // Two sheets or a crease in the ball: its normals more than 90° apart.
   bool consistent = true;
   for (std::size_t i : near) consistent = consistent && vec(normals[i]).dot(fit.n) > 0;
-  // The weighted least-squares heights, at the highest degree the points carry.
-  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
-  Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
-  for (std::size_t q = 0; q < near.size(); ++q) {
-    const Eigen::Vector3d d = vec(index.point(near[q])) - fit.o;
-    const double u = d.dot(fit.e1) / R, v = d.dot(fit.e2) / R;
-    const double b[6] = {1, u, v, u * u, u * v, v * v};
-    for (int i = 0; i < 6; ++i) {
-      rhs[i] += w[q] * b[i] * d.dot(fit.n);
-      for (int j = 0; j <= i; ++j) M(i, j) += w[q] * b[i] * b[j];
-    }
-  }
-  bool solved = false;
-  {
-    internal::Small_ldlt<6> ldlt;
-    if (near.size() >= 6 && ldlt.factor(M, 1e-10)) {
-      const Eigen::Matrix<double, 6, 1> x = ldlt.solve(rhs);
-      for (int i = 0; i < 6; ++i) fit.c[i] = x[i];
-      solved = x.allFinite();
-    }
-  }
-  if (!solved) {
-    internal::Small_ldlt<3> ldlt;
-    const Eigen::Matrix<double, 3, 3> M3 = M.topLeftCorner<3, 3>();
-    if (near.size() >= 3 && ldlt.factor(M3, 1e-10)) {
-      const Eigen::Matrix<double, 3, 1> x = ldlt.solve(Eigen::Matrix<double, 3, 1>(rhs.head<3>()));
-      for (int i = 0; i < 6; ++i) fit.c[i] = i < 3 ? x[i] : 0;
-      solved = x.allFinite();
-    }
-  }
-  if (!solved) {
-    for (double& coefficient : fit.c) coefficient = 0;
-    fit.c[0] = rhs[0] / M(0, 0);
-  }
+  fit_heights(index, near, w, fit);
   result.error = fitting_error(fit, index, near);
   // Where the height function does not fit one sheet, the general quadric
   // may: it keeps a sphere or a cylinder whole instead of splitting it.
@@ -255,6 +379,18 @@ Cell_result fit_cell(const Point_index& index, const std::vector<Vector>& normal
     if (fit_general_quadric(index, normals, near, w, general)) {
       const double error = fitting_error(general, index, near);
       if (error <= tolerance && error < 0.01 * result.error) fit = general, result.error = error;
+    }
+  }
+  // Where neither fits, the ball may hold a crease or a corner.
+  // Only in balls of at most sharp_points points: a larger ball with a
+  // crease splits anyway down to one, and on a smooth shape the coarse
+  // levels' wide balls, whose normals spread far, are where a cluster test
+  // over every point cost the most (a sixth of the 1M bunny's build).
+  if (options.sharp_angle > 0 && result.error > tolerance && !grown && near.size() <= sharp_points) {
+    Local_fit sharp = fit;
+    if (fit_sharp_feature(index, normals, near, w, options.sharp_angle, R, sharp)) {
+      const double error = fitting_error(sharp, index, near);
+      if (error <= tolerance) fit = std::move(sharp), result.error = error, consistent = true, result.sharp = true;
     }
   }
   result.split = !grown && depth < options.max_depth && (!consistent || result.error > tolerance);
@@ -328,6 +464,7 @@ Mpu_function::Mpu_function(const Point_index& index, const std::vector<Vector>& 
         s.cells[std::size_t(c)].reach = r.fit.R;
         s.fits.push_back(r.fit);
         s.max_error = std::max(s.max_error, r.error);
+        s.sharp_cells += r.sharp;
         s.depth = std::max(s.depth, depth);
       }
     }
@@ -361,6 +498,7 @@ bool Mpu_function::evaluate(const Point& x, double& value, Vector* gradient) con
 
 std::size_t Mpu_function::cell_count() const { return state_->fits.size(); }
 double Mpu_function::max_error() const { return state_->max_error; }
+std::size_t Mpu_function::sharp_cell_count() const { return state_->sharp_cells; }
 double Mpu_function::tolerance() const { return state_->tolerance; }
 int Mpu_function::depth() const { return state_->depth; }
 

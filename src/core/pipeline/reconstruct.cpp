@@ -48,7 +48,7 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"normal_disagreement\": " << normal_disagreement << ",\n  \"points\": " << points << ",\n  \"constraints\": " << constraints
     << ",\n  \"dropped_offsets\": " << dropped_offsets << ",\n  \"rbf_centres\": " << rbf_centres
     << ",\n  \"rbf_residual\": " << rbf_residual << ",\n  \"rbf_accuracy\": " << rbf_accuracy
-    << ",\n  \"rbf_rounds\": " << rbf_rounds << ",\n  \"mpu_cells\": " << mpu_cells
+    << ",\n  \"rbf_rounds\": " << rbf_rounds << ",\n  \"mpu_cells\": " << mpu_cells << ",\n  \"mpu_sharp_cells\": " << mpu_sharp_cells
     << ",\n  \"mpu_error\": " << mpu_error << ",\n  \"mpu_tolerance\": " << mpu_tolerance
     << ",\n  \"mpu_depth\": " << mpu_depth << ",\n  \"csrbf_iterations\": " << csrbf_iterations
     << ",\n  \"csrbf_residual\": " << csrbf_residual << ",\n  \"mean_spacing\": " << mean_spacing
@@ -221,6 +221,7 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
   report.csrbf_residual = function->csrbf_residual();
   if (const Mpu_function* mpu = function->mpu()) {
     report.mpu_cells = mpu->cell_count();
+    report.mpu_sharp_cells = mpu->sharp_cell_count();
     report.mpu_error = mpu->max_error();
     report.mpu_tolerance = mpu->tolerance();
     report.mpu_depth = mpu->depth();
