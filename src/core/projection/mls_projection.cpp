@@ -399,7 +399,7 @@ void Mls_projection::State::widen_by_risk(const Point_cloud& cloud, double sigma
   const std::size_t stride = std::max<std::size_t>(1, cloud.size() / pilot_count);
   for (std::size_t i = 0; i < cloud.size(); i += stride) pilots.push_back(p(i));
   const double rule = h;
-  double best = rule, least = risk(pilots, sigma);
+  double least = risk(pilots, sigma);
   trials.push_back({rule, least});
   for (int k = 1; k <= rungs; ++k) {
     State wider(options);
@@ -409,9 +409,9 @@ void Mls_projection::State::widen_by_risk(const Point_cloud& cloud, double sigma
     const double r = wider.risk(pilots, sigma);
     trials.push_back({wider.h, r});
     if (!(r < least)) break;
-    best = wider.h, least = r;
+    // The wider support's cells serve from here on.
+    least = r, h = wider.h, cells = std::move(wider.cells), normals = std::move(wider.normals);
   }
-  if (best != rule) index(cloud, best);
 }
 
 Projected_point Mls_projection::State::project(const Point& x) const {
