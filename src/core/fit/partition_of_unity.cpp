@@ -23,6 +23,8 @@ void Mpu_options::validate() const {
 
 namespace {
 
+constexpr double pi = 3.14159265358979323846;
+
 Eigen::Vector3d vec(const Point& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Vector3d vec(const Vector& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -162,13 +164,14 @@ void fit_heights(const Point_index& index, const std::vector<std::size_t>& near,
 // crease) or three (a corner) whose means lie at least `sharp_angle` apart;
 // each cluster gets its own height function, and the pieces combine by max
 // where every pair meets convexly (each cluster's centroid below the
-// other's plane) or by min where every pair meets concavely. False where the
-// normals do not cluster so, two clusters face more than 150° apart, a cluster has fewer than 6 points, or the
-// pieces meet both ways.
+// other's plane) or by min where every pair meets concavely; the pieces
+// share the ball's radius fit.R. False where the normals do not cluster so,
+// two clusters face more than 150° apart, a cluster has fewer than 6
+// points, or the pieces meet both ways.
 bool fit_sharp_feature(const Point_index& index, const std::vector<Vector>& normals,
                        const std::vector<std::size_t>& near, const std::vector<double>& w, double sharp_angle,
-                       double R, Local_fit& fit) {
-  const double separated = std::cos(sharp_angle * 3.14159265358979 / 180);
+                       Local_fit& fit) {
+  const double separated = std::cos(sharp_angle * pi / 180);
   // Seeds: the normal farthest from the ball's mean, then the one farthest
   // from that; a third where a normal lies far from both clusters' means.
   std::vector<Eigen::Vector3d> means;
@@ -215,7 +218,7 @@ bool fit_sharp_feature(const Point_index& index, const std::vector<Vector>& norm
   }
   // Sheets facing nearly opposite ways are two sides of a thin part, which
   // splitting separates: no crease of a solid turns by more than 150°.
-  const double opposite = std::cos(150 * 3.14159265358979 / 180);
+  const double opposite = std::cos(150 * pi / 180);
   for (std::size_t a = 0; a < means.size(); ++a)
     for (std::size_t b = a + 1; b < means.size(); ++b) {
       const double cosine = means[a].dot(means[b]);
@@ -235,7 +238,7 @@ bool fit_sharp_feature(const Point_index& index, const std::vector<Vector>& norm
       }
     if (members.size() < 6) return false;
     Local_fit& piece = fit.pieces[k];
-    piece.o = o / total, piece.n = means[k], piece.R = R;
+    piece.o = o / total, piece.n = means[k], piece.R = fit.R;
     piece.e1 = piece.n.unitOrthogonal(), piece.e2 = piece.n.cross(piece.e1);
     fit_heights(index, members, weights, piece);
   }
@@ -381,14 +384,15 @@ Cell_result fit_cell(const Point_index& index, const std::vector<Vector>& normal
       if (error <= tolerance && error < 0.01 * result.error) fit = general, result.error = error;
     }
   }
-  // Where neither fits, the ball may hold a crease or a corner.
-  // Only in balls of at most sharp_points points: a larger ball with a
-  // crease splits anyway down to one, and on a smooth shape the coarse
-  // levels' wide balls, whose normals spread far, are where a cluster test
-  // over every point cost the most (a sixth of the 1M bunny's build).
+  // Where neither fits, the ball may hold a crease or a corner; tested only
+  // in balls of at most sharp_points points: a larger ball with a crease
+  // splits down to one anyway, and on a smooth shape the coarse levels' wide
+  // balls, whose normals spread far, are where the cluster test over every
+  // point cost the most (a sixth of the 1M bunny's build).
   if (options.sharp_angle > 0 && result.error > tolerance && !grown && near.size() <= sharp_points) {
-    Local_fit sharp = fit;
-    if (fit_sharp_feature(index, normals, near, w, options.sharp_angle, R, sharp)) {
+    Local_fit sharp;
+    sharp.R = R;
+    if (fit_sharp_feature(index, normals, near, w, options.sharp_angle, sharp)) {
       const double error = fitting_error(sharp, index, near);
       if (error <= tolerance) fit = std::move(sharp), result.error = error, consistent = true, result.sharp = true;
     }
@@ -420,7 +424,7 @@ Mpu_function::Mpu_function(const Point_index& index, const std::vector<Vector>& 
   // (Normal_estimation_options::auto_k()'s count).
   if (noise > 0 && spacing > 0)
     s.options.min_points = std::max(s.options.min_points,
-                                    std::size_t(std::min(25 * 3.14159265358979 * std::pow(noise / spacing, 2), 400.0)));
+                                    std::size_t(std::min(25 * pi * std::pow(noise / spacing, 2), 400.0)));
   s.reach = reach;
   Eigen::AlignedBox3d box;
   for (const Point& p : points) box.extend(vec(p));
