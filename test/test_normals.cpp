@@ -80,7 +80,7 @@ TEST(Normals, OrientsCgalEstimatesInPointSetProcessingStyle) {
 TEST(Normals, MstOrientsHoundOutwardExceptItsHead) {
   // Known gap: hound's thin parts (ears, lips, the mouth's inside), where the
   // voxel test cannot tell the sides apart, still defeat the spanning tree:
-  // 6.0% of all normals end up flipped (10.4% without the exterior seeds,
+  // 6.1% of all normals end up flipped (10.4% without the exterior seeds,
   // CGAL's own MST 13.8%). The bound guards the gain; the goal is 0.
   MLSURF_REQUIRE_DATA(path, "assignment/hound.off");
   Point_cloud cloud = read_points(path);
@@ -169,4 +169,20 @@ TEST(Normals, AutomaticNeighbourCountFollowsTheNoise) {
     mean[automatic] = c.mean;
   }
   EXPECT_LT(mean[1], 0.5 * mean[0]) << "k = 12: " << mean[0] << "°, k = " << k << ": " << mean[1] << "°";
+}
+
+// The two faces of a thin slab face each other: the tree's edges between
+// them give opposite normals, at any gap, even where the nearest neighbours
+// of every point lie on the other face (a quarter of the pitch).
+TEST(Normals, MstKeepsTwoPlatesOppositeAtAnyGap) {
+  for (double gap : {0.25, 0.5, 1.0, 2.0, 4.0}) {
+    const Point_cloud plates = test::two_plates(gap);
+    std::vector<Vector> normals = plates.normals;
+    for (std::size_t i = 0; i < normals.size(); i += 2) normals[i] = -normals[i];  // the line, either sign
+    orient_normals(plates.points, normals, 12);
+    EXPECT_EQ(compare_normals(normals, plates.normals).flipped_fraction, 0) << "gap " << gap;
+    Point_cloud estimated = plates;
+    estimate_normals(estimated, {});
+    EXPECT_EQ(compare_normals(estimated.normals, plates.normals).flipped_fraction, 0) << "gap " << gap;
+  }
 }

@@ -64,4 +64,17 @@ std::string write_temp(const std::string& name, const std::string& content) {
   return path;
 }
 
+Point_cloud two_plates(double gap) {
+  constexpr int n = 60;
+  const double pitch = 1.0 / n;
+  Point_cloud cloud;
+  for (int side = 0; side < 2; ++side)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        cloud.points.emplace_back((i + 0.5 * side) * pitch, (j + 0.5 * side) * pitch, side * gap * pitch);
+        cloud.normals.emplace_back(0, 0, side ? 1 : -1);
+      }
+  return cloud;
+}
+
 }  // namespace mlsurf::test

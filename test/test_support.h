@@ -38,6 +38,11 @@ double mean_error(const Triangle_mesh& mesh, const Analytic_shape& shape);
 /// diagonal) and 1% of them replaced by uniform outliers with random normals.
 Point_cloud noisy_sphere_with_outliers();
 
+/// Two 60 × 60 plates of pitch 1/60, the second offset by half a pitch in x
+/// and y and by `gap` pitches in z: a thin slab, with its outward normals
+/// (−z below, +z above).
+Point_cloud two_plates(double gap);
+
 }  // namespace mlsurf::test
 
 /// Skips the test when the shared data file is absent.

@@ -148,15 +148,7 @@ TEST(OrientationConfidence, RefusesMismatchedAndZeroNormals) {
 // global solve gives them opposite, outward normals (the spanning tree
 // turns one plate inwards, and at a quarter spacing WNNC does too).
 TEST(WindingConsistency, KeepsTwoPlatesASpacingApartOpposite) {
-  constexpr int n = 60;
-  const double spacing = 1.0 / n;
-  Point_cloud cloud;
-  for (int side = 0; side < 2; ++side)
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) {
-        cloud.points.emplace_back((i + 0.5 * side) * spacing, (j + 0.5 * side) * spacing, side * spacing);
-        cloud.normals.emplace_back(0, 0, side ? 1 : -1);
-      }
+  Point_cloud cloud = test::two_plates(1);
   const std::vector<Vector> outward = cloud.normals;
   Normal_estimation_options o;
   o.orientation = Normal_estimation_options::Orientation::wnnc;

@@ -12,10 +12,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <queue>
 #include <tuple>
 
-#include "exterior_votes.h"
+#include "tree_orientation.h"
 
 namespace mlsurf {
 
@@ -65,100 +64,6 @@ Normal_estimation_options::Orientation Normal_estimation_options::parse_orientat
 const char* Normal_estimation_options::orientation_name(Orientation orientation) {
   return orientation_names[int(orientation)];
 }
-
-namespace {
-
-// Orients `normals` by Prim's algorithm on the symmetric k-neighbour graph
-// with the tangent-plane-aware cost, grown from every point whose side
-// internal::exterior_votes() tells at once (a spanning forest whose roots are right by
-// construction, so a wrong turn in the tree stays local); where no vote
-// reaches, from the point farthest from the centroid. Returns the number of
-// components of the graph.
-std::size_t orient_along_tree(const std::vector<Point>& points, std::vector<Vector>& normals, int k) {
-  const Point_index index(points);
-  const std::size_t n = points.size();
-  std::vector<std::vector<std::uint32_t>> neighbours(n);
-  std::vector<std::size_t> nn;
-  for (std::size_t i = 0; i < n; ++i) {
-    index.k_nearest(points[i], std::size_t(k) + 1, nn);
-    for (std::size_t j : nn)
-      if (j != i) neighbours[i].push_back(std::uint32_t(j)), neighbours[j].push_back(std::uint32_t(i));
-  }
-  for (auto& list : neighbours) {
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
-  }
-  auto cost = [&](std::size_t i, std::size_t j) {
-    Vector e = points[j] - points[i];
-    const double length = std::sqrt(e.squared_length());
-    if (length > 0) e = e / length;
-    return 1 - std::abs(normals[i] * normals[j]) + std::abs(normals[i] * e) + std::abs(normals[j] * e);
-  };
-  Point centroid = CGAL::ORIGIN;
-  {
-    double x = 0, y = 0, z = 0;
-    for (const Point& p : points) x += p.x(), y += p.y(), z += p.z();
-    centroid = Point(x / double(n), y / double(n), z / double(n));
-  }
-  // Seeds in order of decreasing distance from the centroid: the farthest
-  // point of a component lies on its convex hull, where outward is away.
-  std::vector<std::uint32_t> order(n);
-  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    const double da = CGAL::squared_distance(points[a], centroid), db = CGAL::squared_distance(points[b], centroid);
-    return da != db ? da > db : a < b;
-  });
-  std::size_t components = 0;
-  {
-    std::vector<char> seen(n, 0);
-    std::vector<std::uint32_t> stack;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if (seen[i]) continue;
-      ++components;
-      seen[i] = 1;
-      stack.assign(1, i);
-      while (!stack.empty()) {
-        const std::uint32_t v = stack.back();
-        stack.pop_back();
-        for (std::uint32_t j : neighbours[v])
-          if (!seen[j]) seen[j] = 1, stack.push_back(j);
-      }
-    }
-  }
-  std::vector<char> done(n, 0);
-  using Entry = std::tuple<double, std::uint32_t, std::uint32_t>;  // cost, to, from
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
-  const std::vector<signed char> votes = internal::exterior_votes(points, normals, mean_spacing(index));
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (!votes[i]) continue;
-    if (votes[i] < 0) normals[i] = -normals[i];
-    done[i] = 1;
-  }
-  for (std::uint32_t i = 0; i < n; ++i)
-    if (votes[i])
-      for (std::uint32_t j : neighbours[i])
-        if (!done[j]) queue.emplace(cost(i, j), j, i);
-  for (std::uint32_t seed : order) {
-    if (done[seed] && queue.empty()) continue;
-    if (!done[seed]) {
-      if ((points[seed] - centroid) * normals[seed] < 0) normals[seed] = -normals[seed];
-      done[seed] = 1;
-      for (std::uint32_t j : neighbours[seed]) queue.emplace(cost(seed, j), j, seed);
-    }
-    while (!queue.empty()) {
-      const auto [c, to, from] = queue.top();
-      queue.pop();
-      if (done[to]) continue;
-      done[to] = 1;
-      if (normals[from] * normals[to] < 0) normals[to] = -normals[to];
-      for (std::uint32_t j : neighbours[to])
-        if (!done[j]) queue.emplace(cost(to, j), j, to);
-    }
-  }
-  return components;
-}
-
-}  // namespace
 
 Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estimation_options& options) {
   options.validate();
@@ -221,21 +126,10 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
     if (options.orientation == Orientation::reference && cloud.normals[i] * n < 0) n = -n;
     normals[i] = n;
   }
-  if (options.orientation == Orientation::mst) report.components = orient_along_tree(cloud.points, normals, int(tree_k));
+  if (options.orientation == Orientation::mst) report.components = internal::orient_along_tree(cloud.points, normals, int(tree_k));
   cloud.normals = std::move(normals);
   cloud.invalid_normals = 0;
   return report;
-}
-
-std::size_t orient_normals(const std::vector<Point>& points, std::vector<Vector>& normals, int k) {
-  if (normals.size() != points.size())
-    throw Error(std::to_string(points.size()) + " points but " + std::to_string(normals.size()) +
-                " normals to orient; give one per point");
-  if (k < 1) throw Error("normal orientation needs k of at least 1, got " + std::to_string(k));
-  if (points.size() <= std::size_t(k))
-    throw Error("normal orientation with k = " + std::to_string(k) + " needs more than " + std::to_string(k) +
-                " points, got " + std::to_string(points.size()));
-  return orient_along_tree(points, normals, k);
 }
 
 Normal_comparison compare_normals(const std::vector<Vector>& estimated, const std::vector<Vector>& reference) {
