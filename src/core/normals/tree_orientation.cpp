@@ -24,8 +24,9 @@ namespace {
 // least this fraction of its length...
 constexpr double facing_height = 0.2;
 // ...and each end sees at least this many neighbours on its own sheet and on
-// the other, with none between the two.
-constexpr int facing_layer_points = 3;
+// the other, with none between the two (at 3, one false crossing on a
+// curved stretch of a 50k daratech sample flipped 0.6% of its jet normals).
+constexpr int facing_layer_points = 5;
 // The tree's cost of a facing edge beyond the normals' disagreement: next to
 // nothing, so that the tree crosses between two sheets where they face each
 // other clearly rather than at a rim, whose long edges look tangent.
