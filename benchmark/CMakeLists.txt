@@ -7,3 +7,7 @@ target_compile_definitions(bench_mlsurf PRIVATE MLSURF_SHARED_DATA="${PROJECT_SO
 add_executable(cgal_smooth cgal_smooth.cpp)
 target_link_libraries(cgal_smooth PRIVATE CGAL::CGAL Eigen3::Eigen)
 target_compile_definitions(cgal_smooth PRIVATE CGAL_EIGEN3_ENABLED)
+
+# The fit's largest parts, their resident memory (doc/performance.md).
+add_executable(memory_parts memory_parts.cpp)
+target_link_libraries(memory_parts PRIVATE mlsurf)

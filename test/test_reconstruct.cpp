@@ -360,6 +360,38 @@ TEST(Reconstruct, WiderRadiiCloseTheFitsHandlesButNotTheShapes) {
   EXPECT_DOUBLE_EQ(kept.report.radius, kept.report.radius_trials[0].radius);
 }
 
+TEST(Reconstruct, WiderRadiiStopAtGenusZero) {
+  // A sphere's fit grows handles on noise; the first wider run that has
+  // none is kept without trying a wider one, since none can have fewer.
+  Sample_options noisy;
+  noisy.count = 40000;
+  noisy.noise = 0.005;
+  const Point_cloud cloud = sample_shape(*make_sphere(), noisy);
+  Reconstruction_options o;
+  o.mls.method = Mls_options::Method::constraint;
+  o.mls.noise_radius = 0;
+  const Reconstruction r = reconstruct_surface(cloud, o);
+  ASSERT_EQ(r.report.radius_trials.size(), 2u);
+  EXPECT_GT(r.report.radius_trials[0].genus, 0);
+  EXPECT_EQ(r.report.radius_trials[1].genus, 0);
+  EXPECT_EQ(r.report.topology.genus(), 0) << r.report.topology.summary();
+  EXPECT_DOUBLE_EQ(r.report.radius, r.report.radius_trials[1].radius);
+}
+
+TEST(Reconstruct, EachStageCarriesThePeakMemoryAtItsEnd) {
+  const Reconstruction r = reconstruct_surface(sample_shape(*make_torus(), {20000, 7}));
+  ASSERT_FALSE(r.report.stages.empty());
+  std::size_t before = 0;
+  for (const Stage_time& s : r.report.stages) {
+    EXPECT_GE(s.peak_bytes, before) << s.name << ": a high-water mark never falls";
+    before = s.peak_bytes;
+  }
+  EXPECT_GT(before, 0u);
+  EXPECT_LE(before, r.report.peak_memory_bytes);
+  EXPECT_TRUE(std::any_of(r.report.stages.begin(), r.report.stages.end(),
+                          [](const Stage_time& s) { return s.name == "topology"; }));
+}
+
 TEST(Reconstruct, AssignmentSphereIsCloseToItsOwnMesh) {
   MLSURF_REQUIRE_DATA(path, "assignment/sphere.off");
   const Reconstruction r = reconstruct_surface(read_points(path));

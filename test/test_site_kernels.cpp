@@ -102,19 +102,21 @@ namespace {
 internal::Candidate_sites random_candidates(std::size_t count, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> coordinate(-1, 1), radius(0.3, 1.2);
-  internal::Site_array sites(count);
-  std::vector<std::size_t> all(count);
-  for (std::size_t q = 0; q < count; ++q) {
-    internal::Site& site = sites[q];
-    site.x = coordinate(rng), site.y = coordinate(rng), site.z = coordinate(rng), site.d = coordinate(rng);
-    const double n = std::sqrt(3.0);
-    site.nx = 1 / n, site.ny = -1 / n, site.nz = 1 / n;
-    site.h = radius(rng);
-    site.support2 = q % 3 == 2 ? 0 : site.h * site.h;
-    all[q] = q;
-  }
   internal::Candidate_sites candidates;
-  candidates.assign(sites, all);
+  candidates.count = count;
+  for (std::vector<double>* a : {&candidates.x, &candidates.y, &candidates.z, &candidates.support2, &candidates.d,
+                                 &candidates.h, &candidates.inv_h, &candidates.nx, &candidates.ny, &candidates.nz})
+    a->resize(candidates.padded());
+  const double n = std::sqrt(3.0);
+  for (std::size_t q = 0; q < count; ++q) {
+    candidates.x[q] = coordinate(rng), candidates.y[q] = coordinate(rng), candidates.z[q] = coordinate(rng);
+    candidates.d[q] = coordinate(rng);
+    candidates.nx[q] = 1 / n, candidates.ny[q] = -1 / n, candidates.nz[q] = 1 / n;
+    const double h = radius(rng);
+    candidates.h[q] = h, candidates.inv_h[q] = 1 / h;
+    candidates.support2[q] = q % 3 == 2 ? 0 : h * h;
+  }
+  candidates.pad();
   return candidates;
 }
 

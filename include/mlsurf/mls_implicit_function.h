@@ -284,8 +284,12 @@ class Mls_implicit_function_3 {
   double mean_spacing() const;
   double diagonal() const;
   std::size_t site_count() const;  ///< 3N − dropped for constraint MLS, N for normal MLS
-  /// The constraint set (constraint method), or null (normal method).
+  /// The constraint set (constraint and rbf methods), or null (the others).
+  /// The fit keeps the constraint method's positions and values only as its
+  /// sites; the first call restores them (3N points and values).
   const Constraint_set* constraints() const;
+  /// Points whose offsets were dropped (constraint and rbf methods; else 0).
+  std::size_t dropped_offsets() const;
   /// Method::rbf's global function (else null).
   const Rbf_interpolant* rbf() const;
   /// Method::mpu's blend of local fits (else null).

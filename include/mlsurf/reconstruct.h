@@ -55,7 +55,7 @@ struct Reconstruction_options {
   std::size_t memory_limit = 0;
   /// Where the mesh has handles (genus > 0), refit at the radius times each
   /// of these in turn, keeping a wider run while it has fewer handles and
-  /// stopping at the first that has not (widen_radius_stage()). A tunnel of
+  /// stopping at the first that has not or at genus 0 (widen_radius_stage()). A tunnel of
   /// the shape survives a wider support (a torus sample whose hole is two
   /// spacings across keeps it at 10 spacings), the handles a fit grows
   /// where sheets nearly touch or a scan's views disagree do not: hound.off
@@ -76,6 +76,10 @@ struct Reconstruction_options {
 struct Stage_time {
   std::string name;
   double seconds = 0;
+  /// The process's peak resident memory when the stage ended (0 where the
+  /// kernel does not tell): its rise from the stage before is what the
+  /// stage added to the peak.
+  std::size_t peak_bytes = 0;
 };
 
 /// Everything a person or a script wants to know about one run.

@@ -98,6 +98,11 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
   std::printf("time:       ");
   for (const Stage_time& s : r.stages) std::printf(" %s %.3fs", s.name.c_str(), s.seconds);
   std::printf(", total %.3fs\n", r.total_seconds());
+  if (!r.stages.empty() && r.stages.back().peak_bytes > 0) {
+    std::printf("memory:      peak MiB after");
+    for (const Stage_time& s : r.stages) std::printf(" %s %.0f", s.name.c_str(), double(s.peak_bytes) / 1048576.0);
+    std::printf("\n");
+  }
   std::printf("mesh:        %zu vertices, %zu triangles -> %s\n", r.topology.vertices, r.topology.triangles,
               output.c_str());
   std::printf("topology:    %s", r.topology.summary().c_str());

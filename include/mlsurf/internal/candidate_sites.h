@@ -1,26 +1,33 @@
 // The sites of the MLS fit, and the candidates a cluster of evaluation points
 // may have in support, as the gather reads them.
 #pragma once
-#include <cstddef>
-#include <vector>
-
-#include <mlsurf/internal/default_init_allocator.h>
+#include <mlsurf/types.h>
+#include <mlsurf/internal/cell_index.h>
 #include <mlsurf/internal/support_sites.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace mlsurf::internal {
 
-/// One site of the fit: position, value (constraint MLS) or normal (the
-/// point-based methods; constraint MLS keeps the input point's own at its
-/// zero site, for the far field), weight radius.
-struct Site {
-  double x, y, z;
-  double d;
-  double nx, ny, nz;
-  double h;         ///< weight radius
-  double support2;  ///< squared support radius
+/// The sites of the fit, in the order of their Cell_index, which holds
+/// their positions: each one's value (constraint MLS), the input point whose
+/// normal it carries (the point-based methods; constraint MLS the input
+/// point's own at its zero site, for the far field) and its weight radius.
+/// What every site shares is kept once (a 1M-point cloud's 3M constraint
+/// sites: 12 bytes each here, against 72 as whole records).
+struct Site_array {
+  static constexpr std::uint32_t no_normal = 0xffffffffu;
+  std::vector<double> d;
+  std::vector<std::uint32_t> normal_of;  ///< index into the normals, or no_normal
+  std::vector<double> radius;            ///< the weight radius h of each site; empty: `uniform_radius`
+  double uniform_radius = 0;
+  double support_factor = 1;  ///< support radius / h
+
+  std::size_t size() const { return d.size(); }
+  double h(std::size_t i) const { return radius.empty() ? uniform_radius : radius[i]; }
 };
-/// Filled in parallel after a resize (see Default_init_allocator).
-using Site_array = std::vector<Site, Default_init_allocator<Site>>;
 
 /// \brief The candidate sites of one cluster of evaluation points (a brick,
 /// a part of one, or a single point), one array per field, in increasing
@@ -40,15 +47,22 @@ struct Candidate_sites {
   /// many, the padding never in support (support2 = −1).
   std::size_t padded() const { return padded_count(count); }
 
-  /// The sites `indices` (increasing) of `sites`.
-  void assign(const Site_array& sites, const std::vector<std::size_t>& indices) {
+  /// The sites `indices` (increasing) of `sites`, whose positions are
+  /// `cells`' and whose normals index `normals`.
+  void assign(const Site_array& sites, const Cell_index& cells, const std::vector<Vector>& normals,
+              const std::vector<std::size_t>& indices) {
     count = indices.size();
     const std::size_t n = padded();
     for (std::vector<double>* a : {&x, &y, &z, &support2, &d, &h, &inv_h, &nx, &ny, &nz}) a->resize(n);
     for (std::size_t q = 0; q < count; ++q) {
-      const Site& s = sites[indices[q]];
-      x[q] = s.x, y[q] = s.y, z[q] = s.z, support2[q] = s.support2, d[q] = s.d, h[q] = s.h, inv_h[q] = 1 / s.h;
-      nx[q] = s.nx, ny[q] = s.ny, nz[q] = s.nz;
+      const std::size_t i = indices[q];
+      const Point& p = cells.point(i);
+      const double radius = sites.h(i);
+      x[q] = p.x(), y[q] = p.y(), z[q] = p.z(), d[q] = sites.d[i];
+      h[q] = radius, inv_h[q] = 1 / radius, support2[q] = (radius * sites.support_factor) * (radius * sites.support_factor);
+      const std::uint32_t from = sites.normal_of[i];
+      const Vector nv = from == Site_array::no_normal ? Vector(0, 0, 0) : normals[from];
+      nx[q] = nv.x(), ny[q] = nv.y(), nz[q] = nv.z();
     }
     pad();
   }

@@ -36,10 +36,9 @@ void Mls_implicit_function_3::State::solve_csrbf() {
     Support_sites nb;
 #pragma omp for schedule(dynamic, 256)
     for (std::ptrdiff_t j = 0; j < count; ++j) {
-      const internal::Site& s = sites[std::size_t(j)];
-      const Point p(s.x, s.y, s.z);
+      const Point& p = sites_index().point(std::size_t(j));
       sites_index().within_radius(p, support * (1 + 1e-9), indices);
-      candidates.assign(sites, indices);
+      candidates.assign(sites, sites_index(), normals, indices);
       gather(p, candidates, nb);
       double b = 0;
       auto& row = rows[std::size_t(j)];
@@ -87,7 +86,7 @@ void Mls_implicit_function_3::State::solve_csrbf() {
     solve(bicg, A, "try without --adaptive-radius");
   }
   if (!lambda.allFinite()) throw Error("the compactly supported RBF's solve is not finite");
-  for (std::size_t i = 0; i < n; ++i) sites[i].d = lambda[Eigen::Index(i)];
+  for (std::size_t i = 0; i < n; ++i) sites.d[i] = lambda[Eigen::Index(i)];
 }
 
 // f and ∇f from the sites in support, normalised by their total weight W

@@ -14,7 +14,6 @@ namespace mlsurf {
 namespace {
 
 using internal::Candidate_sites;
-using internal::Site;
 using internal::Support_sites;
 
 template <int N>
@@ -118,7 +117,7 @@ bool fit(const Support_sites& nb, const Moments& sums, const Prior& prior, doubl
 void Mls_implicit_function_3::State::candidates_within(const Point& centre, double radius, Candidate_sites& out) const {
   thread_local std::vector<std::size_t> indices;
   sites_index().within_radius(centre, radius, indices);
-  out.assign(sites, indices);
+  out.assign(sites, sites_index(), normals, indices);
 }
 
 // Fills `nb` with the candidates within the support of x.

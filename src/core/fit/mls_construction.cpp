@@ -16,6 +16,7 @@ namespace mlsurf {
 namespace {
 
 using internal::Candidate_sites;
+using internal::Site_array;
 using internal::Support_sites;
 
 }  // namespace
@@ -25,6 +26,15 @@ using internal::Support_sites;
 void Mls_implicit_function_3::State::index_sites(const std::vector<Point>& positions) {
   const bool scan = options.neighbour_search == Point_index::Search::brute_force;
   site_index = std::make_unique<internal::Cell_index>(positions, support / 2, scan);
+}
+
+// One radius for every site where the points share one, else one each (of
+// the right size, filled by the caller).
+void Mls_implicit_function_3::State::set_site_radii(const std::vector<double>& point_radius, double factor) {
+  sites.support_factor = factor;
+  sites.uniform_radius = h;
+  const bool uniform = std::all_of(point_radius.begin(), point_radius.end(), [&](double r) { return r == h; });
+  sites.radius.assign(uniform ? 0 : site_index->size(), h);
 }
 
 // The weight radius of each input point's sites (see Mls_options::adaptive_radius).
@@ -184,17 +194,23 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
     state->index_sites(set.positions);
     // In parallel: the reads are scattered (1M points: 0.4 s serial).
     const std::vector<std::uint32_t>& site_order = state->sites_index().order();
-    state->sites.resize(set.size());
+    state->set_site_radii(point_radius, factor);
+    Site_array& sites = state->sites;
+    sites.d.resize(set.size());
+    sites.normal_of.resize(set.size());
     const std::ptrdiff_t count = std::ptrdiff_t(set.size());
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t q = 0; q < count; ++q) {
       const std::uint32_t j = site_order[std::size_t(q)];
-      const Point& p = set.positions[j];
       const std::uint32_t source = position[set.sources[j]];
-      const double h = point_radius[source];
-      const Vector n = set.values[j] == 0 ? cloud.normals[source] : CGAL::NULL_VECTOR;
-      state->sites[std::size_t(q)] = {p.x(), p.y(), p.z(), set.values[j], n.x(), n.y(), n.z(), h, CGAL::square(h * factor)};
+      sites.d[std::size_t(q)] = set.values[j];
+      sites.normal_of[std::size_t(q)] = set.values[j] == 0 ? source : Site_array::no_normal;
+      if (!sites.radius.empty()) sites.radius[std::size_t(q)] = point_radius[source];
     }
+    // The set's positions and values are the sites' now; constraints()
+    // restores them on request.
+    state->constraints->positions = {};
+    state->constraints->values = {};
   } else {
     if (given) throw Error("a constraint set is only used by the constraint method");
     // Every other method fits the points themselves, with their normals.
@@ -203,13 +219,12 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
                                                   state->stats.diagonal, state->support,
                                                   state->noise.is_noise() ? state->noise.sigma : 0.0);
     state->index_sites(cloud.points);
-    state->sites.reserve(cloud.size());
-    for (std::uint32_t j : state->sites_index().order()) {
-      const Point& p = cloud.points[j];
-      const Vector& n = cloud.normals[j];
-      const double h = point_radius[j];
-      state->sites.push_back({p.x(), p.y(), p.z(), 0, n.x(), n.y(), n.z(), h, CGAL::square(h * factor)});
-    }
+    state->set_site_radii(point_radius, factor);
+    Site_array& sites = state->sites;
+    sites.d.assign(cloud.size(), 0.0);
+    sites.normal_of = state->sites_index().order();
+    if (!sites.radius.empty())
+      for (std::size_t q = 0; q < cloud.size(); ++q) sites.radius[q] = point_radius[sites.normal_of[q]];
   }
   if (state->options.method == Mls_options::Method::csrbf) state->solve_csrbf();
   state->zero_sites_are_points = !given_constraints;

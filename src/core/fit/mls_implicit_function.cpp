@@ -86,7 +86,7 @@ void Mls_implicit_function_3::evaluate_cluster(const Point* xs, std::size_t n, d
   };
   constexpr int max_depth = 8;  // parts of equal nodes do not split
   thread_local std::vector<Candidate_sites> levels(max_depth + 1);
-  levels[0].assign(state_->sites, candidates);
+  levels[0].assign(state_->sites, state_->sites_index(), state_->normals, candidates);
   auto split = [&](auto& self, std::size_t begin, std::size_t end, const Point& c, int depth) -> void {
     const Candidate_sites& list = levels[std::size_t(depth)];
     if (end - begin < 16 || depth == max_depth) {
@@ -206,7 +206,23 @@ bool Mls_implicit_function_3::beyond_support(const Point& x) const {
 double Mls_implicit_function_3::mean_spacing() const { return state_->stats.mean_spacing; }
 double Mls_implicit_function_3::diagonal() const { return state_->stats.diagonal; }
 std::size_t Mls_implicit_function_3::site_count() const { return state_->sites.size(); }
-const Constraint_set* Mls_implicit_function_3::constraints() const { return state_->constraints.get(); }
+const Constraint_set* Mls_implicit_function_3::constraints() const {
+  const State& state = *state_;
+  if (!state.constraints) return nullptr;
+  std::call_once(state.constraints_restored, [&] {
+    Constraint_set& set = *state.constraints;
+    if (!set.positions.empty() || state.options.method != Mls_options::Method::constraint) return;
+    const std::vector<std::uint32_t>& order = state.sites_index().order();
+    set.positions.resize(order.size());
+    set.values.resize(order.size());
+    for (std::size_t q = 0; q < order.size(); ++q)
+      set.positions[order[q]] = state.sites_index().point(q), set.values[order[q]] = state.sites.d[q];
+  });
+  return state.constraints.get();
+}
+std::size_t Mls_implicit_function_3::dropped_offsets() const {
+  return state_->constraints ? state_->constraints->dropped_offsets : 0;
+}
 const Rbf_interpolant* Mls_implicit_function_3::rbf() const { return state_->rbf.get(); }
 const Mpu_function* Mls_implicit_function_3::mpu() const { return state_->mpu.get(); }
 int Mls_implicit_function_3::csrbf_iterations() const { return state_->csrbf_iterations; }

@@ -12,6 +12,7 @@
 #include <mlsurf/internal/winding_number.h>
 
 #include <memory>
+#include <mutex>
 #include <vector>
 
 namespace mlsurf {
@@ -24,13 +25,14 @@ struct Mls_implicit_function_3::State {
   Point_index input;
   std::vector<Vector> normals;
   std::unique_ptr<Constraint_set> constraints;  // constraint and rbf methods only
+  mutable std::once_flag constraints_restored;  // constraint method: see constraints()
   std::unique_ptr<Rbf_interpolant> rbf;         // rbf method only: the fit, everywhere in support
   std::unique_ptr<Mpu_function> mpu;            // mpu method only: the fit, within the support
   // csrbf method only: each site's d holds its coefficient λ (point sites'
   // values are otherwise unused), and the solve's iterations and residual.
   int csrbf_iterations = 0;
   double csrbf_residual = 0;
-  std::unique_ptr<internal::Cell_index> site_index;  // over `sites`, in its order
+  std::unique_ptr<internal::Cell_index> site_index;  // the sites' positions, in their order
   internal::Site_array sites;
   static constexpr std::size_t far_field_neighbours = 8;
   static constexpr double prior_fade = 0.5;  // τ: the prior is gone where W ≥ τ·W_ref
@@ -91,6 +93,8 @@ struct Mls_implicit_function_3::State {
   // Cells of half the support (see Cell_index); Point_index::Search::brute_force
   // scans them all instead.
   void index_sites(const std::vector<Point>& positions);
+  // The sites' radii from their points' (after index_sites()).
+  void set_site_radii(const std::vector<double>& point_radius, double factor);
 
   State(const Point_cloud& cloud, const Mls_options& o) : options(o), input(cloud.points, o.neighbour_search), normals(cloud.normals) {}
 

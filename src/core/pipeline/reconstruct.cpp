@@ -68,6 +68,9 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"stages\": {";
   for (std::size_t i = 0; i < stages.size(); ++i)
     s << (i ? ", " : "") << "\"" << stages[i].name << "\": " << stages[i].seconds;
+  s << "},\n  \"stage_peak_memory_bytes\": {";
+  for (std::size_t i = 0; i < stages.size(); ++i)
+    s << (i ? ", " : "") << "\"" << stages[i].name << "\": " << stages[i].peak_bytes;
   s << "},\n  \"total_seconds\": " << total_seconds() << ",\n  \"mesh\": " << topology.to_json() << "\n}\n";
   return s.str();
 }
@@ -179,7 +182,7 @@ class Stopwatch {
   explicit Stopwatch(Reconstruction_report& report) : report_(report) {}
   void lap(const std::string& name) {
     const auto now = std::chrono::steady_clock::now();
-    report_.stages.push_back({name, std::chrono::duration<double>(now - last_).count()});
+    report_.stages.push_back({name, std::chrono::duration<double>(now - last_).count(), peak_memory_bytes()});
     last_ = now;
   }
 
@@ -210,7 +213,7 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
   report.normal_disagreement = function->normal_disagreement();
   report.points = cloud.size();
   report.constraints = function->site_count();
-  report.dropped_offsets = function->constraints() ? function->constraints()->dropped_offsets : 0;
+  report.dropped_offsets = function->dropped_offsets();
   if (const Rbf_interpolant* rbf = function->rbf()) {
     report.rbf_centres = rbf->centre_count();
     report.rbf_residual = rbf->max_residual();
@@ -322,6 +325,7 @@ Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_
   }
   watch.lap("normals");
   report.topology = analyze_topology(mesh, options.threads);
+  watch.lap("topology");
   return mesh;
 }
 
@@ -405,6 +409,13 @@ bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& 
         topology.components > best.components)
       break;
     kept = std::move(trial);
+    // A kept trial is returned rather than the first run, so the first run's
+    // function, grid and mesh can go now: the next trial then shares the
+    // memory with one run, not two.
+    result.function.reset();
+    result.values.reset();
+    result.mesh = {};
+    if (kept.report.topology.genus() == 0) break;  // no wider run can have fewer handles
   }
   const bool changed = bool(kept.function);
   if (changed) {
