@@ -34,10 +34,10 @@ struct Site_array {
 /// site index.
 ///
 /// Every node's gather tests every candidate. Read through a list of indices
-/// from the 72-byte Site records, the candidates of a brick (a few thousand,
-/// a few hundred KiB) did not stay in L1 cache, and the loads were most of the
-/// gather's time; copied once per cluster they are read in sequence, 32 bytes
-/// per candidate for the distance test, and that test vectorises.
+/// from the sites, the candidates of a brick (a few thousand, a few hundred
+/// KiB) did not stay in L1 cache, and the loads were most of the gather's
+/// time; copied once per cluster they are read in sequence, 32 bytes per
+/// candidate for the distance test, and that test vectorises.
 struct Candidate_sites {
   std::size_t count = 0;
   std::vector<double> x, y, z, support2, d, h, inv_h;  // inv_h = 1 / h
