@@ -136,7 +136,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   for (const std::exception_ptr& e : failure)
     if (e) std::rethrow_exception(e);
   require_reconstructible(caller_cloud, stats, true, 4);
-  const Point_cloud cloud = reordered(caller_cloud, order);
+  Point_cloud cloud = reordered(caller_cloud, order);  // released once the state holds what the fit needs
   std::vector<std::uint32_t> position(order.size());  // caller's index -> sorted position
   for (std::uint32_t q = 0; q < order.size(); ++q) position[order[q]] = q;
   auto state = std::make_shared<State>(cloud, options);
@@ -190,6 +190,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
     } else {
       state->constraints = build_own_constraints([](const Constraint_set&) {});
     }
+    cloud = Point_cloud();  // the state's copies serve from here on
     const Constraint_set& set = *state->constraints;
     state->index_sites(set.positions);
     // In parallel: the reads are scattered (1M points: 0.4 s serial).
@@ -213,18 +214,19 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
     state->constraints->values = {};
   } else {
     if (given) throw Error("a constraint set is only used by the constraint method");
+    cloud = Point_cloud();  // the state's copies serve from here on
     // Every other method fits the points themselves, with their normals.
     if (state->options.method == Mls_options::Method::mpu)
-      state->mpu = std::make_unique<Mpu_function>(state->input, cloud.normals, options.mpu, state->stats.mean_spacing,
+      state->mpu = std::make_unique<Mpu_function>(state->input, state->normals, options.mpu, state->stats.mean_spacing,
                                                   state->stats.diagonal, state->support,
                                                   state->noise.is_noise() ? state->noise.sigma : 0.0);
-    state->index_sites(cloud.points);
+    state->index_sites(state->input.points());
     state->set_site_radii(point_radius, factor);
     Site_array& sites = state->sites;
-    sites.d.assign(cloud.size(), 0.0);
+    sites.d.assign(state->input.size(), 0.0);
     sites.normal_of = state->sites_index().order();
     if (!sites.radius.empty())
-      for (std::size_t q = 0; q < cloud.size(); ++q) sites.radius[q] = point_radius[sites.normal_of[q]];
+      for (std::size_t q = 0; q < state->input.size(); ++q) sites.radius[q] = point_radius[sites.normal_of[q]];
   }
   if (state->options.method == Mls_options::Method::csrbf) state->solve_csrbf();
   state->zero_sites_are_points = !given_constraints;
@@ -232,7 +234,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   state->typical_weight = state->typical_weight_sum();
   state->prior_weight = options.far_field_weight * state->typical_weight;
   if (options.cap_holes) {
-    state->winding = std::make_unique<internal::Winding_number>(cloud.points, state->normals, distances.kth);
+    state->winding = std::make_unique<internal::Winding_number>(state->input.points(), state->normals, distances.kth);
     state->hole_margin = options.hole_margin.resolve(state->stats.mean_spacing, state->stats.diagonal);
     state->level_ramp_start = 0.5 * state->support;
     state->level_ramp_end = 1.5 * state->support;
