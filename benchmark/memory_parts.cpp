@@ -7,24 +7,20 @@
 #include <mlsurf/io.h>
 #include <mlsurf/point_index.h>
 #include <mlsurf/internal/cell_index.h>
+#include <mlsurf/internal/peak_memory.h>
 #include <mlsurf/internal/winding_number.h>
 
 #include <malloc.h>
 
 #include <cstdio>
-#include <fstream>
 #include <memory>
-#include <string>
 
 namespace {
 
 // The process's resident memory in MiB, after handing freed heap back.
 double resident_mib() {
   ::malloc_trim(0);
-  std::ifstream status("/proc/self/status");
-  for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmRSS:", 0) == 0) return double(std::stoull(line.substr(6))) / 1024;
-  return 0;
+  return double(mlsurf::resident_memory_bytes()) / 1048576.0;
 }
 
 }  // namespace

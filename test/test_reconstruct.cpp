@@ -325,16 +325,31 @@ TEST(Reconstruct, AssignmentFilesGiveOneClosedManifoldComponent) {
   }
 }
 
-TEST(Reconstruct, WiderRadiiCloseTheFitsHandlesButNotTheShapes) {
-  // Constraint MLS at the clean-data radius on noise of about 1.6 spacings
-  // grows handles; a wider support averages them away, and the run keeps it.
+namespace {
+
+// 40000 samples of a shape with noise of about 1.6 spacings, on which
+// constraint MLS at the clean-data radius grows handles.
+Point_cloud noisy_sample(const Analytic_shape& shape) {
   Sample_options noisy;
   noisy.count = 40000;
   noisy.noise = 0.005;
-  const Point_cloud cloud = sample_shape(*make_torus(), noisy);
+  return sample_shape(shape, noisy);
+}
+
+// Constraint MLS at the clean-data radius, whatever the noise.
+Reconstruction_options constraint_at_clean_radius() {
   Reconstruction_options o;
   o.mls.method = Mls_options::Method::constraint;
   o.mls.noise_radius = 0;
+  return o;
+}
+
+}  // namespace
+
+TEST(Reconstruct, WiderRadiiCloseTheFitsHandlesButNotTheShapes) {
+  // A wider support averages the handles of the fit away, and the run keeps it.
+  const Point_cloud cloud = noisy_sample(*make_torus());
+  const Reconstruction_options o = constraint_at_clean_radius();
   Reconstruction_options once = o;
   once.wider_radii.clear();
   const Reconstruction plain = reconstruct_surface(cloud, once);
@@ -363,14 +378,7 @@ TEST(Reconstruct, WiderRadiiCloseTheFitsHandlesButNotTheShapes) {
 TEST(Reconstruct, WiderRadiiStopAtGenusZero) {
   // A sphere's fit grows handles on noise; the first wider run that has
   // none is kept without trying a wider one, since none can have fewer.
-  Sample_options noisy;
-  noisy.count = 40000;
-  noisy.noise = 0.005;
-  const Point_cloud cloud = sample_shape(*make_sphere(), noisy);
-  Reconstruction_options o;
-  o.mls.method = Mls_options::Method::constraint;
-  o.mls.noise_radius = 0;
-  const Reconstruction r = reconstruct_surface(cloud, o);
+  const Reconstruction r = reconstruct_surface(noisy_sample(*make_sphere()), constraint_at_clean_radius());
   ASSERT_EQ(r.report.radius_trials.size(), 2u);
   EXPECT_GT(r.report.radius_trials[0].genus, 0);
   EXPECT_EQ(r.report.radius_trials[1].genus, 0);

@@ -10,6 +10,10 @@ namespace mlsurf {
 /// memory did the process need", the figure `/usr/bin/time -v` prints.
 std::size_t peak_memory_bytes();
 
+/// \brief Resident set size of this process now in bytes (Linux VmRSS), or 0
+/// where the kernel does not tell.
+std::size_t resident_memory_bytes();
+
 /// \brief Restarts the high-water mark at the current resident size (Linux
 /// `/proc/self/clear_refs`), so the next peak_memory_bytes() covers only what
 /// follows; `mlsurf compare` calls it between methods. Returns false where

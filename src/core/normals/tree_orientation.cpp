@@ -74,20 +74,12 @@ std::size_t orient_along_tree(const std::vector<Point>& points, std::vector<Vect
     if (std::abs(normals[i] * normals[j]) < 0.8) return false;  // parallel sheets only
     return layered(i, j) && layered(j, i);
   };
-  auto cost = [&](std::size_t i, std::size_t j) {
-    Vector e = points[j] - points[i];
-    const double length = std::sqrt(e.squared_length());
-    if (length > 0) e = e / length;
-    if (facing(i, j)) return 1 - std::abs(normals[i] * normals[j]) + facing_cost;
-    return 1 - std::abs(normals[i] * normals[j]) + std::abs(normals[i] * e) + std::abs(normals[j] * e);
-  };
   Point centroid = CGAL::ORIGIN;
   {
     double x = 0, y = 0, z = 0;
     for (const Point& p : points) x += p.x(), y += p.y(), z += p.z();
     centroid = Point(x / double(n), y / double(n), z / double(n));
   }
-  std::size_t components = 0;
   std::vector<std::vector<std::uint32_t>> members;  // of each component of the graph
   {
     std::vector<char> seen(n, 0);
@@ -106,10 +98,23 @@ std::size_t orient_along_tree(const std::vector<Point>& points, std::vector<Vect
       }
     }
   }
-  components = members.size();
   std::vector<char> done(n, 0);
-  using Entry = std::tuple<double, std::uint32_t, std::uint32_t>;  // cost, to, from
+  using Entry = std::tuple<double, std::uint32_t, std::uint32_t, bool>;  // cost, to, from, facing
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  // Queues the edge from an oriented point to a neighbour. Whether the two
+  // face each other does not depend on the neighbour's sign, so it is found
+  // once, here.
+  auto push = [&](std::uint32_t from, std::uint32_t to) {
+    const double disagreement = 1 - std::abs(normals[from] * normals[to]);
+    if (facing(from, to)) {
+      queue.emplace(disagreement + facing_cost, to, from, true);
+    } else {
+      Vector e = points[to] - points[from];
+      const double length = std::sqrt(e.squared_length());
+      if (length > 0) e = e / length;
+      queue.emplace(disagreement + std::abs(normals[from] * e) + std::abs(normals[to] * e), to, from, false);
+    }
+  };
   const std::vector<signed char> votes = internal::exterior_votes(points, normals, mean_spacing(index));
   for (std::uint32_t i = 0; i < n; ++i) {
     if (!votes[i]) continue;
@@ -119,17 +124,16 @@ std::size_t orient_along_tree(const std::vector<Point>& points, std::vector<Vect
   for (std::uint32_t i = 0; i < n; ++i)
     if (votes[i])
       for (std::uint32_t j : neighbours[i])
-        if (!done[j]) queue.emplace(cost(i, j), j, i);
+        if (!done[j]) push(i, j);
   auto grow = [&] {
     while (!queue.empty()) {
-      const auto [c, to, from] = queue.top();
+      const auto [c, to, from, opposite] = queue.top();
       queue.pop();
       if (done[to]) continue;
       done[to] = 1;
-      const bool opposite = facing(from, to);
       if ((normals[from] * normals[to] < 0) != opposite) normals[to] = -normals[to];
       for (std::uint32_t j : neighbours[to])
-        if (!done[j]) queue.emplace(cost(to, j), j, to);
+        if (!done[j]) push(to, j);
     }
   };
   // Every component also grows from an extreme point, where the outward
@@ -164,10 +168,10 @@ std::size_t orient_along_tree(const std::vector<Point>& points, std::vector<Vect
     if (done[seed.first]) continue;
     if (normals[seed.first] * seed.second < 0) normals[seed.first] = -normals[seed.first];
     done[seed.first] = 1;
-    for (std::uint32_t j : neighbours[seed.first]) queue.emplace(cost(seed.first, j), j, seed.first);
+    for (std::uint32_t j : neighbours[seed.first]) push(seed.first, j);
   }
   grow();
-  return components;
+  return members.size();
 }
 
 }  // namespace internal

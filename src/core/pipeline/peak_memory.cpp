@@ -7,12 +7,21 @@
 
 namespace mlsurf {
 
-std::size_t peak_memory_bytes() {
+namespace {
+
+// A field of /proc/self/status, in bytes (the kernel gives kB).
+std::size_t status_bytes(const char* field) {
+  const std::size_t length = std::char_traits<char>::length(field);
   std::ifstream status("/proc/self/status");
   for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmHWM:", 0) == 0) return std::size_t(std::stoull(line.substr(6))) * 1024;  // in kB
+    if (line.compare(0, length, field) == 0) return std::size_t(std::stoull(line.substr(length))) * 1024;
   return 0;
 }
+
+}  // namespace
+
+std::size_t peak_memory_bytes() { return status_bytes("VmHWM:"); }
+std::size_t resident_memory_bytes() { return status_bytes("VmRSS:"); }
 
 bool reset_peak_memory() {
   ::malloc_trim(0);  // hand freed heap back first, or the new mark starts at the old peak
