@@ -67,3 +67,25 @@ TEST(CellIndex, ManyCellsAreCoarsened) {
   const auto points = random_points(2000, 5);
   expect_brute_force(points, 0.0005, random_points(20, 6), 0.01);
 }
+
+TEST(CellIndex, SortingInPlaceGivesTheCopysIndex) {
+  // The constructor that takes the points over sorts them into place by
+  // following the order's cycles; it must build the very index the copying
+  // one does, duplicates and a single point included.
+  std::vector<Point> with_duplicates = random_points(5000, 7);
+  with_duplicates.insert(with_duplicates.end(), with_duplicates.begin(), with_duplicates.begin() + 300);
+  for (const std::vector<Point>& points : {with_duplicates, random_points(1, 8), std::vector<Point>()}) {
+    const Cell_index copied(points, 0.1);
+    std::vector<Point> given = points;
+    const Cell_index sorted(std::move(given), 0.1);
+    ASSERT_EQ(sorted.size(), copied.size());
+    EXPECT_EQ(sorted.order(), copied.order());
+    for (std::size_t i = 0; i < copied.size(); ++i) ASSERT_EQ(sorted.point(i), copied.point(i)) << i;
+    std::vector<std::size_t> a, b;
+    for (const Point& q : random_points(50, 9)) {
+      copied.within_radius(q, 0.2, a);
+      sorted.within_radius(q, 0.2, b);
+      EXPECT_EQ(a, b);
+    }
+  }
+}

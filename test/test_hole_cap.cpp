@@ -221,6 +221,7 @@ TEST(HoleCap, ClosesAnOpenTubeNearItsEnds) {
   Reconstruction_options capped, open;
   capped.mls.radius = open.mls.radius = {Relative_length::Unit::spacing, 10};  // a band wider than the opening
   open.mls.cap_holes = false;
+  capped.keep_grid = true;
   const Reconstruction with = reconstruct_surface(tube, capped), without = reconstruct_surface(tube, open);
   const double cell = with.values->grid().cell_size[2];
   EXPECT_TRUE(with.report.topology.watertight()) << with.report.topology.summary();
@@ -284,7 +285,9 @@ TEST(HoleCap, AnOpeningAtTheDataEdgeClosesFlatThere) {
   // bulged up to z = 0.89 (F@1% on cat.off, open at its base: 0.774 ->
   // 0.789).
   const Point_cloud open = sphere_open_above(0.8);
-  const Reconstruction r = reconstruct_surface(open, {});
+  Reconstruction_options keep_grid;
+  keep_grid.keep_grid = true;
+  const Reconstruction r = reconstruct_surface(open, keep_grid);
   ASSERT_TRUE(r.report.topology.watertight()) << r.report.topology.summary();
   const double cell = r.values->grid().cell_size[2];
   double top = -1;

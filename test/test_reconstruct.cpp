@@ -188,6 +188,7 @@ TEST(Reconstruct, ProjectionAndOptionsVariants) {
   o.mls.method = Mls_options::Method::normal;
   o.grid.alignment = Grid_options::Alignment::pca;
   o.grid.resolution = {40, 0, 0};
+  o.keep_function = true;
   const Reconstruction r = reconstruct_surface(cloud, o);
   EXPECT_TRUE(r.report.topology.watertight());
   for (const Point& p : r.mesh.vertices) ASSERT_LT(std::abs((*r.function)(p)), 1e-3 * r.report.mean_spacing) << p;
@@ -355,7 +356,9 @@ TEST(Reconstruct, WiderRadiiCloseTheFitsHandlesButNotTheShapes) {
   const Reconstruction plain = reconstruct_surface(cloud, once);
   ASSERT_GT(plain.report.topology.genus(), 1) << plain.report.topology.summary();
   EXPECT_TRUE(plain.report.radius_trials.empty());
-  const Reconstruction widened = reconstruct_surface(cloud, o);
+  Reconstruction_options keep = o;
+  keep.keep_function = true;
+  const Reconstruction widened = reconstruct_surface(cloud, keep);
   EXPECT_TRUE(widened.report.topology.watertight()) << widened.report.topology.summary();
   EXPECT_EQ(widened.report.topology.genus(), 1) << widened.report.topology.summary();
   ASSERT_GE(widened.report.radius_trials.size(), 2u);
@@ -398,6 +401,27 @@ TEST(Reconstruct, EachStageCarriesThePeakMemoryAtItsEnd) {
   EXPECT_LE(before, r.report.peak_memory_bytes);
   EXPECT_TRUE(std::any_of(r.report.stages.begin(), r.report.stages.end(),
                           [](const Stage_time& s) { return s.name == "topology"; }));
+}
+
+TEST(Reconstruct, WhatIsNotKeptIsFreedWithoutChangingTheMesh) {
+  // Freeing f before marching cubes and the grid before the topology check
+  // must not change a bit of the mesh, with or without the wider radii.
+  const Point_cloud cloud = sample_shape(*make_torus(), {20000, 7});
+  for (bool widen : {false, true}) {
+    Reconstruction_options lean, kept;
+    if (!widen) lean.wider_radii.clear(), kept.wider_radii.clear();
+    kept.keep_function = kept.keep_grid = true;
+    const Reconstruction a = reconstruct_surface(cloud, lean), b = reconstruct_surface(cloud, kept);
+    EXPECT_FALSE(a.function);
+    EXPECT_FALSE(a.values);
+    ASSERT_TRUE(b.function);
+    ASSERT_TRUE(b.values);
+    EXPECT_EQ(b.function->radius(), b.report.radius);
+    EXPECT_EQ(a.mesh.vertices, b.mesh.vertices);
+    EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+    EXPECT_EQ(a.mesh.normals, b.mesh.normals);
+    EXPECT_EQ(a.report.topology.summary(), b.report.topology.summary());
+  }
 }
 
 TEST(Reconstruct, AssignmentSphereIsCloseToItsOwnMesh) {

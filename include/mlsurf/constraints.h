@@ -34,6 +34,10 @@ struct Constraint_set {
 ///   the nearest to it; past that the offset is dropped
 Constraint_set build_constraints(const Point_cloud& cloud, const Point_index& index, double epsilon,
                                  int max_halvings = 30);
+/// The same for the points `index` holds, with their unit `normals`
+/// (one per point), without a cloud of their own.
+Constraint_set build_constraints(const Point_index& index, const std::vector<Vector>& normals, double epsilon,
+                                 int max_halvings = 30);
 
 /// Writes the constraints as a coloured PLY point cloud: surface blue,
 /// outside red, inside green. \throws Error on I/O failure.

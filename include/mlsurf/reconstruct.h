@@ -66,6 +66,14 @@ struct Reconstruction_options {
   /// IMLS, degree-0 fits, shrink thin parts as it grows); empty: off.
   /// Leave it empty when the radius is given, to fit at that radius alone.
   std::vector<double> wider_radii = {4.0 / 3, 5.0 / 3};
+  /// Return f (Reconstruction::function) and the sampled grid
+  /// (Reconstruction::values) with the mesh. Off, reconstruct_surface()
+  /// frees f before marching cubes (unless `project` or `exact_normals`
+  /// still need it) and the grid before the topology check, so the run
+  /// never holds f, the grid and the mesh at once (1M points at resolution
+  /// 512: a peak of about 490 MiB instead of 670).
+  bool keep_function = false;
+  bool keep_grid = false;
   int threads = 0;     ///< worker threads of every stage, the function's construction too (0: all cores); the result does not depend on them
   bool dense = false;  ///< evaluate every grid node exactly (reference mode; memory ∝ R³)
   Progress progress;
@@ -144,8 +152,8 @@ struct Reconstruction_report {
 struct Reconstruction {
   Triangle_mesh mesh;
   Reconstruction_report report;
-  std::shared_ptr<const Mls_implicit_function_3> function;
-  std::shared_ptr<const Grid_values> values;  ///< the sampled grid, for --save-grid
+  std::shared_ptr<const Mls_implicit_function_3> function;  ///< with Reconstruction_options::keep_function
+  std::shared_ptr<const Grid_values> values;  ///< the sampled grid, with Reconstruction_options::keep_grid
 };
 
 /// \brief Merges duplicates and removes outliers where asked (clean_stage()), builds the MLS function, samples it on the band of a grid,

@@ -129,6 +129,8 @@ int reconstruct_command(int argc, char** argv) {
   const Run_parameters parameters = parse_run_parameters(args);  // validated for poisson too: no silent typos
   const bool poisson = parameters.poisson;
   Reconstruction_options options = parameters.reconstruction;
+  options.keep_function = args.has("--save-constraints") || args.has("--save-grid");
+  options.keep_grid = args.has("--save-grid");
   // Impossible combinations fail before any work, and before a mesh is written.
   if (poisson && (args.has("--save-constraints") || args.has("--save-grid")))
     throw Error("--save-constraints and --save-grid belong to the MLS methods, not to poisson");

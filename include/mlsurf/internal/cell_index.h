@@ -27,6 +27,10 @@ class Cell_index {
   ///   order: the brute force that shows what the cells save, with results
   ///   equal bit for bit.
   Cell_index(const std::vector<Point>& points, double cell, bool scan = false);
+  /// The same, sorting `points` into place rather than copying them: the
+  /// index then holds the only copy (a 1M-point cloud's 3M constraint
+  /// sites: 69 MiB fewer while it is built).
+  Cell_index(std::vector<Point>&& points, double cell, bool scan = false);
 
   std::size_t size() const { return points_.size(); }
   /// The point at index i (in the index's order).
@@ -44,6 +48,9 @@ class Cell_index {
   template <class Visit>
   void for_each_in_box(const Point& q, double r, const Visit& visit) const;
   int cell_of(double x, int axis) const;
+  // Everything but points_ and cell_x_: the cells, the rows and order_;
+  // returns each point's x cell, in the points' own order.
+  std::vector<std::int32_t> sort_into_cells(const std::vector<Point>& points, double cell);
 
   bool scan_ = false;
   double origin_[3] = {0, 0, 0};

@@ -20,4 +20,11 @@ std::size_t resident_memory_bytes();
 /// that is not possible, in which case the peak keeps accumulating.
 bool reset_peak_memory();
 
+/// \brief Hands the heap's free pages back to the system (glibc's
+/// malloc_trim). A stage's scratch of many small allocations is freed into
+/// the heap, where it stays resident until reused; the pipeline calls this
+/// between stages, so the next stage's peak does not count it (the 1M-point
+/// sample at 512: 16 MiB off the grid stage's).
+void release_free_memory();
+
 }  // namespace mlsurf

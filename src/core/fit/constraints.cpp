@@ -1,4 +1,5 @@
 #include <mlsurf/constraints.h>
+#include <mlsurf/error.h>
 #include <mlsurf/io.h>
 
 namespace mlsurf {
@@ -15,14 +16,23 @@ bool owns_offset(const Point_index& index, std::size_t i, const Point& q) {
 
 Constraint_set build_constraints(const Point_cloud& cloud, const Point_index& index, double epsilon,
                                  int max_halvings) {
-  const std::size_t n = cloud.size();
+  if (cloud.size() != index.size() || cloud.normals.size() != cloud.size())
+    throw Error("build_constraints needs one normal per point and the index over the cloud's points");
+  return build_constraints(index, cloud.normals, epsilon, max_halvings);
+}
+
+Constraint_set build_constraints(const Point_index& index, const std::vector<Vector>& normals, double epsilon,
+                                 int max_halvings) {
+  if (normals.size() != index.size()) throw Error("build_constraints needs one normal per indexed point");
+  const std::vector<Point>& points = index.points();
+  const std::size_t n = points.size();
   std::vector<double> eps(n, 0.0);
   const std::ptrdiff_t count = std::ptrdiff_t(n);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < count; ++s) {
     const std::size_t i = std::size_t(s);
-    const Point& p = cloud.points[i];
-    const Vector& normal = cloud.normals[i];
+    const Point& p = points[i];
+    const Vector& normal = normals[i];
     double e = epsilon;
     for (int h = 0; h <= max_halvings; ++h, e *= 0.5) {
       if (owns_offset(index, i, p + e * normal) && owns_offset(index, i, p - e * normal)) {
@@ -37,7 +47,7 @@ Constraint_set build_constraints(const Point_cloud& cloud, const Point_index& in
   set.kinds.reserve(3 * n);
   set.sources.reserve(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
-    set.positions.push_back(cloud.points[i]);
+    set.positions.push_back(points[i]);
     set.values.push_back(0.0);
     set.kinds.push_back(Constraint_set::Kind::surface);
     set.sources.push_back(std::uint32_t(i));
@@ -45,11 +55,11 @@ Constraint_set build_constraints(const Point_cloud& cloud, const Point_index& in
       ++set.dropped_offsets;
       continue;
     }
-    set.positions.push_back(cloud.points[i] + eps[i] * cloud.normals[i]);
+    set.positions.push_back(points[i] + eps[i] * normals[i]);
     set.values.push_back(eps[i]);
     set.kinds.push_back(Constraint_set::Kind::outside);
     set.sources.push_back(std::uint32_t(i));
-    set.positions.push_back(cloud.points[i] - eps[i] * cloud.normals[i]);
+    set.positions.push_back(points[i] - eps[i] * normals[i]);
     set.values.push_back(-eps[i]);
     set.kinds.push_back(Constraint_set::Kind::inside);
     set.sources.push_back(std::uint32_t(i));

@@ -27,6 +27,10 @@ void Mls_implicit_function_3::State::index_sites(const std::vector<Point>& posit
   const bool scan = options.neighbour_search == Point_index::Search::brute_force;
   site_index = std::make_unique<internal::Cell_index>(positions, support / 2, scan);
 }
+void Mls_implicit_function_3::State::index_sites(std::vector<Point>&& positions) {
+  const bool scan = options.neighbour_search == Point_index::Search::brute_force;
+  site_index = std::make_unique<internal::Cell_index>(std::move(positions), support / 2, scan);
+}
 
 // One radius for every site where the points share one, else one each (of
 // the right size, filled by the caller).
@@ -38,10 +42,10 @@ void Mls_implicit_function_3::State::set_site_radii(const std::vector<double>& p
 }
 
 // The weight radius of each input point's sites (see Mls_options::adaptive_radius).
-std::vector<double> Mls_implicit_function_3::State::point_radii(const Point_cloud& cloud) const {
-  std::vector<double> radii(cloud.size(), h);
-  if (!options.adaptive_radius || cloud.size() < 7) return radii;
-  const std::vector<double> d6 = kth_neighbour_distances(input, 6);  // `input` holds cloud.points
+std::vector<double> Mls_implicit_function_3::State::point_radii() const {
+  std::vector<double> radii(input.size(), h);
+  if (!options.adaptive_radius || input.size() < 7) return radii;
+  const std::vector<double> d6 = kth_neighbour_distances(input, 6);
   double mean = 0;
   for (double d : d6) mean += d;
   mean /= double(d6.size());
@@ -136,10 +140,10 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   for (const std::exception_ptr& e : failure)
     if (e) std::rethrow_exception(e);
   require_reconstructible(caller_cloud, stats, true, 4);
-  Point_cloud cloud = reordered(caller_cloud, order);  // released once the state holds what the fit needs
   std::vector<std::uint32_t> position(order.size());  // caller's index -> sorted position
   for (std::uint32_t q = 0; q < order.size(); ++q) position[order[q]] = q;
-  auto state = std::make_shared<State>(cloud, options);
+  // The state takes the sorted copy over: the one copy of the cloud the fit holds.
+  auto state = std::make_shared<State>(reordered(caller_cloud, order), options);
   // One search per point gives the spacing and, for the hole cap, the
   // winding number's areas.
   const std::size_t k = options.cap_holes ? internal::Winding_number::area_neighbours : 1;
@@ -154,7 +158,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
                                                               : Mls_options::Method::constraint;
   if (options.noise_radius > 0 && state->noise.is_noise())
     state->h = std::max(state->h, options.noise_radius * state->noise.sigma);
-  const std::vector<double> point_radius = state->point_radii(cloud);
+  const std::vector<double> point_radius = state->point_radii();
   const double factor = options.weight.support_factor();
   state->support = *std::max_element(point_radius.begin(), point_radius.end()) * factor;
   // The built-in constraints (ε at most max_epsilon_radius × h), seen by
@@ -162,7 +166,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   const auto build_own_constraints = [&](const auto& use) {
     double eps = options.epsilon.resolve(state->stats.mean_spacing, state->stats.diagonal);
     if (options.max_epsilon_radius > 0) eps = std::min(eps, options.max_epsilon_radius * state->h);
-    Constraint_set set = build_constraints(cloud, state->input, eps, options.max_halvings);
+    Constraint_set set = build_constraints(state->input, state->normals, eps, options.max_halvings);
     use(set);
     for (std::uint32_t& source : set.sources) source = order[source];
     std::vector<double> caller_epsilons(set.epsilons.size());
@@ -185,21 +189,21 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
       if (set.values.size() != set.size() || set.sources.size() != set.size() || set.size() == 0)
         throw Error("a constraint set needs one value and one source point per position");
       for (std::uint32_t i : set.sources)
-        if (i >= cloud.size()) throw Error("a constraint's source point is not in the cloud");
+        if (i >= state->input.size()) throw Error("a constraint's source point is not in the cloud");
       state->constraints = std::move(given);
     } else {
       state->constraints = build_own_constraints([](const Constraint_set&) {});
     }
-    cloud = Point_cloud();  // the state's copies serve from here on
     const Constraint_set& set = *state->constraints;
-    state->index_sites(set.positions);
+    const std::size_t site_count = set.size();
+    state->index_sites(std::move(state->constraints->positions));  // the sites' own from here on
     // In parallel: the reads are scattered (1M points: 0.4 s serial).
     const std::vector<std::uint32_t>& site_order = state->sites_index().order();
     state->set_site_radii(point_radius, factor);
     Site_array& sites = state->sites;
-    sites.d.resize(set.size());
-    sites.normal_of.resize(set.size());
-    const std::ptrdiff_t count = std::ptrdiff_t(set.size());
+    sites.d.resize(site_count);
+    sites.normal_of.resize(site_count);
+    const std::ptrdiff_t count = std::ptrdiff_t(site_count);
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t q = 0; q < count; ++q) {
       const std::uint32_t j = site_order[std::size_t(q)];
@@ -210,11 +214,9 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
     }
     // The set's positions and values are the sites' now; constraints()
     // restores them on request.
-    state->constraints->positions = {};
-    state->constraints->values = {};
+    state->constraints->values = std::vector<double>();
   } else {
     if (given) throw Error("a constraint set is only used by the constraint method");
-    cloud = Point_cloud();  // the state's copies serve from here on
     // Every other method fits the points themselves, with their normals.
     if (state->options.method == Mls_options::Method::mpu)
       state->mpu = std::make_unique<Mpu_function>(state->input, state->normals, options.mpu, state->stats.mean_spacing,

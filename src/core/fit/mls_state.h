@@ -93,10 +93,12 @@ struct Mls_implicit_function_3::State {
   // Cells of half the support (see Cell_index); Point_index::Search::brute_force
   // scans them all instead.
   void index_sites(const std::vector<Point>& positions);
+  void index_sites(std::vector<Point>&& positions);  // sorted in place, not copied
   // The sites' radii from their points' (after index_sites()).
   void set_site_radii(const std::vector<double>& point_radius, double factor);
 
-  State(const Point_cloud& cloud, const Mls_options& o) : options(o), input(cloud.points, o.neighbour_search), normals(cloud.normals) {}
+  State(Point_cloud cloud, const Mls_options& o)
+      : options(o), input(std::move(cloud.points), o.neighbour_search), normals(std::move(cloud.normals)) {}
 
   bool point_sites() const { return options.method != Mls_options::Method::constraint; }
 
@@ -174,7 +176,7 @@ struct Mls_implicit_function_3::State {
 
   // --- the construction (mls_construction.cpp)
   // The weight radius of each input point's sites (see Mls_options::adaptive_radius).
-  std::vector<double> point_radii(const Point_cloud& cloud) const;
+  std::vector<double> point_radii() const;
   // Median total weight at the input points: what "fully supported" means here.
   double typical_weight_sum() const;
 };

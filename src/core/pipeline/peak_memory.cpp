@@ -23,8 +23,10 @@ std::size_t status_bytes(const char* field) {
 std::size_t peak_memory_bytes() { return status_bytes("VmHWM:"); }
 std::size_t resident_memory_bytes() { return status_bytes("VmRSS:"); }
 
+void release_free_memory() { ::malloc_trim(0); }
+
 bool reset_peak_memory() {
-  ::malloc_trim(0);  // hand freed heap back first, or the new mark starts at the old peak
+  release_free_memory();  // first, or the new mark starts at the old peak
   std::ofstream clear("/proc/self/clear_refs");
   clear << "5";  // 5: reset the peak RSS (Linux ≥ 4.0)
   clear.flush();

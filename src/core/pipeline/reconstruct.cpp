@@ -205,6 +205,7 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
   Stopwatch watch(report);
   report_progress(options, "fit", 0);
   auto function = std::make_shared<const Mls_implicit_function_3>(cloud, options.mls);
+  release_free_memory();  // the construction's scratch, before the grid is allocated
   watch.lap("fit");
   report.method = Mls_options::method_name(function->options().method);
   report.automatic_method = options.mls.method == Mls_options::Method::automatic;
@@ -287,10 +288,13 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   return values;
 }
 
-Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_3& function,
-                         const Reconstruction_options& options, Reconstruction_report& report) {
-  options.validate();
-  const Scoped_team_size team(options.threads);
+namespace {
+
+// Marching cubes, small components, projection and vertex normals: what
+// mesh_stage() does before the topology check. `function` may be null
+// when neither the projection nor exact normals need it.
+Triangle_mesh surface_stage(const Grid_values& values, const Mls_implicit_function_3* function,
+                            const Reconstruction_options& options, Reconstruction_report& report) {
   Stopwatch watch(report);
   report_progress(options, "mesh", 0);
   Triangle_mesh mesh = marching_cubes(values, 0.0, options.threads);
@@ -299,9 +303,9 @@ Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_
     const double cell = std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
     char message[320];
     std::snprintf(message, sizeof message, "no surface came out: f changes sign across no grid edge (cells of %g, "
-                  "the data %g across); %s", cell, function.diagonal(),
-                  4 * cell > function.diagonal() ? "the grid is too coarse: raise --resolution or lower --cell-size"
-                                                 : "check the normals, or try --estimate-normals");
+                  "the data %g across); %s", cell, report.diagonal,
+                  4 * cell > report.diagonal ? "the grid is too coarse: raise --resolution or lower --cell-size"
+                                             : "check the normals, or try --estimate-normals");
     throw Error(message);
   }
   report.removed_components = remove_small_components(mesh, options.min_component);
@@ -309,7 +313,7 @@ Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_
 
   const Grid_3& grid = values.grid();
   if (options.project) {
-    const Value_and_gradient f = [&](const Point& x, Vector* g) { return function.value_and_gradient(x, g); };
+    const Value_and_gradient f = [&](const Point& x, Vector* g) { return function->value_and_gradient(x, g); };
     const double cell = std::min({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
     project_to_surface(mesh, f, 5, 0.5 * cell, options.threads);
     watch.lap("project");
@@ -318,14 +322,29 @@ Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_
     const double brick_size =
         Grid_values::brick * std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
     compute_vertex_normals(
-        mesh, [&](const Point* xs, std::size_t n, Vector* g) { function.evaluate_cluster(xs, n, nullptr, g); },
+        mesh, [&](const Point* xs, std::size_t n, Vector* g) { function->evaluate_cluster(xs, n, nullptr, g); },
         brick_size, options.threads);
   } else {
     compute_grid_normals(mesh, values, options.threads);
   }
   watch.lap("normals");
+  return mesh;
+}
+
+void topology_stage(const Triangle_mesh& mesh, const Reconstruction_options& options, Reconstruction_report& report) {
+  Stopwatch watch(report);
   report.topology = analyze_topology(mesh, options.threads);
   watch.lap("topology");
+}
+
+}  // namespace
+
+Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_3& function,
+                         const Reconstruction_options& options, Reconstruction_report& report) {
+  options.validate();
+  const Scoped_team_size team(options.threads);
+  Triangle_mesh mesh = surface_stage(values, &function, options, report);
+  topology_stage(mesh, options, report);
   return mesh;
 }
 
@@ -358,11 +377,21 @@ const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_op
 
 namespace {
 
-// The stages after clean_stage(), into `result`.
+// The stages after clean_stage(), into `result`. What the options do not
+// keep goes as soon as no later stage needs it: f before marching cubes
+// (unless the projection or exact normals use it), the grid before the
+// topology check.
 void fit_sample_mesh(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result) {
   result.function = fit_stage(cloud, options, result.report);
   result.values = sample_stage(cloud, *result.function, options, result.report);
-  result.mesh = mesh_stage(*result.values, *result.function, options, result.report);
+  const Scoped_team_size team(options.threads);
+  if (!options.keep_function && !options.project && !options.exact_normals) result.function.reset();
+  release_free_memory();
+  result.mesh = surface_stage(*result.values, result.function.get(), options, result.report);
+  if (!options.keep_function) result.function.reset();
+  if (!options.keep_grid) result.values.reset();
+  release_free_memory();
+  topology_stage(result.mesh, options, result.report);
 }
 
 // The methods whose handles a wider radius closes without losing the
@@ -379,14 +408,14 @@ bool widens_without_shrinking(Mls_options::Method method) {
 bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result) {
   options.validate();
   result.report.radius_trials.clear();
-  const Mls_implicit_function_3& first = *result.function;
-  if (options.wider_radii.empty() || !widens_without_shrinking(first.options().method) ||
+  if (options.wider_radii.empty() || !widens_without_shrinking(Mls_options::parse_method(result.report.method)) ||
       !result.report.topology.watertight() || result.report.topology.genus() <= 0)
     return false;
   Stopwatch watch(result.report);  // result.report is assigned to, not replaced: the watch stays on it
-  const double radius = first.radius();
+  const double radius = result.report.radius;
   std::vector<Reconstruction_report::Radius_trial> trials{{radius, result.report.topology.genus()}};
   Reconstruction kept;
+  bool changed = false;
   for (double factor : options.wider_radii) {
     Reconstruction_options wider = options;
     wider.mls.radius = Relative_length{Relative_length::Unit::absolute, radius * factor};
@@ -403,12 +432,13 @@ bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& 
       break;
     }
     const Mesh_topology& topology = trial.report.topology;
-    const Mesh_topology& best = kept.function ? kept.report.topology : result.report.topology;
+    const Mesh_topology& best = changed ? kept.report.topology : result.report.topology;
     trials.push_back({trial.report.radius, topology.genus()});
     if (!topology.watertight() || topology.genus() >= best.genus() ||
         topology.components > best.components)
       break;
     kept = std::move(trial);
+    changed = true;
     // A kept trial is returned rather than the first run, so the first run's
     // function, grid and mesh can go now: the next trial then shares the
     // memory with one run, not two.
@@ -417,7 +447,6 @@ bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& 
     result.mesh = {};
     if (kept.report.topology.genus() == 0) break;  // no wider run can have fewer handles
   }
-  const bool changed = bool(kept.function);
   if (changed) {
     kept.report.stages = std::move(result.report.stages);
     result = std::move(kept);

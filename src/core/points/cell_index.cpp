@@ -6,10 +6,52 @@
 namespace mlsurf::internal {
 
 Cell_index::Cell_index(const std::vector<Point>& points, double cell, bool scan) : scan_(scan) {
+  const std::vector<std::int32_t> x_of = sort_into_cells(points, cell);
+  const std::size_t n = points.size();
+  const std::ptrdiff_t count = std::ptrdiff_t(n);
+  points_.resize(n);
+  cell_x_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t q = 0; q < count; ++q) {
+    const std::uint32_t i = order_[std::size_t(q)];
+    points_[std::size_t(q)] = points[i], cell_x_[std::size_t(q)] = x_of[i];
+  }
+}
+
+Cell_index::Cell_index(std::vector<Point>&& points, double cell, bool scan) : scan_(scan) {
+  const std::vector<std::int32_t> x_of = sort_into_cells(points, cell);
+  const std::size_t n = points.size();
+  const std::ptrdiff_t count = std::ptrdiff_t(n);
+  cell_x_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t q = 0; q < count; ++q) cell_x_[std::size_t(q)] = x_of[order_[std::size_t(q)]];
+  // points[q] becomes points[order_[q]], one cycle of the permutation at a
+  // time: each place is read before it is written, but the cycle's first,
+  // which is kept aside.
+  std::vector<bool> placed(n, false);
+  for (std::size_t start = 0; start < n; ++start) {
+    if (placed[start]) continue;
+    const Point first = points[start];
+    std::size_t at = start;
+    for (;;) {
+      placed[at] = true;
+      const std::size_t from = order_[at];
+      if (from == start) {
+        points[at] = first;
+        break;
+      }
+      points[at] = points[from];
+      at = from;
+    }
+  }
+  points_ = std::move(points);
+}
+
+std::vector<std::int32_t> Cell_index::sort_into_cells(const std::vector<Point>& points, double cell) {
   const std::size_t n = points.size();
   if (n == 0) {
     row_start_.assign(2, 0);
-    return;
+    return {};
   }
   double lo[3], hi[3];
   for (int a = 0; a < 3; ++a) lo[a] = hi[a] = points[0][a];
@@ -55,13 +97,7 @@ Cell_index::Cell_index(const std::vector<Point>& points, double cell, bool scan)
   for (std::ptrdiff_t r = 0; r < row_count; ++r)
     std::sort(order_.begin() + row_start_[std::size_t(r)], order_.begin() + row_start_[std::size_t(r) + 1],
               [&](std::uint32_t a, std::uint32_t b) { return x_of[a] != x_of[b] ? x_of[a] < x_of[b] : a < b; });
-  points_.resize(n);
-  cell_x_.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t q = 0; q < count; ++q) {
-    const std::uint32_t i = order_[std::size_t(q)];
-    points_[std::size_t(q)] = points[i], cell_x_[std::size_t(q)] = x_of[i];
-  }
+  return x_of;
 }
 
 int Cell_index::cell_of(double x, int axis) const {
