@@ -1,4 +1,5 @@
 // Brick evaluation: what the octree's proofs may interpolate, and what not.
+#include <mlsurf/error.h>
 #include <mlsurf/internal/grid_values.h>
 
 #include "test_support.h"
@@ -101,4 +102,49 @@ TEST(GridValues, RaisedBoundaryCutsAnInsideFlatAndMidway) {
         if (!face || f > 0) EXPECT_EQ(v, float(f));  // an outside node keeps its value: the box may lie near the surface
         else EXPECT_EQ(v, std::max(float(-f), std::numeric_limits<float>::min()));
       }
+}
+
+TEST(GridValues, UniformBricksReadAsTheirValueAndGetStorageOnlyWhenChanged) {
+  // A 24-cell grid of 4³ bricks: two dense bricks, three uniform ones (two
+  // sharing a value, one of them on the grid's boundary and negative).
+  const Grid_3 grid = cube_grid(1.0, 24);
+  Grid_values values(grid);
+  const std::uint64_t dense[2] = {Grid_values::brick_key(1, 1, 1), Grid_values::brick_key(2, 1, 1)};
+  const std::vector<std::pair<std::uint64_t, float>> uniform = {
+      {Grid_values::brick_key(1, 2, 1), 0.5f}, {Grid_values::brick_key(0, 1, 1), -0.5f},
+      {Grid_values::brick_key(1, 1, 2), 0.5f}};
+  values.allocate({dense[0], dense[1]}, uniform);
+  ASSERT_EQ(values.brick_count(), 5u);
+  EXPECT_EQ(values.memory_bytes(), Grid_values::memory_bytes(2, 3));
+  EXPECT_LT(Grid_values::memory_bytes(2, 3), Grid_values::memory_bytes(3));  // a uniform brick holds no values
+  float v = 0;
+  ASSERT_TRUE(values.value(8, 16, 8, v));  // brick (1, 2, 1)
+  EXPECT_EQ(v, 0.5f);
+  ASSERT_TRUE(values.value(15, 23, 15, v));
+  EXPECT_EQ(v, 0.5f);
+  ASSERT_TRUE(values.value(9, 9, 9, v));  // a dense brick starts at NaN
+  EXPECT_TRUE(std::isnan(v));
+
+  // set() gives its brick values of its own: the other brick of that value keeps it.
+  values.set(8, 16, 8, -1.0f);
+  ASSERT_TRUE(values.value(8, 16, 8, v));
+  EXPECT_EQ(v, -1.0f);
+  ASSERT_TRUE(values.value(8, 17, 8, v));
+  EXPECT_EQ(v, 0.5f);
+  ASSERT_TRUE(values.value(8, 8, 16, v));  // brick (1, 1, 2)
+  EXPECT_EQ(v, 0.5f);
+  EXPECT_FALSE(values.is_uniform(std::size_t(values.slot(1, 2, 1))));
+  EXPECT_TRUE(values.is_uniform(std::size_t(values.slot(1, 1, 2))));
+  EXPECT_EQ(values.memory_bytes(), Grid_values::memory_bytes(3, 2));
+
+  // The negative uniform brick on the face x = 0 is mirrored there only.
+  values.raise_boundary(0.25f);
+  ASSERT_TRUE(values.value(0, 9, 9, v));
+  EXPECT_EQ(v, 0.5f);
+  ASSERT_TRUE(values.value(1, 9, 9, v));
+  EXPECT_EQ(v, -0.5f);
+  // A positive uniform brick on no boundary face stays uniform.
+  EXPECT_TRUE(values.is_uniform(std::size_t(values.slot(1, 1, 2))));
+
+  EXPECT_THROW(values.allocate({dense[0]}, {{dense[0], 1.0f}}), Error);  // both dense and uniform
 }

@@ -269,6 +269,24 @@ TEST(MlsImplicitFunction, ConstraintsIndexTheCallersCloud) {
   for (int count : per_point) EXPECT_EQ(count, 3);  // no offset is dropped on a clean torus
 }
 
+TEST(MlsImplicitFunction, TheConstraintsHandedBackAreTheOnesFitted) {
+  // The fit does not keep its own constraint set: constraints() builds it
+  // again. Fitting that set as a given one must reproduce f bit for bit
+  // near the data, where the hole cap leaves f alone.
+  const Point_cloud cloud = sample_shape(*make_torus(), {3000, 18});
+  const Mls_implicit_function_3 f(cloud);
+  const Constraint_set& set = *f.constraints();
+  EXPECT_EQ(&set, f.constraints());  // built once
+  EXPECT_EQ(f.dropped_offsets(), set.dropped_offsets);
+  EXPECT_EQ(set.size(), f.site_count());
+  const Mls_implicit_function_3 g(cloud, set, Mls_options{});
+  for (std::size_t i = 0; i < cloud.size(); i += 7)
+    for (double side : {-0.3, 0.0, 0.3}) {
+      const Point x = cloud.points[i] + side * set.epsilons[i] * cloud.normals[i];
+      EXPECT_EQ(f(x), g(x)) << i << " " << side;
+    }
+}
+
 TEST(MlsImplicitFunction, RejectsNonFiniteCoordinates) {
   Point_cloud cloud = sample_shape(*make_sphere(), {200, 17});
   cloud.points[7] = Point(0, std::numeric_limits<double>::quiet_NaN(), 0);

@@ -285,8 +285,9 @@ class Mls_implicit_function_3 {
   double diagonal() const;
   std::size_t site_count() const;  ///< 3N − dropped for constraint MLS, N for normal MLS
   /// The constraint set (constraint and rbf methods), or null (the others).
-  /// The fit keeps the constraint method's positions and values only as its
-  /// sites; the first call restores them (3N points and values).
+  /// The constraint method keeps its positions and values only as its sites:
+  /// the first call builds its own set again, the same one (as long as the
+  /// construction takes), or restores a given set's positions and values.
   const Constraint_set* constraints() const;
   /// Points whose offsets were dropped (constraint and rbf methods; else 0).
   std::size_t dropped_offsets() const;

@@ -2,6 +2,7 @@
 #pragma once
 #include <mlsurf/grid.h>
 
+#include <cassert>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -29,18 +30,40 @@ class Grid_values {
   /// \brief Allocates the given bricks (keys from brick_key(), any order,
   /// duplicates allowed), replacing the current set. Values start at NaN.
   void allocate(std::vector<std::uint64_t> keys);
+  /// \brief The same for `keys`, and beside them `uniform` bricks (keys not
+  /// among `keys`), each one value at all its nodes: such a brick stores no
+  /// values of its own (the band's shell, half the bricks, holds a sign
+  /// only) until set() or raise_boundary() changes one of its nodes.
+  void allocate(std::vector<std::uint64_t> keys, const std::vector<std::pair<std::uint64_t, float>>& uniform);
   /// Allocates every brick: the dense reference mode.
   void allocate_all();
 
   std::size_t brick_count() const { return keys_.size(); }
   std::size_t node_count() const { return keys_.size() * brick_nodes; }
-  std::size_t memory_bytes() const { return memory_bytes(keys_.size()); }
-  /// What `bricks` allocated bricks take: values, key and hash entries.
-  static std::size_t memory_bytes(std::size_t bricks) { return bricks * (brick_nodes * sizeof(float) + 32); }
+  std::size_t memory_bytes() const { return memory_bytes(keys_.size() - uniform_count_, uniform_count_); }
+  /// What `bricks` allocated bricks and `uniform` uniform ones take: values,
+  /// key, hash and storage entries.
+  static std::size_t memory_bytes(std::size_t bricks, std::size_t uniform = 0) {
+    return bricks * (brick_nodes * sizeof(float) + per_brick) + uniform * per_brick;
+  }
   std::uint64_t key(std::size_t slot) const { return keys_[slot]; }
   std::array<int, 3> brick_coordinates(std::size_t slot) const { return decode(keys_[slot]); }
-  float* brick_values(std::size_t slot) { return values_.data() + slot * brick_nodes; }
-  const float* brick_values(std::size_t slot) const { return values_.data() + slot * brick_nodes; }
+  bool is_uniform(std::size_t slot) const { return storage_[slot] & uniform_bit; }
+  /// The brick's values, writable: not a uniform brick's (make_writable()
+  /// first; the const overload reads any brick).
+  float* brick_values(std::size_t slot) {
+    assert(!is_uniform(slot));
+    return values_.data() + std::size_t(storage_[slot]) * brick_nodes;
+  }
+  const float* brick_values(std::size_t slot) const {
+    const std::uint32_t at = storage_[slot];
+    return at & uniform_bit ? constants_.data() + std::size_t(at & ~uniform_bit) * brick_nodes
+                            : values_.data() + std::size_t(at) * brick_nodes;
+  }
+  /// Gives a uniform brick values of its own, equal to its one value; moves
+  /// the storage, so no other brick_values() pointer survives it, and it is
+  /// not for concurrent use.
+  void make_writable(std::size_t slot);
   /// Slot of brick (bi,bj,bk), or -1 when it is not allocated.
   long slot(int bi, int bj, int bk) const;
 
@@ -71,8 +94,16 @@ class Grid_values {
   static constexpr std::uint64_t no_key = ~std::uint64_t(0);
   std::size_t home(std::uint64_t key) const { return std::size_t((key * 0x9E3779B97F4A7C15ull) >> hash_shift_); }
 
+  static constexpr std::size_t per_brick = 36;  // key, hash entry (key and slot) and storage entry
+  static constexpr std::uint32_t uniform_bit = 0x80000000u;
+
   Grid_3 grid_;
   std::vector<std::uint64_t> keys_;
+  // Per slot: its brick's index in values_, or uniform_bit and the index of
+  // its value's brick in constants_ (one brick per distinct uniform value).
+  std::vector<std::uint32_t> storage_;
+  std::vector<float> constants_;
+  std::size_t uniform_count_ = 0;
   std::vector<std::uint64_t> table_keys_;
   std::vector<std::uint32_t> table_slots_;
   int hash_shift_ = 64;

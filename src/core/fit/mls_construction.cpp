@@ -42,6 +42,15 @@ void Mls_implicit_function_3::State::set_site_radii(const std::vector<double>& p
 }
 
 // The weight radius of each input point's sites (see Mls_options::adaptive_radius).
+std::unique_ptr<Constraint_set> Mls_implicit_function_3::State::own_constraints() const {
+  Constraint_set set = build_constraints(input, normals, constraint_epsilon, options.max_halvings);
+  for (std::uint32_t& source : set.sources) source = caller_order[source];
+  std::vector<double> caller_epsilons(set.epsilons.size());
+  for (std::size_t q = 0; q < caller_order.size(); ++q) caller_epsilons[caller_order[q]] = set.epsilons[q];
+  set.epsilons = std::move(caller_epsilons);
+  return std::make_unique<Constraint_set>(std::move(set));
+}
+
 std::vector<double> Mls_implicit_function_3::State::point_radii() const {
   std::vector<double> radii(input.size(), h);
   if (!options.adaptive_radius || input.size() < 7) return radii;
@@ -161,27 +170,18 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   const std::vector<double> point_radius = state->point_radii();
   const double factor = options.weight.support_factor();
   state->support = *std::max_element(point_radius.begin(), point_radius.end()) * factor;
-  // The built-in constraints (ε at most max_epsilon_radius × h), seen by
-  // `use` in the fit's sorted order, then returned in the caller's.
-  const auto build_own_constraints = [&](const auto& use) {
-    double eps = options.epsilon.resolve(state->stats.mean_spacing, state->stats.diagonal);
-    if (options.max_epsilon_radius > 0) eps = std::min(eps, options.max_epsilon_radius * state->h);
-    Constraint_set set = build_constraints(state->input, state->normals, eps, options.max_halvings);
-    use(set);
-    for (std::uint32_t& source : set.sources) source = order[source];
-    std::vector<double> caller_epsilons(set.epsilons.size());
-    for (std::size_t q = 0; q < order.size(); ++q) caller_epsilons[order[q]] = set.epsilons[q];
-    set.epsilons = std::move(caller_epsilons);
-    return std::make_unique<Constraint_set>(std::move(set));
-  };
+  // The built-in constraints start from ε, at most max_epsilon_radius × h.
+  state->constraint_epsilon = options.epsilon.resolve(state->stats.mean_spacing, state->stats.diagonal);
+  if (options.max_epsilon_radius > 0)
+    state->constraint_epsilon = std::min(state->constraint_epsilon, options.max_epsilon_radius * state->h);
+  state->caller_order = std::move(order);
   if (state->options.method == Mls_options::Method::rbf) {
     // One global function through the constraints; its sites, for the
     // support, the far field and the hole cap, are the points.
     if (given) throw Error("a constraint set is only used by the constraint method");
-    state->constraints = build_own_constraints([&](const Constraint_set& set) {
-      state->rbf = std::make_unique<Rbf_interpolant>(set.positions, set.values, options.rbf,
-                                                     state->stats.mean_spacing, state->stats.diagonal);
-    });
+    state->constraints = state->own_constraints();
+    state->rbf = std::make_unique<Rbf_interpolant>(state->constraints->positions, state->constraints->values,
+                                                   options.rbf, state->stats.mean_spacing, state->stats.diagonal);
   }
   if (state->options.method == Mls_options::Method::constraint) {
     if (given) {
@@ -192,7 +192,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
         if (i >= state->input.size()) throw Error("a constraint's source point is not in the cloud");
       state->constraints = std::move(given);
     } else {
-      state->constraints = build_own_constraints([](const Constraint_set&) {});
+      state->constraints = state->own_constraints();
     }
     const Constraint_set& set = *state->constraints;
     const std::size_t site_count = set.size();
@@ -212,9 +212,13 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
       sites.normal_of[std::size_t(q)] = set.values[j] == 0 ? source : Site_array::no_normal;
       if (!sites.radius.empty()) sites.radius[std::size_t(q)] = point_radius[source];
     }
-    // The set's positions and values are the sites' now; constraints()
-    // restores them on request.
-    state->constraints->values = std::vector<double>();
+    if (given) {  // its positions and values are the sites' now; constraints() restores them on request
+      state->constraints->values = std::vector<double>();
+    } else {  // built again on request
+      state->own_dropped_offsets = state->constraints->dropped_offsets;
+      state->constraints.reset();
+      state->constraints_on_request = true;
+    }
   } else {
     if (given) throw Error("a constraint set is only used by the constraint method");
     // Every other method fits the points themselves, with their normals.
@@ -230,6 +234,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
     if (!sites.radius.empty())
       for (std::size_t q = 0; q < state->input.size(); ++q) sites.radius[q] = point_radius[sites.normal_of[q]];
   }
+  if (!state->constraints_on_request) std::vector<std::uint32_t>().swap(state->caller_order);  // no rebuild to map
   if (state->options.method == Mls_options::Method::csrbf) state->solve_csrbf();
   state->zero_sites_are_points = !given_constraints;
   state->smallest_support = *std::min_element(point_radius.begin(), point_radius.end()) * factor;

@@ -208,6 +208,10 @@ double Mls_implicit_function_3::diagonal() const { return state_->stats.diagonal
 std::size_t Mls_implicit_function_3::site_count() const { return state_->sites.size(); }
 const Constraint_set* Mls_implicit_function_3::constraints() const {
   const State& state = *state_;
+  if (state.constraints_on_request) {
+    std::call_once(state.constraints_restored, [&] { state.rebuilt_constraints = state.own_constraints(); });
+    return state.rebuilt_constraints.get();
+  }
   if (!state.constraints) return nullptr;
   std::call_once(state.constraints_restored, [&] {
     Constraint_set& set = *state.constraints;
@@ -221,6 +225,7 @@ const Constraint_set* Mls_implicit_function_3::constraints() const {
   return state.constraints.get();
 }
 std::size_t Mls_implicit_function_3::dropped_offsets() const {
+  if (state_->constraints_on_request) return state_->own_dropped_offsets;
   return state_->constraints ? state_->constraints->dropped_offsets : 0;
 }
 const Rbf_interpolant* Mls_implicit_function_3::rbf() const { return state_->rbf.get(); }

@@ -24,8 +24,17 @@ struct Mls_implicit_function_3::State {
   double h = 0, support = 0;
   Point_index input;
   std::vector<Vector> normals;
-  std::unique_ptr<Constraint_set> constraints;  // constraint and rbf methods only
+  std::unique_ptr<Constraint_set> constraints;  // rbf, and the constraint method's given set
   mutable std::once_flag constraints_restored;  // constraint method: see constraints()
+  // The constraint method's own set is not kept once the sites hold it:
+  // constraints() builds it again, the same, on request (own_constraints()).
+  bool constraints_on_request = false;
+  mutable std::unique_ptr<Constraint_set> rebuilt_constraints;
+  double constraint_epsilon = 0;             // the ε the own constraints start from
+  std::size_t own_dropped_offsets = 0;       // their dropped_offsets
+  std::vector<std::uint32_t> caller_order;   // sorted position -> the caller's index of each point
+  // The built-in constraints of the points, sources and ε in the caller's order.
+  std::unique_ptr<Constraint_set> own_constraints() const;
   std::unique_ptr<Rbf_interpolant> rbf;         // rbf method only: the fit, everywhere in support
   std::unique_ptr<Mpu_function> mpu;            // mpu method only: the fit, within the support
   // csrbf method only: each site's d holds its coefficient λ (point sites'

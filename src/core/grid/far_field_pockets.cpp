@@ -7,6 +7,7 @@
 #include <deque>
 #include <limits>
 #include <unordered_set>
+#include <utility>
 
 #include <mlsurf/internal/threads.h>
 
@@ -76,7 +77,9 @@ class Pocket_finder {
     const long slot = values_.slot(n[0] / B, n[1] / B, n[2] / B);
     return slot < 0 ? -1 : slot * Grid_values::brick_nodes + Grid_values::local_index(n[0] % B, n[1] % B, n[2] % B);
   }
-  float value(long i) const { return values_.brick_values(0)[i]; }  // the bricks' values are contiguous
+  float value(long i) const {
+    return std::as_const(values_).brick_values(std::size_t(i) / Grid_values::brick_nodes)[i % Grid_values::brick_nodes];
+  }
 
   bool beyond(long i, const Node& n) {
     if (!beyond_known_.test(std::size_t(i))) {
@@ -222,7 +225,7 @@ Far_field_pockets remove_far_field_pockets(Grid_values& values,
   for (std::ptrdiff_t q = 0; q < bricks; ++q) {
     const std::size_t s = std::size_t(q);
     const auto b = values.brick_coordinates(s);
-    const float* own = values.brick_values(s);
+    const float* own = std::as_const(values).brick_values(s);  // read only: uniform bricks too
     for (int z = 0; z < B; ++z)
       for (int y = 0; y < B; ++y)
         for (int x = 0; x < B; ++x) {

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cstring>
+#include <utility>
 #include <cmath>
 #include <limits>
 
@@ -11,10 +13,23 @@
 
 namespace mlsurf {
 
-void Grid_values::allocate(std::vector<std::uint64_t> keys) {
+void Grid_values::allocate(std::vector<std::uint64_t> keys) { allocate(std::move(keys), {}); }
+
+void Grid_values::allocate(std::vector<std::uint64_t> keys, const std::vector<std::pair<std::uint64_t, float>>& uniform) {
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  keys_ = std::move(keys);
+  std::vector<std::pair<std::uint64_t, float>> constant = uniform;
+  std::sort(constant.begin(), constant.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  const std::size_t dense = keys.size();
+  keys_.clear();
+  keys_.reserve(dense + constant.size());
+  for (std::size_t d = 0, c = 0; d < dense || c < constant.size();)
+    keys_.push_back(c == constant.size() || (d < dense && keys[d] < constant[c].first) ? keys[d++] : constant[c++].first);
+  for (std::size_t s = 1; s < keys_.size(); ++s)
+    if (keys_[s] == keys_[s - 1]) throw Error("Grid_values::allocate: a brick is both uniform and not, or uniform twice");
+  keys.clear();
+  keys.shrink_to_fit();
   int bits = 1;
   while ((std::size_t(1) << bits) < 2 * keys_.size()) ++bits;
   hash_shift_ = 64 - bits;
@@ -26,7 +41,38 @@ void Grid_values::allocate(std::vector<std::uint64_t> keys) {
     while (table_keys_[h] != no_key) h = (h + 1) & mask;
     table_keys_[h] = keys_[s], table_slots_[h] = std::uint32_t(s);
   }
-  values_.assign(keys_.size() * brick_nodes, std::numeric_limits<float>::quiet_NaN());
+  // Each slot's storage: a brick of values in slot order, or a shared
+  // brick of its uniform value.
+  if (keys_.size() >= uniform_bit) throw Error("Grid_values: too many bricks");
+  storage_.resize(keys_.size());
+  constants_.clear();
+  std::vector<float> distinct;
+  std::size_t next_dense = 0, c = 0;
+  for (std::size_t s = 0; s < keys_.size(); ++s) {
+    if (c < constant.size() && constant[c].first == keys_[s]) {
+      const float v = constant[c++].second;
+      std::size_t d = 0;  // by bits, so a NaN or −0 has a brick of its own
+      while (d < distinct.size() && std::memcmp(&distinct[d], &v, sizeof v) != 0) ++d;
+      if (d == distinct.size()) {
+        distinct.push_back(v);
+        constants_.insert(constants_.end(), brick_nodes, v);
+      }
+      storage_[s] = uniform_bit | std::uint32_t(d);
+    } else {
+      storage_[s] = std::uint32_t(next_dense++);
+    }
+  }
+  uniform_count_ = constant.size();
+  values_.assign(dense * brick_nodes, std::numeric_limits<float>::quiet_NaN());
+}
+
+void Grid_values::make_writable(std::size_t slot) {
+  if (!is_uniform(slot)) return;
+  const float* constant = std::as_const(*this).brick_values(slot);
+  const std::size_t at = values_.size() / brick_nodes;
+  values_.insert(values_.end(), constant, constant + brick_nodes);
+  storage_[slot] = std::uint32_t(at);
+  --uniform_count_;
 }
 
 void Grid_values::allocate_all() {
@@ -61,12 +107,21 @@ bool Grid_values::value(int i, int j, int k, float& v) const {
 
 void Grid_values::set(int i, int j, int k, float v) {
   const long s = slot(i / brick, j / brick, k / brick);
+  make_writable(std::size_t(s));
   brick_values(std::size_t(s))[local_index(i % brick, j % brick, k % brick)] = v;
 }
 
 void Grid_values::raise_boundary(float v) {
   for (std::size_t s = 0; s < keys_.size(); ++s) {
     const auto b = brick_coordinates(s);
+    bool touches = false;  // a uniform brick gets values of its own only where a boundary node changes
+    for (int a = 0; a < 3; ++a) touches |= b[a] == 0 || (b[a] + 1) * brick > grid_.cells[a];
+    if (!touches) continue;
+    if (is_uniform(s)) {
+      const float x = std::as_const(*this).brick_values(s)[0];
+      if (x > 0) continue;  // a positive node keeps its value
+      make_writable(s);
+    }
     float* values = brick_values(s);
     for (int lk = 0; lk < brick; ++lk)
       for (int lj = 0; lj < brick; ++lj)
@@ -292,7 +347,7 @@ void fill_brick(Grid_values& values, std::size_t slot, const Cluster_evaluator& 
     const int local = Grid_values::local_index(x % B, y % B, z % B);
     const std::uint64_t word = shared.exact[std::size_t(owner)][std::size_t(local / 64)].load(std::memory_order_acquire);
     if (!(word >> (local % 64) & 1)) return false;
-    value = values.brick_values(std::size_t(owner))[local];
+    value = std::as_const(values).brick_values(std::size_t(owner))[local];
     return true;
   };
   std::array<std::uint64_t, Grid_values::brick_nodes / 64> publishing{};
@@ -534,6 +589,7 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
       if (s >= 0) slots.push_back(std::size_t(s));
     }
   }
+  for (std::size_t s : slots) values.make_writable(s);  // a uniform brick asked for is filled like any other
   std::reverse(slots.begin(), slots.end());  // +1 neighbours first: see Shared_nodes
   const std::ptrdiff_t n = std::ptrdiff_t(slots.size());
   Shared_nodes shared(values.brick_count());

@@ -240,14 +240,11 @@ Narrow_band build_narrow_band(const Grid_3& grid, const std::vector<Point>& poin
 }
 
 void allocate_narrow_band(Grid_values& values, const Narrow_band& band, double shell_magnitude) {
-  std::vector<std::uint64_t> keys = band.band;
-  keys.insert(keys.end(), band.shell.begin(), band.shell.end());
-  values.allocate(std::move(keys));
-  for (std::size_t q = 0; q < band.shell.size(); ++q) {
-    const auto b = Grid_values::decode(band.shell[q]);
-    float* v = values.brick_values(std::size_t(values.slot(b[0], b[1], b[2])));
-    std::fill(v, v + Grid_values::brick_nodes, float(band.shell_sign[q] * shell_magnitude));
-  }
+  std::vector<std::pair<std::uint64_t, float>> shell;
+  shell.reserve(band.shell.size());
+  for (std::size_t q = 0; q < band.shell.size(); ++q)
+    shell.emplace_back(band.shell[q], float(band.shell_sign[q] * shell_magnitude));
+  values.allocate(band.band, shell);
 }
 
 }  // namespace mlsurf

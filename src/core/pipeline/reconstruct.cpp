@@ -125,7 +125,7 @@ std::size_t grid_memory(const Grid_3& grid, const Point_cloud& cloud, const Mls_
     in_solid = [&](const std::vector<Point>& xs, std::vector<char>& inside) { function.negative(xs, inside); };
   Narrow_band band = build_narrow_band(
       grid, cloud.points, function.support_radius(), [&](const Point& x) { return function.far_field(x); }, in_solid);
-  const std::size_t bytes = Grid_values::memory_bytes(band.band.size() + band.shell.size()) + labels_and_front_bytes(shape);
+  const std::size_t bytes = Grid_values::memory_bytes(band.band.size(), band.shell.size()) + labels_and_front_bytes(shape);
   if (narrow) *narrow = std::move(band);
   return bytes;
 }
