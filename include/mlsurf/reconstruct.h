@@ -71,7 +71,7 @@ struct Reconstruction_options {
   /// frees f before marching cubes (unless `project` or `exact_normals`
   /// still need it) and the grid before the topology check, so the run
   /// never holds f, the grid and the mesh at once (1M points at resolution
-  /// 512: a peak of about 490 MiB instead of 670).
+  /// 512: a peak of about 430 MiB instead of 560).
   bool keep_function = false;
   bool keep_grid = false;
   int threads = 0;     ///< worker threads of every stage, the function's construction too (0: all cores); the result does not depend on them
