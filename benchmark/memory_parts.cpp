@@ -10,8 +10,6 @@
 #include <mlsurf/internal/peak_memory.h>
 #include <mlsurf/internal/winding_number.h>
 
-#include <malloc.h>
-
 #include <cstdio>
 #include <memory>
 
@@ -19,7 +17,7 @@ namespace {
 
 // The process's resident memory in MiB, after handing freed heap back.
 double resident_mib() {
-  ::malloc_trim(0);
+  mlsurf::release_free_memory();
   return double(mlsurf::resident_memory_bytes()) / 1048576.0;
 }
 
