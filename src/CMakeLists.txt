@@ -13,7 +13,7 @@ add_library(mlsurf
   core/fit/csrbf.cpp core/fit/partition_of_unity.cpp core/fit/rbf.cpp core/fit/robust_fits.cpp core/fit/site_kernel_dispatch.cpp core/fit/winding_number.cpp
   core/fit/zero_set_projection.cpp
   core/grid/grid.cpp core/grid/grid_values.cpp core/grid/narrow_band.cpp core/grid/far_field_pockets.cpp
-  core/mesh/marching_cubes.cpp core/mesh/mesh_topology.cpp core/mesh/post_process.cpp
+  core/mesh/marching_cubes.cpp core/mesh/mesh_topology.cpp core/mesh/post_process.cpp core/mesh/small_handles.cpp
   core/pipeline/reconstruct.cpp core/pipeline/poisson.cpp core/pipeline/peak_memory.cpp
   core/evaluation/metrics.cpp core/evaluation/mesh_sampling.cpp
   core/synthetic/shapes.cpp core/synthetic/virtual_scan.cpp

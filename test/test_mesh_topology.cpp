@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 using namespace mlsurf;
+using mlsurf::test::torus_mesh;
 
 namespace {
 
@@ -14,22 +17,6 @@ Triangle_mesh tetrahedron() {
   return m;
 }
 
-// A quad-grid torus with n × m vertices, triangulated.
-Triangle_mesh torus(int n, int m) {
-  Triangle_mesh t;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      const double u = 2 * 3.14159265358979 * i / n, v = 2 * 3.14159265358979 * j / m;
-      t.vertices.emplace_back((2 + std::cos(v)) * std::cos(u), (2 + std::cos(v)) * std::sin(u), std::sin(v));
-    }
-  auto id = [&](int i, int j) { return std::uint32_t(((i + n) % n) * m + (j + m) % m); };
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      t.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      t.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return t;
-}
 
 }  // namespace
 
@@ -42,7 +29,7 @@ TEST(MeshTopology, TetrahedronIsAClosedSphere) {
 }
 
 TEST(MeshTopology, TorusHasGenusOne) {
-  const Mesh_topology t = analyze_topology(torus(12, 8));
+  const Mesh_topology t = analyze_topology(torus_mesh(12, 8));
   EXPECT_TRUE(t.watertight());
   EXPECT_EQ(t.genus(), 1);
 }
@@ -92,7 +79,7 @@ TEST(MeshTopology, DegenerateTriangles) {
 }
 
 TEST(MeshTopology, ComponentsAndTheirGenus) {
-  Triangle_mesh two = torus(10, 6);
+  Triangle_mesh two = torus_mesh(10, 6);
   const Triangle_mesh tet = tetrahedron();
   const auto offset = std::uint32_t(two.vertices.size());
   for (const Point& p : tet.vertices) two.vertices.push_back(p + Vector(10, 0, 0));
@@ -109,7 +96,7 @@ TEST(MeshTopology, ComponentsAndTheirGenus) {
 TEST(MeshTopology, ThreadCountDoesNotChangeTheAnswer) {
   Triangle_mesh mesh;
   for (int copy = 0; copy < 6; ++copy) {
-    const Triangle_mesh t = torus(40, 20);
+    const Triangle_mesh t = torus_mesh(40, 20);
     const auto offset = std::uint32_t(mesh.vertices.size());
     for (const Point& p : t.vertices) mesh.vertices.push_back(p + Vector(10.0 * copy, 0, 0));
     for (auto tri : t.triangles) mesh.triangles.push_back({tri[0] + offset, tri[1] + offset, tri[2] + offset});

@@ -2,6 +2,7 @@
 
 #include <mlsurf/shapes.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <unistd.h>
 #include <filesystem>
@@ -75,6 +76,23 @@ Point_cloud two_plates(double gap) {
         cloud.normals.emplace_back(0, 0, side ? 1 : -1);
       }
   return cloud;
+}
+
+Triangle_mesh torus_mesh(int n, int m, double R, double r, const Vector& centre) {
+  Triangle_mesh t;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const double u = 2 * M_PI * i / n, v = 2 * M_PI * j / m;
+      t.vertices.push_back(Point((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
+                                 r * std::sin(v)) + centre);
+    }
+  auto id = [&](int i, int j) { return std::uint32_t(((i + n) % n) * m + (j + m) % m); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      t.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      t.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return t;
 }
 
 }  // namespace mlsurf::test

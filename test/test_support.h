@@ -43,6 +43,10 @@ Point_cloud noisy_sphere_with_outliers();
 /// (−z below, +z above).
 Point_cloud two_plates(double gap);
 
+/// A quad-grid torus of n × m vertices about `centre` (the z axis through
+/// it), radii R and r, each quad cut into two triangles, oriented outward.
+Triangle_mesh torus_mesh(int n, int m, double R = 2, double r = 1, const Vector& centre = Vector(0, 0, 0));
+
 }  // namespace mlsurf::test
 
 /// Skips the test when the shared data file is absent.

@@ -6,22 +6,11 @@
 #include <sstream>
 
 #include <mlsurf/internal/threads.h>
+#include <mlsurf/internal/union_find.h>
 
 namespace mlsurf {
 
-namespace {
-
-struct Union_find {
-  std::vector<std::uint32_t> parent;
-  explicit Union_find(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void join(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
-};
-
-}  // namespace
+using internal::Union_find;
 
 int Mesh_topology::genus() const {
   int sum = 0;
