@@ -347,81 +347,44 @@ Reconstruction_options constraint_at_clean_radius() {
 
 }  // namespace
 
-namespace {
-
-// Bricks whose values differ between two grids over the same lattice.
-std::size_t differing_bricks(const Grid_values& a, const Grid_values& b) {
-  std::size_t differ = 0;
-  for (std::size_t slot = 0; slot < a.brick_count(); ++slot) {
-    const auto at = a.brick_coordinates(slot);
-    const long other = b.slot(at[0], at[1], at[2]);
-    if (other < 0) {
-      ++differ;
-      continue;
-    }
-    const float* x = a.brick_values(slot);
-    const float* y = b.brick_values(std::size_t(other));
-    for (int n = 0; n < Grid_values::brick_nodes; ++n)
-      if (!(x[n] == y[n] || (std::isnan(x[n]) && std::isnan(y[n])))) {
-        ++differ;
-        break;
-      }
-  }
-  return differ;
-}
-
-}  // namespace
-
-TEST(Reconstruct, WiderRadiiCloseTheFitsHandlesNearThemAlone) {
-  // A wider support averages the handles of the fit away, and the run keeps
-  // it near them: the rest of the grid keeps the first fit's values.
+TEST(Reconstruct, WiderRadiiCloseTheFitsHandlesButNotTheShapes) {
+  // A wider support averages the handles of the fit away, and the run keeps it.
   const Point_cloud cloud = noisy_sample(*make_torus());
-  Reconstruction_options o = constraint_at_clean_radius();
-  o.keep_function = o.keep_grid = true;
+  const Reconstruction_options o = constraint_at_clean_radius();
   Reconstruction_options once = o;
   once.wider_radii.clear();
   const Reconstruction plain = reconstruct_surface(cloud, once);
   ASSERT_GT(plain.report.topology.genus(), 1) << plain.report.topology.summary();
   EXPECT_TRUE(plain.report.radius_trials.empty());
-  const Reconstruction widened = reconstruct_surface(cloud, o);
+  Reconstruction_options keep = o;
+  keep.keep_function = true;
+  const Reconstruction widened = reconstruct_surface(cloud, keep);
   EXPECT_TRUE(widened.report.topology.watertight()) << widened.report.topology.summary();
   EXPECT_EQ(widened.report.topology.genus(), 1) << widened.report.topology.summary();
   ASSERT_GE(widened.report.radius_trials.size(), 2u);
   EXPECT_EQ(widened.report.radius_trials[0].genus, plain.report.topology.genus());
   EXPECT_DOUBLE_EQ(widened.report.radius_trials[0].radius, plain.report.radius);
-  EXPECT_GT(widened.report.wider_radius, plain.report.radius);
-  EXPECT_EQ(widened.report.radius, plain.report.radius) << "f is the first fit, widened near the handles only";
-  EXPECT_EQ(widened.function->radius(), plain.report.radius);
+  EXPECT_GT(widened.report.radius, plain.report.radius);
+  EXPECT_EQ(widened.function->radius(), widened.report.radius);
   EXPECT_GT(widened.report.handle_windows, 0u);
-  ASSERT_GT(widened.report.widened_bricks, 0u);
-  EXPECT_LT(widened.report.widened_bricks, widened.report.band_bricks);
-  const std::size_t changed = differing_bricks(*widened.values, *plain.values);
-  EXPECT_GT(changed, 0u);
-  EXPECT_LE(changed, widened.report.widened_bricks) << "values changed beyond the bricks near the handles";
 
-  // A tunnel of the shape two spacings across is no small handle: the
-  // surface around it is a funnel in every window, so nothing is refitted.
+  // A torus whose tube is many supports thick has no small handle: its
+  // hole is the shape's, and nothing is refitted.
+  const Reconstruction torus = reconstruct_surface(sample_shape(*make_torus(), {20000, 7}));
+  EXPECT_EQ(torus.report.topology.genus(), 1) << torus.report.topology.summary();
+  ASSERT_EQ(torus.report.radius_trials.size(), 1u);
+  EXPECT_EQ(torus.report.handle_windows, 0u);
+  EXPECT_EQ(torus.report.radius_trials[0].radius, torus.report.radius);
+
+  // A tunnel of the shape two spacings across survives the wider supports:
+  // the first radius is kept after one trial that has as many handles.
   const Point_cloud narrow = sample_shape(*make_torus(1.0, 0.97), {20000, 3});
   const Reconstruction kept = reconstruct_surface(narrow);
   EXPECT_LT(2 * 0.03 / kept.report.mean_spacing, 3.0) << "the hole is this many spacings wide";
   EXPECT_EQ(kept.report.topology.genus(), 1) << kept.report.topology.summary();
-  ASSERT_EQ(kept.report.radius_trials.size(), 1u);
-  EXPECT_EQ(kept.report.handle_windows, 0u);
-  EXPECT_EQ(kept.report.wider_radius, 0.0);
-}
-
-TEST(Reconstruct, WiderRadiiRefitTheWholeRunWhereTheMeshNeedsF) {
-  // Exact normals evaluate f at the mesh, so there the whole run is
-  // refitted, to the same topology.
-  const Point_cloud cloud = noisy_sample(*make_torus());
-  Reconstruction_options o = constraint_at_clean_radius();
-  o.exact_normals = true;
-  const Reconstruction whole = reconstruct_surface(cloud, o);
-  ASSERT_GE(whole.report.radius_trials.size(), 2u);
-  EXPECT_EQ(whole.report.topology.genus(), 1) << whole.report.topology.summary();
-  EXPECT_GT(whole.report.radius, whole.report.radius_trials[0].radius);
-  EXPECT_EQ(whole.report.wider_radius, whole.report.radius);
-  EXPECT_EQ(whole.report.widened_bricks, 0u);
+  ASSERT_EQ(kept.report.radius_trials.size(), 2u);
+  EXPECT_EQ(kept.report.radius_trials[1].genus, 1);
+  EXPECT_DOUBLE_EQ(kept.report.radius, kept.report.radius_trials[0].radius);
 }
 
 TEST(Reconstruct, WiderRadiiStopAtGenusZero) {
@@ -432,7 +395,7 @@ TEST(Reconstruct, WiderRadiiStopAtGenusZero) {
   EXPECT_GT(r.report.radius_trials[0].genus, 0);
   EXPECT_EQ(r.report.radius_trials[1].genus, 0);
   EXPECT_EQ(r.report.topology.genus(), 0) << r.report.topology.summary();
-  EXPECT_DOUBLE_EQ(r.report.wider_radius, r.report.radius_trials[1].radius);
+  EXPECT_DOUBLE_EQ(r.report.radius, r.report.radius_trials[1].radius);
 }
 
 TEST(Reconstruct, EachStageCarriesThePeakMemoryAtItsEnd) {

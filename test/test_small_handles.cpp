@@ -59,23 +59,28 @@ TEST(SmallHandles, PatchGenusCountsTheHandlesOfSurfacesWithBoundary) {
 }
 
 TEST(SmallHandles, FindsTheHandleSmallerThanABlockAndNotTheLargerOne) {
-  // A torus 6 across and one 0.6 across, far apart.
-  const Triangle_mesh large = torus_mesh(48, 16, 2, 1), small = torus_mesh(24, 12, 0.2, 0.1, Vector(10, 0, 0));
-  const Triangle_mesh both = joined(large, small);
-  const Small_handles none(large, 1.0);
-  EXPECT_TRUE(none.empty()) << none.windows() << " windows: the large torus's hole is no small handle";
-  const Small_handles found(both, 1.0, 1);
+  // A torus 6 across with a tube 2 thick, and one 0.4 across, far apart;
+  // windows of 1 (blocks of 0.5) hold all of the small one and cut the
+  // large one's tube nowhere whole.
+  const Triangle_mesh large = torus_mesh(48, 16, 2, 1), small = torus_mesh(24, 12, 0.15, 0.05, Vector(10, 0, 0));
+  const Small_handles none(large, 0.5);
+  EXPECT_TRUE(none.empty()) << none.windows().size() << " windows: the large torus's hole is no small handle";
+  const Small_handles found(joined(large, small), 0.5, 1);
   ASSERT_FALSE(found.empty());
-  for (const Point& p : small.vertices) EXPECT_EQ(found.weight(p, 0.5), 1.0) << p;
-  for (const Point& p : large.vertices) EXPECT_EQ(found.weight(p, 0.5), 0.0) << p;
-  // The weight falls linearly beyond the windows, to 0 at the ramp.
-  const double beyond = found.weight(Point(10, 0, 1.5), 1.0);
-  EXPECT_GT(beyond, 0.0);
-  EXPECT_LT(beyond, 1.0);
-  EXPECT_TRUE(found.near(Point(10.5, 0.5, 1.5), Point(11, 1, 2), 1.0));
-  EXPECT_FALSE(found.near(Point(0, 0, 0), Point(1, 1, 1), 1.0));
+  for (const Point& corner : found.windows()) {  // each window holds some of the small torus, none of the large
+    EXPECT_GT(corner.x() + 1.0, 10 - 0.2) << corner;
+    EXPECT_LT(corner.x(), 10 + 0.2) << corner;
+    EXPECT_LT(std::abs(corner.y() + 0.5), 0.7) << corner;
+    EXPECT_LT(std::abs(corner.z() + 0.5), 0.55) << corner;
+  }
   // The same windows on any number of threads.
-  EXPECT_EQ(Small_handles(both, 1.0, 2).windows(), found.windows());
-  // A block as large as the large torus finds its hole too.
+  const Small_handles twice(joined(large, small), 0.5, 2);
+  ASSERT_EQ(twice.windows().size(), found.windows().size());
+  for (std::size_t w = 0; w < found.windows().size(); ++w) EXPECT_EQ(twice.windows()[w], found.windows()[w]);
+  // Windows of 3 hold a piece of the large torus's tube whole, a tube
+  // whose two ends meet outside the window: a handle, though no window
+  // holds one of its own.
+  EXPECT_FALSE(Small_handles(large, 1.5).empty());
+  // A window as large as the large torus finds its hole too.
   EXPECT_FALSE(Small_handles(large, 7.0).empty());
 }

@@ -53,19 +53,16 @@ struct Reconstruction_options {
   /// Checked before anything is allocated; a grid that needs more fails with
   /// an Error that names the resolution that fits.
   std::size_t memory_limit = 0;
-  /// Where the mesh has handles (genus > 0), refit near them at the radius
-  /// times each of these in turn, keeping a wider fit while the mesh has
-  /// fewer handles and stopping at the first that has not or at genus 0
-  /// (widen_radius_stage()). The handles a fit grows where sheets nearly
-  /// touch or a scan's views disagree are small, and a wider support closes
-  /// them: hound.off genus 19, 6, 0 at 6, 8, 10 spacings. A tunnel of the
-  /// shape is larger than the windows the handles are looked for in (two of
-  /// the widest supports across, internal::Small_handles), so a torus or
-  /// fertility costs no refit at all. Near the handles the wider fit's
-  /// values replace the first's, blended over one support; everywhere else
-  /// the grid and the mesh are the first fit's. With `project` or
-  /// `exact_normals`, which evaluate f at the mesh, the whole run is refitted
-  /// instead, and Reconstruction::function is the wider one. Applies to
+  /// Where the mesh has small handles, refit at the radius times each of
+  /// these in turn, keeping a wider run while it has fewer handles and
+  /// stopping at the first that has not or at genus 0 (widen_radius_stage()).
+  /// The handles a fit grows where sheets nearly touch or a scan's views
+  /// disagree are small, and a wider support closes them: hound.off genus
+  /// 19, 6, 0 at 6, 8, 10 spacings, a 10-view scan of daratech 18, 8, 8. A
+  /// mesh whose handles are all wider than two of the widest supports
+  /// (internal::Small_handles), the shape's own tunnels as on a torus or
+  /// fertility, is not refitted. It costs a run per factor tried, and
+  /// nothing on a mesh of genus 0 or without small handles. Applies to
   /// constraint MLS, RIMLS, APSS and csrbf (rbf and mpu have no radius;
   /// normal MLS and IMLS, degree-0 fits, shrink thin parts as it grows);
   /// empty: off. Leave it empty when the radius is given, to fit at that
@@ -74,11 +71,9 @@ struct Reconstruction_options {
   /// Return f (Reconstruction::function) and the sampled grid
   /// (Reconstruction::values) with the mesh. Off, reconstruct_surface()
   /// frees f before marching cubes (unless `project` or `exact_normals`
-  /// still need it) and the grid once the mesh has no handles left to
-  /// refit (`wider_radii`), so the run never holds f, the grid and the mesh
-  /// at once (1M points at resolution 512: a peak of about 430 MiB instead
-  /// of 560). Where the wider radii were kept near the handles, the grid
-  /// returned holds the blended values and f is the first fit.
+  /// still need it) and the grid before the topology check, so the run
+  /// never holds f, the grid and the mesh at once (1M points at resolution
+  /// 512: a peak of about 430 MiB instead of 560).
   bool keep_function = false;
   bool keep_grid = false;
   int threads = 0;     ///< worker threads of every stage, the function's construction too (0: all cores); the result does not depend on them
@@ -127,19 +122,15 @@ struct Reconstruction_report {
   double csrbf_residual = 0;
   double mean_spacing = 0, diagonal = 0, radius = 0, support = 0;
   /// Where Reconstruction_options::wider_radii ran: each radius fitted, the
-  /// first run's included, with its mesh's genus. `wider_radius` is the one
-  /// kept (0: none); `radius` stays the first run's, the function's, unless
-  /// the whole run was refitted (`project`, `exact_normals`).
+  /// first run's included, with its mesh's genus; `radius` is the one kept.
   struct Radius_trial {
     double radius = 0;
     int genus = 0;
   };
   std::vector<Radius_trial> radius_trials;
-  double wider_radius = 0;
-  /// Windows of the handle search that hold a handle of the first mesh
-  /// (internal::Small_handles), and the band's bricks refitted near them.
+  /// Windows in which the first mesh has a small handle
+  /// (internal::Small_handles): none, and the wider radii are not tried.
   std::size_t handle_windows = 0;
-  std::size_t widened_bricks = 0;
   double hole_margin = 0;             ///< δ of the hole cap; 0 when it is off
   std::array<int, 3> grid_cells{0, 0, 0};
   std::size_t grid_nodes = 0;         ///< all nodes of the grid
@@ -200,13 +191,11 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
 Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_3& function,
                          const Reconstruction_options& options, Reconstruction_report& report);
 /// Where `result`'s mesh has handles and options.wider_radii asks for it,
-/// refits `cloud` (clean_stage()'s) at each wider radius in turn near the
-/// handles (needs result.values; a copy of it is blended) or, with the
-/// projection or exact normals, everywhere, and keeps the mesh with fewer
-/// handles (values, mesh and report; the function too where the whole run
-/// was refitted), adding the retries' time as the stage "wider_radii".
-/// Returns whether `result` changed. A wider fit that fails (over
-/// options.memory_limit, say) ends the search with the best so far.
+/// refits `cloud` (clean_stage()'s) at each wider radius in turn and keeps
+/// the run with fewer handles (function, values, mesh and report), adding
+/// the retries' time as the stage "wider_radii". Returns whether `result`
+/// changed. A wider run that fails (over options.memory_limit, say) ends
+/// the search with `result` as it was.
 bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result);
 /// @}
 

@@ -69,17 +69,13 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
       for (std::size_t i = 0; i < r.radius_trials.size(); ++i)
         std::printf("%s %g (%.3gs) genus %d", i ? "," : "", r.radius_trials[i].radius,
                     r.radius_trials[i].radius / r.mean_spacing, r.radius_trials[i].genus);
-      const double kept = r.wider_radius > 0 ? r.wider_radius : r.radius;
-      if (kept == r.radius_trials[0].radius)
-        std::printf("; kept %g: a wider support keeps the handles, so they are the shape's\n", kept);
-      else if (r.widened_bricks)
-        std::printf("; kept %g near the handles (%zu of %zu band bricks): they were the fit's\n", kept,
-                    r.widened_bricks, r.band_bricks);
+      if (r.radius == r.radius_trials[0].radius)
+        std::printf("; kept %g: a wider support keeps the handles, so they are the shape's\n", r.radius);
       else
-        std::printf("; kept %g: the handles a wider support closes were the fit's\n", kept);
-    } else if (r.topology.genus() > 0 && r.radius_trials.size() == 1) {
-      std::printf("radius:      %g (%.3gs) genus %d; no handle fits in a window two wider supports across, so "
-                  "they are the shape's: not refitted\n", r.radius, r.radius / r.mean_spacing, r.topology.genus());
+        std::printf("; kept %g: the handles a wider support closes were the fit's\n", r.radius);
+    } else if (r.radius_trials.size() == 1) {  // handles, but none small
+      std::printf("radius:      %g (%.3gs) genus %d; no handle fits in a window two wider supports across: they are "
+                  "the shape's, not refitted\n", r.radius, r.radius / r.mean_spacing, r.radius_trials[0].genus);
     }
     if (r.rbf_centres)
       std::printf("rbf:         %zu centres after %d fits, largest residual %g (%s %g)\n", r.rbf_centres,

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 namespace mlsurf::internal {
 
@@ -49,15 +50,30 @@ Edge_neighbours edge_neighbours(const Triangle_mesh& mesh) {
   return n;
 }
 
+// A patch's genus, and per boundary loop its component (a local triangle
+// index) and a triangle of the mesh across it (no_corner on the mesh's own
+// boundary).
+struct Patch_topology {
+  int genus = 0;
+  struct Loop {
+    std::uint32_t component, across;
+  };
+  std::vector<Loop> loops;
+};
+
 // patch_genus() with the mesh's edge neighbours; `local` (one entry per
 // triangle of the mesh, all no_corner) is scratch, left as it came.
-int patch_genus(const Edge_neighbours& neighbours, const std::vector<std::uint32_t>& triangles,
-                std::vector<std::uint32_t>& local) {
+Patch_topology patch_topology(const Edge_neighbours& neighbours, const std::vector<std::uint32_t>& triangles,
+                              std::vector<std::uint32_t>& local) {
+  Patch_topology patch;
   const std::size_t faces = triangles.size();
-  if (faces == 0) return 0;
+  if (faces == 0) return patch;
   for (std::size_t t = 0; t < faces; ++t) local[triangles[t]] = std::uint32_t(t);
   Union_find corners(3 * faces), components(faces);
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary;  // local corners at a boundary edge's ends
+  struct Boundary_edge {
+    std::uint32_t start, end, across;  // local corners at its ends, the mesh's triangle across
+  };
+  std::vector<Boundary_edge> boundary;
   long edge_count = 0;
   for (std::size_t t = 0; t < faces; ++t)
     for (std::uint32_t c = 0; c < 3; ++c) {
@@ -67,7 +83,7 @@ int patch_genus(const Edge_neighbours& neighbours, const std::vector<std::uint32
       const std::uint32_t other = across == no_corner ? no_corner : local[across / 3];
       if (other == no_corner) {  // a boundary edge of the patch
         ++edge_count;
-        boundary.push_back({start, end});
+        boundary.push_back({start, end, across == no_corner ? no_corner : across / 3});
       } else if (other > t) {  // an interior edge, met from its lower triangle: its corners are one fan's
         ++edge_count;
         corners.join(start, 3 * other + across % 3);
@@ -82,20 +98,24 @@ int patch_genus(const Edge_neighbours& neighbours, const std::vector<std::uint32
   for (std::uint32_t t = 0; t < faces; ++t) component_count += components.find(t) == t;
   const long euler = vertex_count - edge_count + long(faces);
   // Each fan on the boundary has two boundary edges: joined, its loops.
-  for (const auto& e : boundary) corners.join(e.first, e.second);
-  std::vector<std::uint32_t> loop_roots;
-  loop_roots.reserve(boundary.size());
-  for (const auto& e : boundary) loop_roots.push_back(corners.find(e.first));
-  std::sort(loop_roots.begin(), loop_roots.end());
-  const long loops = long(std::unique(loop_roots.begin(), loop_roots.end()) - loop_roots.begin());
-  return int((2 * component_count - loops - euler) / 2);
+  for (const Boundary_edge& e : boundary) corners.join(e.start, e.end);
+  std::vector<std::pair<std::uint32_t, const Boundary_edge*>> by_loop;
+  by_loop.reserve(boundary.size());
+  for (const Boundary_edge& e : boundary) by_loop.push_back({corners.find(e.start), &e});
+  std::sort(by_loop.begin(), by_loop.end(),
+            [](const auto& a, const auto& b) { return a.first != b.first ? a.first < b.first : a.second < b.second; });
+  for (std::size_t i = 0; i < by_loop.size(); ++i)
+    if (i == 0 || by_loop[i].first != by_loop[i - 1].first)
+      patch.loops.push_back({components.find(by_loop[i].second->start / 3), by_loop[i].second->across});
+  patch.genus = int((2 * component_count - long(patch.loops.size()) - euler) / 2);
+  return patch;
 }
 
 }  // namespace
 
 int patch_genus(const Triangle_mesh& mesh, const std::vector<std::uint32_t>& triangles) {
   std::vector<std::uint32_t> local(mesh.triangles.size(), no_corner);
-  return patch_genus(edge_neighbours(mesh), triangles, local);
+  return patch_topology(edge_neighbours(mesh), triangles, local).genus;
 }
 
 namespace {
@@ -104,6 +124,90 @@ constexpr long key_range = 1L << 21;
 
 std::uint64_t block_key(long i, long j, long k) {
   return (std::uint64_t(i) << 42) | (std::uint64_t(j) << 21) | std::uint64_t(k);
+}
+
+std::array<long, 3> block_coordinates(std::uint64_t key) {
+  return {long(key >> 42), long((key >> 21) & 0x1fffff), long(key & 0x1fffff)};
+}
+
+// The surface in coarse pieces: each block's triangles joined across the
+// edges they share, the pieces linked where an edge crosses between blocks.
+// Whether a window's patch's loops meet outside it is read on these.
+struct Surface_pieces {
+  std::vector<std::uint32_t> of_triangle;  // piece of each triangle
+  std::vector<std::uint64_t> block;        // block key of each piece
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> links;
+};
+
+Surface_pieces surface_pieces(const Edge_neighbours& neighbours,
+                              const std::vector<std::pair<std::uint64_t, std::uint32_t>>& by_block) {
+  const std::size_t count = by_block.size();
+  std::vector<std::uint64_t> block_of(count);
+  for (const auto& [key, t] : by_block) block_of[t] = key;
+  Union_find joined(count);
+  for (std::uint32_t t = 0; t < count; ++t)
+    for (std::uint32_t c = 0; c < 3; ++c) {
+      const std::uint32_t across = neighbours.same_start[3 * t + c];
+      if (across != no_corner && block_of[across / 3] == block_of[t]) joined.join(t, across / 3);
+    }
+  Surface_pieces pieces;
+  pieces.of_triangle.assign(count, no_corner);
+  std::vector<std::uint32_t> piece_of_root(count, no_corner);
+  for (std::uint32_t t = 0; t < count; ++t) {
+    std::uint32_t& piece = piece_of_root[joined.find(t)];
+    if (piece == no_corner) piece = std::uint32_t(pieces.block.size()), pieces.block.push_back(block_of[t]);
+    pieces.of_triangle[t] = piece;
+  }
+  for (std::uint32_t t = 0; t < count; ++t)
+    for (std::uint32_t c = 0; c < 3; ++c) {
+      const std::uint32_t across = neighbours.same_start[3 * t + c];
+      if (across == no_corner) continue;
+      const std::uint32_t a = pieces.of_triangle[t], b = pieces.of_triangle[across / 3];
+      if (a < b) pieces.links.push_back({a, b});
+    }
+  std::sort(pieces.links.begin(), pieces.links.end());
+  pieces.links.erase(std::unique(pieces.links.begin(), pieces.links.end()), pieces.links.end());
+  return pieces;
+}
+
+// Whether the patch of the window at `window` (its lowest block) closes a
+// cycle with the rest of the surface: its components and the components
+// of the surface outside it, joined by its loops, form a graph with a
+// cycle (b − c_inside − c_outside + 1 > 0 where the surface is connected:
+// the handles that cutting the window out would cut). `outside` is scratch.
+bool loops_meet_outside(const Surface_pieces& pieces, std::uint64_t window, const Patch_topology& patch,
+                        Union_find& outside) {
+  const auto w = block_coordinates(window);
+  auto in_window = [&](std::uint32_t piece) {
+    const auto b = block_coordinates(pieces.block[piece]);
+    for (int a = 0; a < 3; ++a)
+      if (b[std::size_t(a)] < w[std::size_t(a)] || b[std::size_t(a)] > w[std::size_t(a)] + 1) return false;
+    return true;
+  };
+  std::iota(outside.parent.begin(), outside.parent.end(), 0u);
+  for (const auto& [a, b] : pieces.links)
+    if (!in_window(a) && !in_window(b)) outside.join(a, b);
+  // The graph of the loops: inside components (tagged by the top bit) and outside ones.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (const Patch_topology::Loop& loop : patch.loops)
+    if (loop.across != no_corner)
+      edges.push_back({loop.component | 0x80000000u, outside.find(pieces.of_triangle[loop.across])});
+  std::vector<std::uint32_t> nodes;
+  for (const auto& e : edges) nodes.push_back(e.first), nodes.push_back(e.second);
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  auto id = [&](std::uint32_t node) {
+    return std::uint32_t(std::lower_bound(nodes.begin(), nodes.end(), node) - nodes.begin());
+  };
+  Union_find graph(nodes.size());
+  long parts = long(nodes.size());
+  for (const auto& e : edges) {
+    const std::uint32_t a = graph.find(id(e.first)), b = graph.find(id(e.second));
+    if (a == b) return true;  // this loop closes a cycle
+    graph.join(a, b);
+    --parts;
+  }
+  return false;
 }
 
 }  // namespace
@@ -116,7 +220,7 @@ Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int thread
     for (int a = 0; a < 3; ++a) low[a] = std::min(low[a], p[a]), high[a] = std::max(high[a], p[a]);
   for (int a = 0; a < 3; ++a)  // keys of 21 bits per axis, and a block of margin below
     block_ = std::max(block_, (high[a] - low[a]) / double(key_range / 2));
-  origin_ = Point(low[0] - block_, low[1] - block_, low[2] - block_);
+  const Point origin(low[0] - block_, low[1] - block_, low[2] - block_);
 
   // The triangles by the block of their centroid.
   const std::size_t count = mesh.triangles.size();
@@ -128,7 +232,10 @@ Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int thread
     const Point& a = mesh.vertices[tri[0]];
     const Point& b = mesh.vertices[tri[1]];
     const Point& c = mesh.vertices[tri[2]];
-    const auto at = block_of(Point((a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3, (a.z() + b.z() + c.z()) / 3));
+    const double centroid[3] = {(a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3, (a.z() + b.z() + c.z()) / 3};
+    long at[3];
+    for (int axis = 0; axis < 3; ++axis)
+      at[axis] = std::clamp(long(std::floor((centroid[axis] - origin[axis]) / block_)), 0L, key_range - 1);
     by_block[std::size_t(t)] = {block_key(at[0], at[1], at[2]), std::uint32_t(t)};
   }
   std::sort(by_block.begin(), by_block.end());
@@ -148,9 +255,11 @@ Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int thread
   windows.erase(std::unique(windows.begin(), windows.end()), windows.end());
   std::vector<char> holds(windows.size(), 0);
   const Edge_neighbours neighbours = edge_neighbours(mesh);
+  const Surface_pieces pieces = surface_pieces(neighbours, by_block);
 #pragma omp parallel
   {
     std::vector<std::uint32_t> triangles, local(count, no_corner);
+    Union_find outside(pieces.block.size());
 #pragma omp for schedule(dynamic, 16)
     for (std::ptrdiff_t w = 0; w < std::ptrdiff_t(windows.size()); ++w) {
       const std::uint64_t key = windows[std::size_t(w)];
@@ -163,76 +272,22 @@ Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int thread
         const std::size_t s = std::size_t(at - blocks.begin());
         for (std::size_t t = first[s]; t < first[s + 1]; ++t) triangles.push_back(by_block[t].second);
       }
-      holds[std::size_t(w)] = patch_genus(neighbours, triangles, local) > 0;
+      const Patch_topology patch = patch_topology(neighbours, triangles, local);
+      // A handle within the window, or a tube through it whose ends meet
+      // outside (a bridge between two sheets): only a component with two
+      // loops or more can be part of a cycle.
+      bool tube = false;
+      for (std::size_t l = 1; l < patch.loops.size() && !tube; ++l)
+        for (std::size_t m = 0; m < l && !tube; ++m) tube = patch.loops[l].component == patch.loops[m].component;
+      holds[std::size_t(w)] = patch.genus > 0 || (tube && loops_meet_outside(pieces, key, patch, outside));
     }
   }
   for (std::size_t w = 0; w < windows.size(); ++w) {
     if (!holds[w]) continue;
-    ++windows_;
-    const std::uint64_t key = windows[w];
-    const long i = long(key >> 42), j = long((key >> 21) & 0x1fffff), k = long(key & 0x1fffff);
-    for (int d = 0; d < 8; ++d) marked_.push_back(block_key(i + (d & 1), j + ((d >> 1) & 1), k + ((d >> 2) & 1)));
+    const auto b = block_coordinates(windows[w]);
+    windows_.push_back(Point(origin.x() + double(b[0]) * block_, origin.y() + double(b[1]) * block_,
+                             origin.z() + double(b[2]) * block_));
   }
-  std::sort(marked_.begin(), marked_.end());
-  marked_.erase(std::unique(marked_.begin(), marked_.end()), marked_.end());
-}
-
-std::array<long, 3> Small_handles::block_of(const Point& x) const {
-  std::array<long, 3> at;
-  for (int a = 0; a < 3; ++a) {
-    const double b = std::floor((x[a] - origin_[a]) / block_);
-    at[std::size_t(a)] = b < 0 ? -1 : b >= double(key_range) ? key_range : long(b);
-  }
-  return at;
-}
-
-bool Small_handles::marked(long i, long j, long k) const {
-  if (i < 0 || j < 0 || k < 0 || i >= key_range || j >= key_range || k >= key_range) return false;
-  return std::binary_search(marked_.begin(), marked_.end(), block_key(i, j, k));
-}
-
-double Small_handles::distance_to_block(const Point& x, long i, long j, long k) const {
-  const long at[3] = {i, j, k};
-  double squared = 0;
-  for (int a = 0; a < 3; ++a) {
-    const double lo = origin_[a] + double(at[a]) * block_, hi = lo + block_;
-    const double d = x[a] < lo ? lo - x[a] : x[a] > hi ? x[a] - hi : 0.0;
-    squared += d * d;
-  }
-  return std::sqrt(squared);
-}
-
-double Small_handles::weight(const Point& x, double ramp) const {
-  if (marked_.empty()) return 0;
-  const auto b = block_of(x);
-  if (marked(b[0], b[1], b[2])) return 1;
-  if (!(ramp > 0)) return 0;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (long i = b[0] - 1; i <= b[0] + 1; ++i)
-    for (long j = b[1] - 1; j <= b[1] + 1; ++j)
-      for (long k = b[2] - 1; k <= b[2] + 1; ++k)
-        if (marked(i, j, k)) nearest = std::min(nearest, distance_to_block(x, i, j, k));
-  return std::max(0.0, 1 - nearest / ramp);
-}
-
-bool Small_handles::near(const Point& lo, const Point& hi, double ramp) const {
-  if (marked_.empty()) return false;
-  const auto from = block_of(Point(lo.x() - ramp, lo.y() - ramp, lo.z() - ramp));
-  const auto to = block_of(Point(hi.x() + ramp, hi.y() + ramp, hi.z() + ramp));
-  for (long i = from[0]; i <= to[0]; ++i)
-    for (long j = from[1]; j <= to[1]; ++j)
-      for (long k = from[2]; k <= to[2]; ++k) {
-        if (!marked(i, j, k)) continue;
-        const long at[3] = {i, j, k};
-        double squared = 0;  // between the box and the block
-        for (int a = 0; a < 3; ++a) {
-          const double b_lo = origin_[a] + double(at[a]) * block_, b_hi = b_lo + block_;
-          const double d = hi[a] < b_lo ? b_lo - hi[a] : lo[a] > b_hi ? lo[a] - b_hi : 0.0;
-          squared += d * d;
-        }
-        if (squared <= ramp * ramp) return true;
-      }
-  return false;
 }
 
 }  // namespace mlsurf::internal

@@ -14,7 +14,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <sstream>
 
 #include <mlsurf/internal/threads.h>
@@ -59,7 +58,7 @@ std::string Reconstruction_report::to_json() const {
   for (std::size_t i = 0; i < radius_trials.size(); ++i)
     s << (i ? ", " : "") << "{\"radius\": " << radius_trials[i].radius << ", \"genus\": " << radius_trials[i].genus << "}";
   s << "]"
-    << ",\n  \"hole_margin\": " << hole_margin
+    << ",\n  \"handle_windows\": " << handle_windows << ",\n  \"hole_margin\": " << hole_margin
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
     << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks
@@ -383,6 +382,19 @@ namespace {
 // keep goes as soon as no later stage needs it: f before marching cubes
 // (unless the projection or exact normals use it), the grid before the
 // topology check.
+void fit_sample_mesh(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result) {
+  result.function = fit_stage(cloud, options, result.report);
+  result.values = sample_stage(cloud, *result.function, options, result.report);
+  const Scoped_team_size team(options.threads);
+  if (!options.keep_function && !options.project && !options.exact_normals) result.function.reset();
+  release_free_memory();
+  result.mesh = surface_stage(*result.values, result.function.get(), options, result.report);
+  if (!options.keep_function) result.function.reset();
+  if (!options.keep_grid) result.values.reset();
+  release_free_memory();
+  topology_stage(result.mesh, options, result.report);
+}
+
 // The methods whose handles a wider radius closes without losing the
 // shape: not rbf and mpu, which have no radius, nor normal MLS and IMLS,
 // whose degree-0 fits shrink thin parts as the support grows (hound.off:
@@ -392,220 +404,28 @@ bool widens_without_shrinking(Mls_options::Method method) {
   return method != M::rbf && method != M::mpu && method != M::normal && method != M::imls;
 }
 
-// Whether widen_radius_stage() may refit near the handles alone: it then
-// needs the grid, and no stage after marching cubes may need f (the
-// projection and exact normals evaluate it at the mesh, so they refit whole).
-bool widens_locally(const Reconstruction_options& options) {
-  return !options.wider_radii.empty() && !options.project && !options.exact_normals;
-}
-
-// Returns the grid while widen_radius_stage() may still refit near the
-// handles (result.values is the same grid), else null.
-std::shared_ptr<Grid_values> fit_sample_mesh(const Point_cloud& cloud, const Reconstruction_options& options,
-                                             Reconstruction& result) {
-  result.function = fit_stage(cloud, options, result.report);
-  std::shared_ptr<Grid_values> values = sample_stage(cloud, *result.function, options, result.report);
-  result.values = values;
-  const Scoped_team_size team(options.threads);
-  if (!options.keep_function && !options.project && !options.exact_normals) result.function.reset();
-  release_free_memory();
-  result.mesh = surface_stage(*result.values, result.function.get(), options, result.report);
-  if (!options.keep_function) result.function.reset();
-  const bool refit_near_handles = widens_locally(options) &&
-                                  widens_without_shrinking(Mls_options::parse_method(result.report.method));
-  if (!refit_near_handles) values.reset();
-  if (!options.keep_grid && !refit_near_handles) result.values.reset();
-  release_free_memory();
-  topology_stage(result.mesh, options, result.report);
-  return values;
-}
-
-// The bricks with values of their own that some point of lies within
-// `ramp` of a window holding a handle.
-std::vector<std::uint64_t> bricks_near(const Grid_values& values, const internal::Small_handles& handles,
-                                       double ramp) {
-  const Grid_3& grid = values.grid();
-  std::vector<std::uint64_t> keys;
-  for (std::size_t slot = 0; slot < values.brick_count(); ++slot) {
-    if (values.is_uniform(slot)) continue;
-    const auto b = values.brick_coordinates(slot);
-    double lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) lo[a] = std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
-    for (int corner = 0; corner < 8; ++corner) {
-      const Point x = grid.node(long(b[0] + (corner & 1)) * Grid_values::brick,
-                                long(b[1] + ((corner >> 1) & 1)) * Grid_values::brick,
-                                long(b[2] + ((corner >> 2) & 1)) * Grid_values::brick);
-      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], x[a]), hi[a] = std::max(hi[a], x[a]);
-    }
-    if (handles.near(Point(lo[0], lo[1], lo[2]), Point(hi[0], hi[1], hi[2]), ramp)) keys.push_back(values.key(slot));
-  }
-  return keys;
-}
-
-// The nodes of `values` in the bricks of `base` (the same bricks' first
-// values) become (1 − t)·base + t·wide, t the share of the wider fit
-// (Small_handles::weight(), one per node of those bricks in slot order).
-void blend_near_handles(Grid_values& values, const Grid_values& base, const Grid_values& wide,
-                        const std::vector<float>& share) {
-  const Grid_3& grid = base.grid();
-  const std::ptrdiff_t bricks = std::ptrdiff_t(base.brick_count());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t slot = 0; slot < bricks; ++slot) {
-    const auto b = base.brick_coordinates(std::size_t(slot));
-    const float* from = base.brick_values(std::size_t(slot));
-    const float* fitted = wide.brick_values(std::size_t(slot));
-    float* to = values.brick_values(std::size_t(values.slot(b[0], b[1], b[2])));
-    const float* t = share.data() + std::size_t(slot) * Grid_values::brick_nodes;
-    for (int k = 0; k < Grid_values::brick; ++k)
-      for (int j = 0; j < Grid_values::brick; ++j)
-        for (int i = 0; i < Grid_values::brick; ++i) {
-          if (b[0] * Grid_values::brick + i > grid.cells[0] || b[1] * Grid_values::brick + j > grid.cells[1] ||
-              b[2] * Grid_values::brick + k > grid.cells[2])
-            continue;  // past the grid: never read
-          const int n = Grid_values::local_index(i, j, k);
-          to[n] = t[n] > 0 ? float((1 - double(t[n])) * from[n] + double(t[n]) * fitted[n]) : from[n];
-        }
-  }
-}
-
-// `region`, allocated, takes the values of its bricks from `values`.
-void copy_bricks(const Grid_values& values, Grid_values& region) {
-  for (std::size_t slot = 0; slot < region.brick_count(); ++slot) {
-    const auto b = region.brick_coordinates(slot);
-    const float* from = values.brick_values(std::size_t(values.slot(b[0], b[1], b[2])));
-    std::copy(from, from + Grid_values::brick_nodes, region.brick_values(slot));
-  }
-}
-
-// Per node of `region`'s bricks, in slot order: the share of the wider fit.
-std::vector<float> widening_shares(const Grid_values& region, const internal::Small_handles& handles, double ramp) {
-  const Grid_3& grid = region.grid();
-  std::vector<float> share(region.brick_count() * Grid_values::brick_nodes, 0.0f);
-  const std::ptrdiff_t bricks = std::ptrdiff_t(region.brick_count());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t slot = 0; slot < bricks; ++slot) {
-    const auto b = region.brick_coordinates(std::size_t(slot));
-    float* t = share.data() + std::size_t(slot) * Grid_values::brick_nodes;
-    for (int k = 0; k < Grid_values::brick; ++k)
-      for (int j = 0; j < Grid_values::brick; ++j)
-        for (int i = 0; i < Grid_values::brick; ++i)
-          t[Grid_values::local_index(i, j, k)] = float(handles.weight(
-              grid.node(long(b[0]) * Grid_values::brick + i, long(b[1]) * Grid_values::brick + j,
-                        long(b[2]) * Grid_values::brick + k),
-              ramp));
-  }
-  return share;
-}
-
-// widen_radius_stage() near the handles alone: the windows of a widest
-// support in which the first mesh has a handle (Small_handles) are refitted
-// at each wider radius in turn and blended into `values`, the first run's,
-// over a support around them; the rest of the grid, and so of the
-// mesh, stays the first run's. A handle larger than the windows (a torus's
-// own hole) is found in none, and costs no refit at all. `values` ends as
-// the kept mesh's.
-bool widen_near_handles(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result,
-                        Grid_values& values) {
-  Stopwatch watch(result.report);
-  const Scoped_team_size team(options.threads);
-  const double radius = result.report.radius, band = result.report.support;
-  const double widest_support = band * options.wider_radii.back();
-  const internal::Small_handles handles(result.mesh, widest_support, options.threads);
-  std::vector<Reconstruction_report::Radius_trial> trials{{radius, result.report.topology.genus()}};
-  result.report.handle_windows = handles.windows();
-  bool changed = false;
-  if (!handles.empty()) {
-    const double ramp = widest_support;
-    Grid_values base(values.grid());  // the first run's values near the handles
-    base.allocate(bricks_near(values, handles, ramp));
-    copy_bricks(values, base);
-    const std::vector<float> share = widening_shares(base, handles, ramp);
-    std::unique_ptr<Grid_values> kept_wide;  // the kept radius's values near the handles
-    bool values_are_kept = true;
-    Reconstruction_report best = result.report;
-    // The first mesh goes while the wider functions are fitted: marching
-    // cubes makes it again from the values if no wider run is kept.
-    result.mesh = Triangle_mesh();
-    release_free_memory();
-    Triangle_mesh kept_mesh;
-    for (double factor : options.wider_radii) {
-      Reconstruction_options wider = options;
-      wider.mls.radius = Relative_length{Relative_length::Unit::absolute, radius * factor};
-      wider.mls.noise_radius = 0;  // the radius above is the noise rule's already
-      Reconstruction_report trial = result.report;
-      auto wide = std::make_unique<Grid_values>(values.grid());
-      try {
-        std::vector<std::uint64_t> keys(base.brick_count());
-        for (std::size_t slot = 0; slot < keys.size(); ++slot) keys[slot] = base.key(slot);
-        wide->allocate(std::move(keys));
-        std::shared_ptr<const Mls_implicit_function_3> function = fit_stage(cloud, wider, trial);
-        evaluate_bricks(
-            *wide, {}, [&](const Point* xs, std::size_t n, double* out) { function->evaluate_cluster(xs, n, out); },
-            options.dense ? 0.0 : options.lipschitz, options.threads,
-            [&](std::size_t done, std::size_t total) {
-              return !options.progress || options.progress("evaluate", double(done) / double(total));
-            });
-      } catch (const Cancelled&) {
-        throw;
-      } catch (const Error&) {  // the wider fit over the memory limit, say: keep what there is
-        break;
-      }
-      release_free_memory();
-      blend_near_handles(values, base, *wide, share);
-      values.raise_boundary(float(band));
-      values_are_kept = false;
-      Triangle_mesh mesh = surface_stage(values, nullptr, options, trial);
-      topology_stage(mesh, options, trial);
-      const Mesh_topology& topology = trial.topology;
-      trials.push_back({trial.radius, topology.genus()});
-      if (!topology.watertight() || topology.genus() >= best.topology.genus() ||
-          topology.components > best.topology.components)
-        break;
-      best.topology = topology;
-      best.removed_components = trial.removed_components;
-      best.wider_radius = trial.radius;
-      best.widened_bricks = base.brick_count();
-      kept_wide = std::move(wide);
-      values_are_kept = changed = true;
-      const bool last = topology.genus() == 0 || factor == options.wider_radii.back();
-      if (last) kept_mesh = std::move(mesh);  // else it goes before the next fit, made again if that one loses
-      if (topology.genus() == 0) break;  // no wider run can have fewer handles
-    }
-    if (!values_are_kept) {  // the last trial was not kept: back to the kept one's values, or the first's
-      blend_near_handles(values, base, kept_wide ? *kept_wide : base, share);
-      values.raise_boundary(float(band));
-    }
-    if (kept_mesh.triangles.empty()) {  // the same mesh again: marching cubes is deterministic
-      Reconstruction_report again;
-      kept_mesh = surface_stage(values, nullptr, options, again);
-    }
-    result.mesh = std::move(kept_mesh);
-    if (changed) {
-      best.stages = std::move(result.report.stages);
-      result.report = std::move(best);
-    }
-  }
-  watch.lap("wider_radii");
-  result.report.radius_trials = std::move(trials);
-  return changed;
-}
-
 }  // namespace
 
-namespace {
-
-// Whether widen_radius_stage() has handles to try wider radii on.
-bool may_widen(const Reconstruction_options& options, const Reconstruction_report& report) {
-  return !options.wider_radii.empty() && widens_without_shrinking(Mls_options::parse_method(report.method)) &&
-         report.topology.watertight() && report.topology.genus() > 0;
-}
-
-// widen_radius_stage() by whole refits, for the projection and exact
-// normals, which evaluate f at the mesh.
-bool widen_everywhere(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result) {
+bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result) {
+  options.validate();
+  result.report.radius_trials.clear();
+  if (options.wider_radii.empty() || !widens_without_shrinking(Mls_options::parse_method(result.report.method)) ||
+      !result.report.topology.watertight() || result.report.topology.genus() <= 0)
+    return false;
   Stopwatch watch(result.report);  // result.report is assigned to, not replaced: the watch stays on it
   const double radius = result.report.radius;
   std::vector<Reconstruction_report::Radius_trial> trials{{radius, result.report.topology.genus()}};
+  // The handles a wider support closes are small: a tunnel between two
+  // sheets a support or two apart, a hole in a membrane. A mesh whose
+  // handles are all larger, the shape's own, is not refitted.
+  const internal::Small_handles handles(result.mesh, result.report.support * options.wider_radii.back(),
+                                        options.threads);
+  result.report.handle_windows = handles.windows().size();
+  if (handles.empty()) {
+    watch.lap("wider_radii");
+    result.report.radius_trials = std::move(trials);
+    return false;
+  }
   Reconstruction kept;
   bool changed = false;
   for (double factor : options.wider_radii) {
@@ -641,7 +461,7 @@ bool widen_everywhere(const Point_cloud& cloud, const Reconstruction_options& op
   }
   if (changed) {
     kept.report.stages = std::move(result.report.stages);
-    kept.report.wider_radius = kept.report.radius;
+    kept.report.handle_windows = result.report.handle_windows;
     result = std::move(kept);
   }
   watch.lap("wider_radii");
@@ -649,32 +469,12 @@ bool widen_everywhere(const Point_cloud& cloud, const Reconstruction_options& op
   return changed;
 }
 
-}  // namespace
-
-bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result) {
-  options.validate();
-  result.report.radius_trials.clear();
-  if (!may_widen(options, result.report)) return false;
-  if (!widens_locally(options) || !result.values) return widen_everywhere(cloud, options, result);
-  // The caller's grid stays as it was: the refit works on a copy.
-  auto values = std::make_shared<Grid_values>(*result.values);
-  const bool changed = widen_near_handles(cloud, options, result, *values);
-  if (changed) result.values = std::move(values);
-  return changed;
-}
-
 Reconstruction reconstruct_surface(const Point_cloud& input, const Reconstruction_options& options) {
   Reconstruction result;
   Point_cloud cleaned;
   const Point_cloud& cloud = clean_stage(input, options, result.report, cleaned);
-  std::shared_ptr<Grid_values> values = fit_sample_mesh(cloud, options, result);
-  result.report.radius_trials.clear();
-  if (may_widen(options, result.report)) {
-    if (values) widen_near_handles(cloud, options, result, *values);  // in place: the grid is this run's own
-    else widen_everywhere(cloud, options, result);
-  }
-  values.reset();
-  if (!options.keep_grid) result.values.reset();  // kept for the handles' refit
+  fit_sample_mesh(cloud, options, result);
+  widen_radius_stage(cloud, options, result);
   result.report.peak_memory_bytes = peak_memory_bytes();
   report_progress(options, "done", 1);
   return result;
