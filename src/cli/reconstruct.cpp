@@ -74,8 +74,8 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
       else
         std::printf("; kept %g: the handles a wider support closes were the fit's\n", r.radius);
     } else if (r.radius_trials.size() == 1) {  // handles, but none small
-      std::printf("radius:      %g (%.3gs) genus %d; no handle fits in a window two wider supports across: they are "
-                  "the shape's, not refitted\n", r.radius, r.radius / r.mean_spacing, r.radius_trials[0].genus);
+      std::printf("radius:      %g (%.3gs) genus %d; no handle fits in a window two widest supports across: they "
+                  "are the shape's, not refitted\n", r.radius, r.radius / r.mean_spacing, r.radius_trials[0].genus);
     }
     if (r.rbf_centres)
       std::printf("rbf:         %zu centres after %d fits, largest residual %g (%s %g)\n", r.rbf_centres,

@@ -22,30 +22,32 @@ struct Edge_neighbours {
 };
 
 Edge_neighbours edge_neighbours(const Triangle_mesh& mesh) {
-  const std::size_t corners = 3 * mesh.triangles.size();
-  struct Half_edge {
-    std::uint32_t low, high, corner;
-  };
-  std::vector<Half_edge> edges(corners);
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-    for (std::uint32_t c = 0; c < 3; ++c) {
-      const std::uint32_t u = mesh.triangles[t][c], v = mesh.triangles[t][(c + 1) % 3];
-      edges[3 * t + c] = {std::min(u, v), std::max(u, v), std::uint32_t(3 * t + c)};
-    }
-  std::sort(edges.begin(), edges.end(), [](const Half_edge& a, const Half_edge& b) {
-    return a.low != b.low ? a.low < b.low : a.high != b.high ? a.high < b.high : a.corner < b.corner;
-  });
+  const std::size_t corners = 3 * mesh.triangles.size(), vertices = mesh.vertices.size();
+  auto vertex = [&](std::size_t corner) { return mesh.triangles[corner / 3][corner % 3]; };
+  auto next = [](std::size_t corner) { return std::uint32_t(corner / 3 * 3 + (corner % 3 + 1) % 3); };
+  // The corners at each vertex, by a counting sort (linear, unlike sorting the edges).
+  std::vector<std::uint32_t> first(vertices + 1, 0), at(corners);
+  for (std::size_t c = 0; c < corners; ++c) ++first[vertex(c) + 1];
+  for (std::size_t v = 0; v < vertices; ++v) first[v + 1] += first[v];
+  {
+    std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+    for (std::size_t c = 0; c < corners; ++c) at[fill[vertex(c)]++] = std::uint32_t(c);
+  }
   Edge_neighbours n{std::vector<std::uint32_t>(corners, no_corner), std::vector<std::uint32_t>(corners, no_corner)};
-  auto vertex = [&](std::uint32_t corner) { return mesh.triangles[corner / 3][corner % 3]; };
-  auto next = [](std::uint32_t corner) { return corner / 3 * 3 + (corner % 3 + 1) % 3; };
-  for (std::size_t i = 0; i + 1 < corners; ++i) {
-    if (edges[i].low != edges[i + 1].low || edges[i].high != edges[i + 1].high) continue;
-    if (i + 2 < corners && edges[i + 2].low == edges[i].low && edges[i + 2].high == edges[i].high)
-      continue;  // an edge of three or more triangles: no surface across it
-    const std::uint32_t a = edges[i].corner, b = edges[i + 1].corner;
-    const bool flipped = vertex(a) == vertex(next(b));  // b runs the other way (a consistent orientation)
-    n.same_start[a] = flipped ? next(b) : b, n.same_end[a] = flipped ? b : next(b);
-    n.same_start[b] = flipped ? next(a) : a, n.same_end[b] = flipped ? a : next(a);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t a = 0; a < std::ptrdiff_t(corners); ++a) {
+    const std::uint32_t u = vertex(std::size_t(a)), v = vertex(next(std::size_t(a)));
+    std::uint32_t start = no_corner, end = no_corner;
+    int found = 0;
+    for (std::uint32_t k = first[v]; k < first[v + 1]; ++k) {  // the edge v → u: a consistent neighbour
+      const std::uint32_t b = at[k];
+      if (b / 3 != std::uint32_t(a) / 3 && vertex(next(b)) == u) start = next(b), end = b, ++found;
+    }
+    for (std::uint32_t k = first[u]; k < first[u + 1]; ++k) {  // the edge u → v again: a misoriented one
+      const std::uint32_t b = at[k];
+      if (b / 3 != std::uint32_t(a) / 3 && vertex(next(b)) == v) start = b, end = next(b), ++found;
+    }
+    if (found == 1) n.same_start[std::size_t(a)] = start, n.same_end[std::size_t(a)] = end;  // else open or non-manifold
   }
   return n;
 }
