@@ -1,9 +1,12 @@
 // Micro-benchmarks: kd-tree queries, the noise estimate, the outlier screen,
 // normal orientation, MLS evaluations per method and degree on hound.off,
-// the fits that solve a system (RBF, csrbf, MPU), and marching cubes.
+// the fits that solve a system (RBF, csrbf, MPU), marching cubes, and the
+// topology check with the search for small handles.
 // Run: build/benchmark/bench_mlsurf
+#include <mlsurf/internal/small_handles.h>
 #include <mlsurf/io.h>
 #include <mlsurf/marching_cubes.h>
+#include <mlsurf/mesh_topology.h>
 #include <mlsurf/mls_implicit_function.h>
 #include <mlsurf/normals.h>
 #include <mlsurf/outliers.h>
@@ -207,8 +210,8 @@ BENCHMARK(BM_mls_evaluate_brick)
     ->Args({4, 0})
     ->Unit(benchmark::kMillisecond);
 
-void BM_marching_cubes(benchmark::State& state) {
-  const int n = int(state.range(0));
+// A torus's signed distance on an n³ grid over [−1, 1]³.
+Grid_values torus_values(int n) {
   Grid_3 grid;
   grid.origin = Point(-1, -1, -1);
   grid.cell_size = {2.0 / n, 2.0 / n, 2.0 / n};
@@ -219,12 +222,38 @@ void BM_marching_cubes(benchmark::State& state) {
   for (int k = 0; k <= n; ++k)
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i) values.set(i, j, k, float(torus->signed_distance(grid.node(i, j, k))));
+  return values;
+}
+
+void BM_marching_cubes(benchmark::State& state) {
+  const Grid_values values = torus_values(int(state.range(0)));
   std::size_t triangles = 0;
   for (auto _ : state) triangles = marching_cubes(values).triangles.size();
   state.counters["triangles"] = double(triangles);
   state.SetItemsProcessed(state.iterations() * std::int64_t(triangles));
 }
 BENCHMARK(BM_marching_cubes)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond);
+
+// What the wider radii's search for small handles costs beside the
+// topology check that precedes it, on the same mesh: windows of 0.4, a
+// torus whose tube is 0.5 thick (none found, every window read).
+void BM_small_handles(benchmark::State& state) {
+  const Triangle_mesh mesh = marching_cubes(torus_values(int(state.range(0))));
+  std::size_t windows = 0;
+  for (auto _ : state) windows = internal::Small_handles(mesh, 0.2).windows().size();
+  state.counters["windows"] = double(windows);
+  state.SetItemsProcessed(state.iterations() * std::int64_t(mesh.triangles.size()));
+}
+BENCHMARK(BM_small_handles)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond);
+
+void BM_analyze_topology(benchmark::State& state) {
+  const Triangle_mesh mesh = marching_cubes(torus_values(int(state.range(0))));
+  int genus = 0;
+  for (auto _ : state) genus = analyze_topology(mesh).genus();
+  state.counters["genus"] = genus;
+  state.SetItemsProcessed(state.iterations() * std::int64_t(mesh.triangles.size()));
+}
+BENCHMARK(BM_analyze_topology)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
