@@ -12,11 +12,12 @@ namespace mlsurf::internal {
 
 namespace {
 
-// Per corner c of triangle t (3t + c): the corner across the edge from
-// corner c to corner c + 1 that holds the same vertex as corner c, and the
-// one holding the vertex of corner c + 1; no_corner on a boundary edge.
 constexpr std::uint32_t no_corner = ~std::uint32_t(0);
 
+// Per corner c of triangle t (3t + c): the corner across the edge from
+// corner c to corner c + 1 that holds the same vertex as corner c, and the
+// one holding the vertex of corner c + 1; no_corner on a boundary edge (or
+// one of three triangles or more).
 struct Edge_neighbours {
   std::vector<std::uint32_t> same_start, same_end;
 };
@@ -202,12 +203,10 @@ bool loops_meet_outside(const Surface_pieces& pieces, std::uint64_t window, cons
     return std::uint32_t(std::lower_bound(nodes.begin(), nodes.end(), node) - nodes.begin());
   };
   Union_find graph(nodes.size());
-  long parts = long(nodes.size());
   for (const auto& e : edges) {
     const std::uint32_t a = graph.find(id(e.first)), b = graph.find(id(e.second));
     if (a == b) return true;  // this loop closes a cycle
     graph.join(a, b);
-    --parts;
   }
   return false;
 }
