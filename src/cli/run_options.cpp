@@ -196,10 +196,10 @@ const std::vector<Run_option> table = {
     {"", nullptr, "function", "", Stage::fit, nullptr,
      [](const Run_parameters& p) { return mls_only(p, exact(mls(p).noise_radius)); }},
     {"--wider-radii", "F,F", "function",
-     "where the mesh has small handles, refit near them at\n"
-     "the radius times each factor in turn and keep a fit\n"
-     "with fewer (default 1.33,1.67; 'none' fits once;\n"
-     "none with --radius)",
+     "where the mesh has small handles, refit at the radius\n"
+     "times each factor in turn and keep a run with fewer\n"
+     "(default 1.33,1.67; 'none' fits once; none with\n"
+     "--radius)",
      Stage::fit,
      [](const Arguments& a, const char* f, Run_parameters& p) {
        if (a.has(f)) p.reconstruction.wider_radii = parse_factors(a.get(f), f);
