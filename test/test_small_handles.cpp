@@ -83,4 +83,8 @@ TEST(SmallHandles, FindsTheHandleSmallerThanABlockAndNotTheLargerOne) {
   EXPECT_FALSE(Small_handles(large, 1.5).empty());
   // A window as large as the large torus finds its hole too.
   EXPECT_FALSE(Small_handles(large, 7.0).empty());
+  // A coordinate that is not a number leaves nothing to cut into blocks.
+  Triangle_mesh broken = small;
+  broken.vertices[3] = Point(std::nan(""), 0, 0);
+  EXPECT_TRUE(Small_handles(broken, 0.5).empty());
 }

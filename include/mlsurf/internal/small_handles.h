@@ -24,7 +24,8 @@ int patch_genus(const Triangle_mesh& mesh, const std::vector<std::uint32_t>& tri
 /// tube is thicker than a window has no small handle.
 class Small_handles {
  public:
-  /// `threads`: 0 for all cores; the windows found do not depend on it.
+  /// `threads`: 0 for all cores; the windows found do not depend on it. A
+  /// mesh with a NaN or infinite coordinate has none.
   Small_handles(const Triangle_mesh& mesh, double block, int threads = 0);
 
   bool empty() const { return windows_.empty(); }

@@ -218,7 +218,10 @@ Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int thread
   double low[3], high[3];
   for (int a = 0; a < 3; ++a) low[a] = std::numeric_limits<double>::infinity(), high[a] = -low[a];
   for (const Point& p : mesh.vertices)
-    for (int a = 0; a < 3; ++a) low[a] = std::min(low[a], p[a]), high[a] = std::max(high[a], p[a]);
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(p[a])) return;  // no blocks to cut such a mesh into
+      low[a] = std::min(low[a], p[a]), high[a] = std::max(high[a], p[a]);
+    }
   for (int a = 0; a < 3; ++a)  // keys of 21 bits per axis, and a block of margin below
     block_ = std::max(block_, (high[a] - low[a]) / double(key_range / 2));
   const Point origin(low[0] - block_, low[1] - block_, low[2] - block_);
