@@ -32,10 +32,8 @@ class Small_handles {
   /// The windows that hold a handle, by their lowest corner, in
   /// increasing x, then y, then z of their keys.
   const std::vector<Point>& windows() const { return windows_; }
-  double block() const { return block_; }
 
  private:
-  double block_ = 0;
   std::vector<Point> windows_;
 };
 

@@ -7,6 +7,7 @@
 
 #include <mlsurf/internal/threads.h>
 #include <mlsurf/internal/union_find.h>
+#include <mlsurf/internal/vertex_corners.h>
 
 namespace mlsurf {
 
@@ -58,14 +59,10 @@ Mesh_topology analyze_topology(const Triangle_mesh& mesh, int threads) {
 
   // The triangles around each vertex (a triangle that repeats a vertex is
   // listed once per corner).
-  std::vector<std::uint32_t> first(nv + 1, 0);
-  for (const auto& tri : mesh.triangles)
-    for (std::uint32_t v : tri) ++first[v + 1];
-  std::partial_sum(first.begin(), first.end(), first.begin());
-  std::vector<std::uint32_t> incident(first.back());
-  std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
-  for (std::uint32_t f = 0; f < mesh.triangles.size(); ++f)
-    for (std::uint32_t v : mesh.triangles[f]) incident[fill[v]++] = f;
+  const internal::Vertex_corners around_vertex(mesh);
+  const std::vector<std::uint32_t>& first = around_vertex.first;
+  std::vector<std::uint32_t> incident(around_vertex.corners.size());
+  for (std::size_t q = 0; q < incident.size(); ++q) incident[q] = around_vertex.corners[q] / 3;
 
   // Edges {a, b}, a ≤ b, found from a's triangles: a sort of a handful of
   // half-edges per vertex instead of a hash map over all edges (1.6 s of a

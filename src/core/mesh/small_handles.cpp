@@ -2,6 +2,7 @@
 
 #include <mlsurf/internal/threads.h>
 #include <mlsurf/internal/union_find.h>
+#include <mlsurf/internal/vertex_corners.h>
 
 #include <algorithm>
 #include <cmath>
@@ -23,17 +24,11 @@ struct Edge_neighbours {
 };
 
 Edge_neighbours edge_neighbours(const Triangle_mesh& mesh) {
-  const std::size_t corners = 3 * mesh.triangles.size(), vertices = mesh.vertices.size();
+  const std::size_t corners = 3 * mesh.triangles.size();
   auto vertex = [&](std::size_t corner) { return mesh.triangles[corner / 3][corner % 3]; };
   auto next = [](std::size_t corner) { return std::uint32_t(corner / 3 * 3 + (corner % 3 + 1) % 3); };
-  // The corners at each vertex, by a counting sort (linear, unlike sorting the edges).
-  std::vector<std::uint32_t> first(vertices + 1, 0), at(corners);
-  for (std::size_t c = 0; c < corners; ++c) ++first[vertex(c) + 1];
-  for (std::size_t v = 0; v < vertices; ++v) first[v + 1] += first[v];
-  {
-    std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
-    for (std::size_t c = 0; c < corners; ++c) at[fill[vertex(c)]++] = std::uint32_t(c);
-  }
+  const Vertex_corners around(mesh);  // linear, unlike sorting the edges
+  const std::vector<std::uint32_t>&first = around.first, &at = around.corners;
   Edge_neighbours n{std::vector<std::uint32_t>(corners, no_corner), std::vector<std::uint32_t>(corners, no_corner)};
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t a = 0; a < std::ptrdiff_t(corners); ++a) {
@@ -133,6 +128,12 @@ std::array<long, 3> block_coordinates(std::uint64_t key) {
   return {long(key >> 42), long((key >> 21) & 0x1fffff), long(key & 0x1fffff)};
 }
 
+// The block at `key` moved by corner d (0..7) of the unit cube, times `sign`.
+std::uint64_t offset_block(std::uint64_t key, int d, long sign) {
+  const auto b = block_coordinates(key);
+  return block_key(b[0] + sign * (d & 1), b[1] + sign * ((d >> 1) & 1), b[2] + sign * ((d >> 2) & 1));
+}
+
 // The surface in coarse pieces: each block's triangles joined across the
 // edges they share, the pieces linked where an edge crosses between blocks.
 // Whether a window's patch's loops meet outside it is read on these.
@@ -213,7 +214,7 @@ bool loops_meet_outside(const Surface_pieces& pieces, std::uint64_t window, cons
 
 }  // namespace
 
-Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int threads) : block_(block) {
+Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int threads) {
   if (mesh.triangles.empty() || mesh.vertices.empty() || !(block > 0)) return;
   double low[3], high[3];
   for (int a = 0; a < 3; ++a) low[a] = std::numeric_limits<double>::infinity(), high[a] = -low[a];
@@ -223,8 +224,8 @@ Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int thread
       low[a] = std::min(low[a], p[a]), high[a] = std::max(high[a], p[a]);
     }
   for (int a = 0; a < 3; ++a)  // keys of 21 bits per axis, and a block of margin below
-    block_ = std::max(block_, (high[a] - low[a]) / double(key_range / 2));
-  const Point origin(low[0] - block_, low[1] - block_, low[2] - block_);
+    block = std::max(block, (high[a] - low[a]) / double(key_range / 2));
+  const Point origin(low[0] - block, low[1] - block, low[2] - block);
 
   // The triangles by the block of their centroid.
   const std::size_t count = mesh.triangles.size();
@@ -239,7 +240,7 @@ Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int thread
     const double centroid[3] = {(a.x() + b.x() + c.x()) / 3, (a.y() + b.y() + c.y()) / 3, (a.z() + b.z() + c.z()) / 3};
     long at[3];
     for (int axis = 0; axis < 3; ++axis)
-      at[axis] = std::clamp(long(std::floor((centroid[axis] - origin[axis]) / block_)), 0L, key_range - 1);
+      at[axis] = std::clamp(long(std::floor((centroid[axis] - origin[axis]) / block)), 0L, key_range - 1);
     by_block[std::size_t(t)] = {block_key(at[0], at[1], at[2]), std::uint32_t(t)};
   }
   std::sort(by_block.begin(), by_block.end());
@@ -251,10 +252,8 @@ Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int thread
 
   // Every window of 2×2×2 blocks with a triangle, by its lowest block.
   std::vector<std::uint64_t> windows;
-  for (std::uint64_t key : blocks) {
-    const long i = long(key >> 42), j = long((key >> 21) & 0x1fffff), k = long(key & 0x1fffff);
-    for (int d = 0; d < 8; ++d) windows.push_back(block_key(i - (d & 1), j - ((d >> 1) & 1), k - ((d >> 2) & 1)));
-  }
+  for (std::uint64_t key : blocks)
+    for (int d = 0; d < 8; ++d) windows.push_back(offset_block(key, d, -1));
   std::sort(windows.begin(), windows.end());
   windows.erase(std::unique(windows.begin(), windows.end()), windows.end());
   std::vector<char> holds(windows.size(), 0);
@@ -267,10 +266,9 @@ Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int thread
 #pragma omp for schedule(dynamic, 16)
     for (std::ptrdiff_t w = 0; w < std::ptrdiff_t(windows.size()); ++w) {
       const std::uint64_t key = windows[std::size_t(w)];
-      const long i = long(key >> 42), j = long((key >> 21) & 0x1fffff), k = long(key & 0x1fffff);
       triangles.clear();
       for (int d = 0; d < 8; ++d) {
-        const std::uint64_t b = block_key(i + (d & 1), j + ((d >> 1) & 1), k + ((d >> 2) & 1));
+        const std::uint64_t b = offset_block(key, d, 1);
         const auto at = std::lower_bound(blocks.begin(), blocks.end(), b);
         if (at == blocks.end() || *at != b) continue;
         const std::size_t s = std::size_t(at - blocks.begin());
@@ -289,8 +287,8 @@ Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int thread
   for (std::size_t w = 0; w < windows.size(); ++w) {
     if (!holds[w]) continue;
     const auto b = block_coordinates(windows[w]);
-    windows_.push_back(Point(origin.x() + double(b[0]) * block_, origin.y() + double(b[1]) * block_,
-                             origin.z() + double(b[2]) * block_));
+    windows_.push_back(Point(origin.x() + double(b[0]) * block, origin.y() + double(b[1]) * block,
+                             origin.z() + double(b[2]) * block));
   }
 }
 
