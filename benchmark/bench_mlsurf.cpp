@@ -12,6 +12,7 @@
 #include <mlsurf/outliers.h>
 #include <mlsurf/scale_estimation.h>
 #include <mlsurf/shapes.h>
+#include <mlsurf/stray_normals.h>
 
 #include <benchmark/benchmark.h>
 
@@ -101,6 +102,22 @@ void BM_remove_outliers_clean(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_remove_outliers_clean)->Unit(benchmark::kMillisecond);
+
+// The stray-normal test on torus samples of 100k and 1M points, screened
+// (0: the 4000-point screen alone, which finds nothing on exact normals)
+// and on every point (1: what a scan whose screen finds strays pays).
+void BM_stray_normals(benchmark::State& state) {
+  const Point_cloud cloud = sample_shape(*make_torus(), {std::size_t(state.range(1)), 1});
+  const Point_index index(cloud.points);
+  Stray_normal_options options;
+  if (state.range(0)) options.screen_samples = 0;
+  for (auto _ : state) {
+    Point_cloud copy = cloud;
+    benchmark::DoNotOptimize(replace_stray_normals(copy, index, options));
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(1));
+}
+BENCHMARK(BM_stray_normals)->ArgsProduct({{0, 1}, {100000, 1000000}})->Unit(benchmark::kMillisecond);
 
 // Normal estimation with each orientation (0 the spanning tree, 1 WNNC) on
 // torus samples of 10k, 100k and 1M points: WNNC's growth with N.

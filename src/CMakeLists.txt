@@ -7,7 +7,7 @@ add_library(mlsurf
   core/points/point_cloud.cpp core/points/point_index.cpp core/points/cell_index.cpp core/points/hilbert_order.cpp
   core/points/statistics.cpp core/points/scale_estimation.cpp core/points/outliers.cpp
   core/normals/normals.cpp core/normals/tree_orientation.cpp core/normals/exterior_votes.cpp core/normals/winding_consistency.cpp
-  core/normals/orientation_confidence.cpp
+  core/normals/orientation_confidence.cpp core/normals/stray_normals.cpp
   core/fit/weights.cpp core/fit/constraints.cpp core/fit/mls_options.cpp core/fit/mls_construction.cpp
   core/fit/local_fit.cpp core/fit/far_field.cpp core/fit/hole_cap.cpp core/fit/mls_implicit_function.cpp
   core/fit/csrbf.cpp core/fit/partition_of_unity.cpp core/fit/rbf.cpp core/fit/robust_fits.cpp core/fit/site_kernel_dispatch.cpp core/fit/winding_number.cpp

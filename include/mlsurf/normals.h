@@ -1,5 +1,6 @@
 // mlsurf: normal estimation and orientation for raw scans.
 #pragma once
+#include <mlsurf/point_index.h>
 #include <mlsurf/types.h>
 
 #include <functional>
@@ -54,6 +55,7 @@ struct Normal_estimation_options {
   /// Twelve neighbours fit the noise rather than the surface once σ nears a
   /// spacing (doc/normals.md).
   static int auto_k(const std::vector<Point>& points);
+  static int auto_k(const Point_index& index);  ///< the same, on a tree already built
   void validate() const;  ///< \throws Error
   static Method parse_method(const std::string& name);            ///< \throws Error
   static Orientation parse_orientation(const std::string& name);  ///< \throws Error

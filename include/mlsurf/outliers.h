@@ -1,5 +1,6 @@
 // mlsurf: removing outliers (points far from every other) before a fit.
 #pragma once
+#include <mlsurf/point_index.h>
 #include <mlsurf/types.h>
 
 #include <cstddef>
@@ -29,6 +30,9 @@ struct Outlier_options {
 /// evenly strided subset of `cloud` holds an outlier, so that a caller
 /// copies and cleans a cloud only where that is needed.
 bool may_have_outliers(const Point_cloud& cloud, const Outlier_options& options = {});
+/// The same on a kd-tree already built over cloud.points (one tree can
+/// serve several screens). \throws Error for an index of another size.
+bool may_have_outliers(const Point_cloud& cloud, const Point_index& index, const Outlier_options& options = {});
 
 /// \brief Removes outliers from `cloud` (points and normals alike, the rest
 /// kept in order) with CGAL::remove_outliers, and returns how many.

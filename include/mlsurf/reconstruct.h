@@ -5,6 +5,7 @@
 #include <mlsurf/mesh_topology.h>
 #include <mlsurf/mls_implicit_function.h>
 #include <mlsurf/outliers.h>
+#include <mlsurf/stray_normals.h>
 #include <mlsurf/types.h>
 
 #include <functional>
@@ -34,6 +35,13 @@ struct Reconstruction_options {
   /// removal, 1.44e-05 with it, 1.41e-05 for no outliers; doc/scans.md).
   bool remove_outliers = true;
   Outlier_options outliers;
+  /// Replace the given normals that stray (replace_stray_normals()) before
+  /// the fit: a scan's per-view normals where misregistered views overlap
+  /// at an edge or a thin part, each of which grows a handle or a burr
+  /// (daratech scanned from 10 views, four seeds: genus 8, 9, 7 and 10
+  /// with them, the reference's 7 on all four without; doc/scans.md).
+  bool replace_stray_normals = true;
+  Stray_normal_options stray_normals;
   /// Newton projection of the vertices onto f = 0 (off by default: linear
   /// interpolation on a grid finer than the spacing is already within the
   /// MLS surface's own accuracy).
@@ -141,6 +149,7 @@ struct Reconstruction_report {
   std::size_t grid_memory_bytes = 0;
   std::size_t merged_duplicates = 0;   ///< points merged into another at the same position (merge_duplicate_points)
   std::size_t removed_outliers = 0;    ///< points removed before the fit (remove_outliers)
+  std::size_t replaced_normals = 0;    ///< stray normals replaced before the fit (replace_stray_normals)
   std::size_t removed_components = 0;
   /// Far-field pockets beyond every site's support whose sign was turned
   /// (see remove_far_field_pockets()).
@@ -161,7 +170,7 @@ struct Reconstruction {
   std::shared_ptr<const Grid_values> values;  ///< the sampled grid, with Reconstruction_options::keep_grid
 };
 
-/// \brief Merges duplicates and removes outliers where asked (clean_stage()), builds the MLS function, samples it on the band of a grid,
+/// \brief Merges duplicates, removes outliers and replaces stray normals where asked (clean_stage()), builds the MLS function, samples it on the band of a grid,
 /// extracts the zero set with marching_cubes(), removes small components,
 /// optionally projects, and computes vertex normals (grid differences, or ∇f).
 /// \throws Error for input no closed surface can come from (see
@@ -175,7 +184,8 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
 /// `report` and appends its stage times. The same \throws as above.
 /// @{
 /// Merges duplicate points and, with options.remove_outliers, removes
-/// outliers: the cloud that the later stages take. That is `input` itself
+/// outliers, and with options.replace_stray_normals replaces stray normals:
+/// the cloud that the later stages take. That is `input` itself
 /// where nothing had to go, else `cleaned`, which then holds the copy.
 const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_options& options,
                                Reconstruction_report& report, Point_cloud& cleaned);

@@ -45,6 +45,7 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
   std::printf("input:       %zu points, mean spacing %g, diagonal %g", r.points, r.mean_spacing, r.diagonal);
   if (r.merged_duplicates) std::printf(" (%zu duplicates merged first)", r.merged_duplicates);
   if (r.removed_outliers) std::printf(" (%zu outliers removed first)", r.removed_outliers);
+  if (r.replaced_normals) std::printf(" (%zu stray normals replaced first)", r.replaced_normals);
   std::printf("\n");
   if (r.grid_nodes == 0) {  // CGAL's Poisson: no MLS function, no grid
     std::printf("function:    CGAL Poisson reconstruction, meshed by CGAL's surface mesher\n");

@@ -308,6 +308,16 @@ const std::vector<Run_option> table = {
      "screen of 4000 points finds any",
      Stage::fit, [](const Arguments& a, const char* f, Run_parameters& p) { p.reconstruction.remove_outliers = !a.has(f); },
      [](const Run_parameters& p) { return mls_only(p, yes_no(!p.reconstruction.remove_outliers)); }},
+    {"--keep-stray-normals", nullptr, "input",
+     "fit the file's normals as they are; by default a normal\n"
+     "over 60 degrees from its neighbourhood's plane, with under\n"
+     "40% of its 12 nearest in its own tangent plane but within\n"
+     "40 degrees of the axis their normals share (a patch of a\n"
+     "scan's per-view normals where views disagree) takes the\n"
+     "plane's normal, where a screen of 4000 points finds 0.1%",
+     Stage::fit,
+     [](const Arguments& a, const char* f, Run_parameters& p) { p.reconstruction.replace_stray_normals = !a.has(f); },
+     [](const Run_parameters& p) { return mls_only(p, yes_no(!p.reconstruction.replace_stray_normals)); }},
     {"", nullptr, "input", "", Stage::fit, nullptr,
      [](const Run_parameters& p) {
        const Outlier_options& o = p.reconstruction.outliers;

@@ -23,9 +23,10 @@ void Normal_estimation_options::validate() const {
     throw Error("the neighbour count k must be in 3..1000 (or 0: from the data), got " + std::to_string(k));
 }
 
-int Normal_estimation_options::auto_k(const std::vector<Point>& points) {
+int Normal_estimation_options::auto_k(const std::vector<Point>& points) { return auto_k(Point_index(points)); }
+
+int Normal_estimation_options::auto_k(const Point_index& index) {
   constexpr int clean_k = 12, largest_k = 192;
-  const Point_index index(points);
   const Noise_estimate noise = estimate_noise(index);
   if (!noise.is_noise()) return clean_k;
   const double sigma_in_spacings = noise.sigma / mean_spacing(index);

@@ -1,6 +1,7 @@
 #include <mlsurf/error.h>
 #include <mlsurf/internal/far_field_pockets.h>
 #include <mlsurf/marching_cubes.h>
+#include <mlsurf/normals.h>
 #include <mlsurf/internal/narrow_band.h>
 #include <mlsurf/outliers.h>
 #include <mlsurf/internal/peak_memory.h>
@@ -8,12 +9,14 @@
 #include <mlsurf/internal/small_handles.h>
 #include <mlsurf/internal/statistics.h>
 #include <mlsurf/point_cloud.h>
+#include <mlsurf/point_index.h>
 #include <mlsurf/reconstruct.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include <mlsurf/internal/threads.h>
@@ -30,6 +33,7 @@ void Reconstruction_options::validate() const {
                 ": more threads than cores only add overhead");
   if (!(lipschitz >= 0) || !std::isfinite(lipschitz)) throw Error("lipschitz must be 0 (off) or positive");
   outliers.validate();
+  stray_normals.validate();
   for (std::size_t i = 0; i < wider_radii.size(); ++i)
     if (!(wider_radii[i] > (i ? wider_radii[i - 1] : 1.0)) || !std::isfinite(wider_radii[i]))
       throw Error("wider_radii must be factors above 1, each larger than the one before");
@@ -64,7 +68,7 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks
     << ",\n  \"hole_front_bricks\": " << hole_front_bricks
     << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
-    << ",\n  \"merged_duplicates\": " << merged_duplicates << ",\n  \"removed_outliers\": " << removed_outliers << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
+    << ",\n  \"merged_duplicates\": " << merged_duplicates << ",\n  \"removed_outliers\": " << removed_outliers << ",\n  \"replaced_normals\": " << replaced_normals << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
     << ",\n  \"peak_memory_bytes\": " << peak_memory_bytes
     << ",\n  \"stages\": {";
   for (std::size_t i = 0; i < stages.size(); ++i)
@@ -353,7 +357,7 @@ const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_op
                                Reconstruction_report& report, Point_cloud& cleaned) {
   const Point_cloud* points = &input;
   Stopwatch watch(report);
-  report.merged_duplicates = report.removed_outliers = 0;
+  report.merged_duplicates = report.removed_outliers = report.replaced_normals = 0;
   if (count_duplicates(input.points) > 0) {  // copy only a cloud that needs merging
     cleaned = input;
     report.merged_duplicates = merge_duplicate_points(cleaned);
@@ -362,16 +366,35 @@ const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_op
       throw Error("only " + std::to_string(cleaned.size()) + " distinct points; a surface needs at least 4");
   }
   watch.lap("duplicates");
+  options.validate();
+  const Scoped_team_size team(options.threads);
+  const bool strays = options.replace_stray_normals && points->has_normals();
+  if (!options.remove_outliers && !strays) return *points;
+  // One kd-tree for both screens, rebuilt only where outliers went.
+  auto index = std::make_unique<Point_index>(points->points);
   if (options.remove_outliers) {
-    options.validate();
-    if (may_have_outliers(*points, options.outliers)) {  // copy only a cloud that needs cleaning
+    if (may_have_outliers(*points, *index, options.outliers)) {  // copy only a cloud that needs cleaning
       if (points != &cleaned) cleaned = input;
       Outlier_options screened = options.outliers;
       screened.screen_samples = 0;  // the screen has run
       report.removed_outliers = remove_outliers(cleaned, screened);
-      if (report.removed_outliers) points = &cleaned;
+      if (report.removed_outliers) {
+        points = &cleaned;
+        if (strays) index = std::make_unique<Point_index>(points->points);
+      }
     }
     watch.lap("outliers");
+  }
+  if (strays) {
+    Stray_normal_options stray = options.stray_normals;
+    if (stray.plane_k == 0) stray.plane_k = Normal_estimation_options::auto_k(*index);  // once for both
+    if (may_have_stray_normals(*points, *index, stray)) {  // copy only a cloud that needs it
+      if (points != &cleaned) cleaned = input;
+      stray.screen_samples = 0;  // the screen has run
+      report.replaced_normals = replace_stray_normals(cleaned, *index, stray);
+      points = &cleaned;
+    }
+    watch.lap("stray_normals");
   }
   return *points;
 }
@@ -436,6 +459,7 @@ bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& 
     Reconstruction trial;
     trial.report.merged_duplicates = result.report.merged_duplicates;
     trial.report.removed_outliers = result.report.removed_outliers;
+    trial.report.replaced_normals = result.report.replaced_normals;
     try {
       fit_sample_mesh(cloud, wider, trial);
     } catch (const Cancelled&) {

@@ -22,8 +22,7 @@ namespace {
 // Whether a strided subset of the cloud holds a point whose RMS distance to
 // its k nearest others exceeds `distance` × the subset's mean distance to
 // them: the two measures CGAL's removal compares.
-bool screen_finds_outliers(const Point_cloud& cloud, const Outlier_options& options) {
-  const Point_index index(cloud.points);
+bool screen_finds_outliers(const Point_cloud& cloud, const Point_index& index, const Outlier_options& options) {
   const std::size_t n = cloud.size(), stride = std::max<std::size_t>(1, (n + options.screen_samples - 1) / options.screen_samples);
   const std::ptrdiff_t count = std::ptrdiff_t((n + stride - 1) / stride);
   std::vector<double> mean(std::size_t(count), 0.0), rms(std::size_t(count), 0.0);
@@ -52,16 +51,23 @@ bool screen_finds_outliers(const Point_cloud& cloud, const Outlier_options& opti
 
 }  // namespace
 
+bool may_have_outliers(const Point_cloud& cloud, const Point_index& index, const Outlier_options& options) {
+  options.validate();
+  if (index.size() != cloud.size()) throw Error("may_have_outliers: the index holds another number of points than the cloud");
+  if (cloud.size() <= options.k + 1) return false;
+  return options.screen_samples == 0 || screen_finds_outliers(cloud, index, options);
+}
+
 bool may_have_outliers(const Point_cloud& cloud, const Outlier_options& options) {
   options.validate();
   if (cloud.size() <= options.k + 1) return false;
-  return options.screen_samples == 0 || screen_finds_outliers(cloud, options);
+  return options.screen_samples == 0 || screen_finds_outliers(cloud, Point_index(cloud.points), options);
 }
 
 std::size_t remove_outliers(Point_cloud& cloud, const Outlier_options& options) {
   options.validate();
   if (cloud.size() <= options.k + 1) return 0;
-  if (options.screen_samples > 0 && !screen_finds_outliers(cloud, options)) return 0;
+  if (options.screen_samples > 0 && !screen_finds_outliers(cloud, Point_index(cloud.points), options)) return 0;
   std::vector<std::size_t> indices(cloud.size());
   std::iota(indices.begin(), indices.end(), std::size_t(0));
   const auto points = CGAL::parameters::point_map(CGAL::make_property_map(cloud.points));
