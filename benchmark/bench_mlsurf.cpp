@@ -119,13 +119,15 @@ void BM_stray_normals(benchmark::State& state) {
 }
 BENCHMARK(BM_stray_normals)->ArgsProduct({{0, 1}, {100000, 1000000}})->Unit(benchmark::kMillisecond);
 
-// Normal estimation with each orientation (0 the spanning tree, 1 WNNC) on
+// Normal estimation with each orientation (0 the spanning tree, 1 WNNC, 2
+// the default, which keeps the tree's normals on these dense samples) on
 // torus samples of 10k, 100k and 1M points: WNNC's growth with N.
 void BM_estimate_normals(benchmark::State& state) {
   const Point_cloud cloud = sample_shape(*make_torus(), {std::size_t(state.range(1)), 1});
   Normal_estimation_options options;
-  options.orientation =
-      state.range(0) ? Normal_estimation_options::Orientation::wnnc : Normal_estimation_options::Orientation::mst;
+  using Orientation = Normal_estimation_options::Orientation;
+  constexpr Orientation orientations[] = {Orientation::mst, Orientation::wnnc, Orientation::automatic};
+  options.orientation = orientations[state.range(0)];
   for (auto _ : state) {
     Point_cloud copy = cloud;
     estimate_normals(copy, options);
@@ -134,7 +136,7 @@ void BM_estimate_normals(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(1));
 }
 BENCHMARK(BM_estimate_normals)
-    ->ArgsProduct({{0, 1}, {10000, 100000, 1000000}})
+    ->ArgsProduct({{0, 1, 2}, {10000, 100000, 1000000}})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

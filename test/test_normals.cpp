@@ -17,6 +17,12 @@ using namespace mlsurf;
 
 namespace {
 
+Normal_estimation_options tree_options() {
+  Normal_estimation_options o;
+  o.orientation = Normal_estimation_options::Orientation::mst;
+  return o;
+}
+
 // Unsigned angles (degrees) between estimated and true normal lines, sorted.
 std::vector<double> line_angles(const std::vector<Vector>& a, const std::vector<Vector>& b) {
   std::vector<double> angles;
@@ -50,7 +56,7 @@ TEST(Normals, PcaWithinTwoDegreesOnCleanSamples) {
 TEST(Normals, MstOrientsTheTorusOutward) {
   Point_cloud cloud = sample_shape(*make_torus(), {20000, 42});
   const std::vector<Vector> truth = cloud.normals;
-  const Normal_estimation_report report = estimate_normals(cloud);
+  const Normal_estimation_report report = estimate_normals(cloud, tree_options());
   EXPECT_EQ(report.unoriented, 0u);
   EXPECT_EQ(compare_normals(cloud.normals, truth).flipped_fraction, 0.0);
 }
@@ -85,7 +91,7 @@ TEST(Normals, MstOrientsHoundOutwardExceptItsHead) {
   MLSURF_REQUIRE_DATA(path, "assignment/hound.off");
   Point_cloud cloud = read_points(path);
   const std::vector<Vector> truth = cloud.normals;
-  estimate_normals(cloud);
+  estimate_normals(cloud, tree_options());
   const Normal_comparison c = compare_normals(cloud.normals, truth);
   EXPECT_LT(c.flipped_fraction, 0.065);
   EXPECT_LT(c.median, 10.0);
@@ -102,8 +108,35 @@ TEST(Normals, ExteriorSeedsOrientTheSparseBunny) {
   MLSURF_REQUIRE_DATA(path, "assignment/bunny-500.off");
   Point_cloud cloud = read_points(path);
   const std::vector<Vector> truth = cloud.normals;
-  estimate_normals(cloud);
+  estimate_normals(cloud, tree_options());
   EXPECT_LT(compare_normals(cloud.normals, truth).flipped_fraction, 0.11);
+}
+
+TEST(Normals, AutomaticOrientationTakesWnncWhereTheTreeLeavesDoubtAndTheTreeElsewhere) {
+  // bunny-500.off: the tree leaves 19 of 502 points with a confidence below
+  // 1/4 (9.8% flipped), WNNC 2 (0.2%).
+  MLSURF_REQUIRE_DATA(path, "assignment/bunny-500.off");
+  Point_cloud sparse = read_points(path);
+  const std::vector<Vector> truth = sparse.normals;
+  Point_cloud by_wnnc = sparse;
+  Normal_estimation_options wnnc;
+  wnnc.orientation = Normal_estimation_options::Orientation::wnnc;
+  estimate_normals(by_wnnc, wnnc);
+  const Normal_estimation_report report = estimate_normals(sparse);
+  EXPECT_EQ(report.orientation, Normal_estimation_options::Orientation::wnnc);
+  EXPECT_EQ(sparse.normals, by_wnnc.normals);
+  EXPECT_LT(compare_normals(sparse.normals, truth).flipped_fraction, 0.02);
+  // A dense exact sample the tree orients with confidence, and a noisy one:
+  // the tree's normals, bit for bit.
+  Sample_options noisy;
+  noisy.count = 20000;
+  noisy.noise = 0.005;
+  for (const Sample_options& options : {Sample_options{20000, 3}, noisy}) {
+    Point_cloud automatic = sample_shape(*make_torus(), options), by_tree = automatic;
+    EXPECT_EQ(estimate_normals(automatic).orientation, Normal_estimation_options::Orientation::mst);
+    estimate_normals(by_tree, tree_options());
+    EXPECT_EQ(automatic.normals, by_tree.normals) << "noise " << options.noise;
+  }
 }
 
 TEST(Normals, ViewpointAndReferenceOrientations) {

@@ -34,10 +34,20 @@ struct Normal_estimation_options {
     wnnc,
     viewpoint,  ///< point each normal towards `viewpoint` (a scanner position)
     reference,  ///< agree with the cloud's existing normals (re-estimating untrusted ones)
-    none        ///< keep the estimator's arbitrary signs
+    none,       ///< keep the estimator's arbitrary signs
+    /// The tree, and WNNC too where the tree leaves more than
+    /// auto_low_share of the points with an orientation_confidence() below
+    /// auto_low_confidence on input without noise: the one that leaves
+    /// fewer than half as many such points is kept. The sparse samples the
+    /// tree gets wrong are those WNNC gets right (bunny-500.off 9.8% flipped
+    /// against 0.2%), and WNNC's cut widths, set in spacings, do not suit
+    /// noisy or misregistered input, where the tree is kept (doc/normals.md).
+    automatic
   };
   Method method = Method::pca;
-  Orientation orientation = Orientation::mst;
+  Orientation orientation = Orientation::automatic;
+  static constexpr double auto_low_confidence = 0.25;
+  static constexpr double auto_low_share = 0.002;
   /// Neighbours per point, for the estimate and the MST graph; 0 (the
   /// default) chooses it from the data (auto_k()), of which the MST graph
   /// takes at most 24.
@@ -70,6 +80,8 @@ struct Normal_estimation_report {
   std::size_t unoriented = 0;
   std::size_t components = 0;  ///< of the neighbour graph (Orientation::mst)
   int k = 0;                   ///< the neighbour count used (options.k, or auto_k() for 0; 0 for wnnc)
+  /// The orientation used: the options', or what Orientation::automatic chose.
+  Normal_estimation_options::Orientation orientation = Normal_estimation_options::Orientation::mst;
 };
 
 /// \brief Replaces the cloud's normals with estimated, oriented unit normals.

@@ -72,7 +72,8 @@ int normals_command(int argc, char** argv) {
   const Normal_estimation_report report = estimate_normals(input.cloud, options);
   bar.finish();
   write_points(output, input.cloud.points, input.cloud.normals);
-  std::printf("%zu normals estimated -> %s", report.points, output.c_str());
+  std::printf("%zu normals estimated -> %s (oriented by %s)", report.points, output.c_str(),
+              Normal_estimation_options::orientation_name(report.orientation));
   if (report.unoriented) std::printf(" (%zu left unoriented)", report.unoriented);
   std::printf("\n");
   if (args.has("--compare")) {

@@ -166,7 +166,8 @@ int reconstruct_command(int argc, char** argv) {
     bar.finish();
     if (!args.has("--quiet")) {
       const std::string how = report.k ? "k = " + std::to_string(report.k) : "winding-number consistency";
-      std::printf("normals:     %zu estimated (%s)\n", report.points, how.c_str());
+      std::printf("normals:     %zu estimated (%s, oriented by %s)\n", report.points, how.c_str(),
+                  Normal_estimation_options::orientation_name(report.orientation));
     }
   }
 

@@ -363,7 +363,11 @@ const std::vector<Run_option> table = {
      [](const Arguments& a, const char* f, Run_parameters& p) { p.normals.k = a.get_int(f, p.normals.k); },
      [](const Run_parameters& p) { return estimated_only(p, std::to_string(p.normals.k)); }},
     {"--orient", "O", "normals",
-     "mst (default): spanning tree over the neighbour graph,\n"
+     "auto (default): mst, and wnnc too where the tree leaves\n"
+     "over 0.2% of the points with an orientation confidence\n"
+     "below 1/4 on input without noise, keeping wnnc where it\n"
+     "leaves fewer than half as many;\n"
+     "mst: spanning tree over the neighbour graph,\n"
      "with edges that leave the tangent planes penalised;\n"
      "cgal-mst: CGAL's mst_orient_normals; wnnc: a global\n"
      "solve by winding-number normal consistency, which gives\n"

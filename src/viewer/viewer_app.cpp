@@ -359,11 +359,12 @@ class Viewer_app {
     // The orientations that need nothing but the points (viewpoint and
     // reference ones are the command line's: --orient).
     using Orientation = Normal_estimation_options::Orientation;
-    constexpr Orientation offered[] = {Orientation::mst, Orientation::cgal_mst, Orientation::wnnc, Orientation::none};
+    constexpr Orientation offered[] = {Orientation::automatic, Orientation::mst, Orientation::cgal_mst, Orientation::wnnc,
+                                       Orientation::none};
     int orientation = 0;
-    for (int o = 0; o < 4; ++o)
+    for (int o = 0; o < 5; ++o)
       if (n.orientation == offered[o]) orientation = o;
-    if (ImGui::Combo("orientation", &orientation, "mst (seeded)\0CGAL mst\0wnnc (global)\0none\0"))
+    if (ImGui::Combo("orientation", &orientation, "auto (mst or wnnc)\0mst (seeded)\0CGAL mst\0wnnc (global)\0none\0"))
       n.orientation = offered[orientation];
     ImGui::SliderInt("k", &n.k, 0, 192, n.k == 0 ? "auto" : "%d");
   }

@@ -1,5 +1,6 @@
 // Normal estimation through CGAL's point-set processing, keeping attributes aligned.
 #include <mlsurf/error.h>
+#include <mlsurf/internal/orientation_confidence.h>
 #include <mlsurf/internal/winding_consistency.h>
 #include <mlsurf/normals.h>
 #include <mlsurf/point_index.h>
@@ -44,7 +45,8 @@ constexpr double wnnc_width_min = 0.5, wnnc_width_max = 4.0;
 constexpr int wnnc_iterations = 20;
 
 constexpr const char* estimator_names[] = {"pca", "jet"};  // in Method's order
-constexpr const char* orientation_names[] = {"mst", "cgal-mst", "wnnc", "viewpoint", "reference", "none"};  // Orientation's
+constexpr const char* orientation_names[] = {"mst",       "cgal-mst", "wnnc", "viewpoint",
+                                            "reference", "none",     "auto"};  // Orientation's order
 
 }  // namespace
 
@@ -57,14 +59,47 @@ Normal_estimation_options::Method Normal_estimation_options::parse_method(const 
 const char* Normal_estimation_options::method_name(Method method) { return estimator_names[int(method)]; }
 
 Normal_estimation_options::Orientation Normal_estimation_options::parse_orientation(const std::string& name) {
-  for (int o = 0; o < 6; ++o)
+  for (int o = 0; o < 7; ++o)
     if (name == orientation_names[o]) return Orientation(o);
-  throw Error("unknown orientation '" + name + "'; use mst, cgal-mst, wnnc, viewpoint, reference or none");
+  throw Error("unknown orientation '" + name + "'; use auto, mst, cgal-mst, wnnc, viewpoint, reference or none");
 }
 
 const char* Normal_estimation_options::orientation_name(Orientation orientation) {
   return orientation_names[int(orientation)];
 }
+
+namespace {
+
+// The share of points whose orientation_confidence() is low, read on at
+// most 20000 evenly strided ones: the same ones for both orientations.
+double low_confidence_share(const Point_cloud& cloud) {
+  const std::size_t stride = std::max<std::size_t>(1, (cloud.size() + 19999) / 20000);
+  const std::vector<double> confidence = internal::orientation_confidence(cloud.points, cloud.normals, stride);
+  const auto low = std::count_if(confidence.begin(), confidence.end(), [](double c) {
+    return c < Normal_estimation_options::auto_low_confidence;
+  });
+  return double(low) / double(confidence.size());
+}
+
+Normal_estimation_report orient_automatically(Point_cloud& cloud, const Normal_estimation_options& options) {
+  using Orientation = Normal_estimation_options::Orientation;
+  Normal_estimation_options tree = options;
+  tree.orientation = Orientation::mst;
+  Normal_estimation_report report = estimate_normals(cloud, tree);
+  if (cloud.size() <= 8 || estimate_noise(Point_index(cloud.points)).is_noise()) return report;
+  const double by_tree = low_confidence_share(cloud);
+  if (by_tree <= Normal_estimation_options::auto_low_share) return report;
+  Point_cloud global;
+  global.points = cloud.points;
+  Normal_estimation_options wnnc = options;
+  wnnc.orientation = Orientation::wnnc;
+  const Normal_estimation_report by_wnnc_report = estimate_normals(global, wnnc);
+  if (2 * low_confidence_share(global) >= by_tree) return report;
+  cloud.normals = std::move(global.normals);
+  return by_wnnc_report;
+}
+
+}  // namespace
 
 Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estimation_options& options) {
   options.validate();
@@ -79,8 +114,11 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
   if (options.orientation == Orientation::reference && !cloud.has_normals())
     throw Error("orientation along reference normals needs a cloud that has normals");
 
+  if (options.orientation == Orientation::automatic) return orient_automatically(cloud, options);
+
   Normal_estimation_report report;
   report.points = cloud.size();
+  report.orientation = options.orientation;
   if (options.orientation == Orientation::wnnc) {
     // The whole normal, not only a sign for the local fit's: the gradient of
     // the global field is nearer the surface's normal where a plane fit spans

@@ -1,5 +1,6 @@
 // How firmly each normal agrees with the winding number of the whole cloud.
 #include <mlsurf/error.h>
+#include <mlsurf/internal/orientation_confidence.h>
 #include <mlsurf/internal/winding_number.h>
 #include <mlsurf/normals.h>
 #include <mlsurf/point_index.h>
@@ -10,7 +11,10 @@
 
 namespace mlsurf {
 
-std::vector<double> orientation_confidence(const std::vector<Point>& points, const std::vector<Vector>& normals) {
+namespace internal {
+
+std::vector<double> orientation_confidence(const std::vector<Point>& points, const std::vector<Vector>& normals,
+                                           std::size_t stride) {
   if (normals.size() != points.size())
     throw Error(std::to_string(points.size()) + " points but " + std::to_string(normals.size()) +
                 " normals to rate; give one per point");
@@ -31,10 +35,13 @@ std::vector<double> orientation_confidence(const std::vector<Point>& points, con
   // the far sheet of most thin parts.
   const double delta = 0.5 * mean_spacing(distances);
   const internal::Winding_number winding(points, unit, distances.kth);
-  std::vector<Point> probes(2 * points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    probes[2 * i] = points[i] - delta * unit[i];
-    probes[2 * i + 1] = points[i] + delta * unit[i];
+  stride = std::max<std::size_t>(stride, 1);
+  const std::size_t rated = (points.size() + stride - 1) / stride;
+  std::vector<Point> probes(2 * rated);
+  for (std::size_t r = 0; r < rated; ++r) {
+    const std::size_t i = r * stride;
+    probes[2 * r] = points[i] - delta * unit[i];
+    probes[2 * r + 1] = points[i] + delta * unit[i];
   }
   std::vector<double> w(probes.size());
   constexpr std::size_t chunk = 128;  // a batch of probes traverses the tree together
@@ -44,9 +51,15 @@ std::vector<double> orientation_confidence(const std::vector<Point>& points, con
     const std::size_t begin = std::size_t(c) * chunk;
     winding.evaluate(&probes[begin], std::min(chunk, probes.size() - begin), &w[begin], nullptr);
   }
-  std::vector<double> confidence(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) confidence[i] = w[2 * i] - w[2 * i + 1];
+  std::vector<double> confidence(rated);
+  for (std::size_t r = 0; r < rated; ++r) confidence[r] = w[2 * r] - w[2 * r + 1];
   return confidence;
+}
+
+}  // namespace internal
+
+std::vector<double> orientation_confidence(const std::vector<Point>& points, const std::vector<Vector>& normals) {
+  return internal::orientation_confidence(points, normals, 1);
 }
 
 }  // namespace mlsurf
