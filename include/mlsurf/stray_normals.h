@@ -25,9 +25,6 @@ struct Stray_normal_options {
   /// Farther than this (degrees) from the normal of the plane fitted to
   /// its plane_k nearest (PCA);
   double plane_angle = 60;
-  /// 0: Normal_estimation_options::auto_k(), 12 on clean input and more on
-  /// noisy (a caller that screens and then replaces can set it once).
-  int plane_k = 0;
   /// fewer than tangent_share of its `neighbours` nearest within
   /// tangent_angle (degrees) of its own tangent plane (measured: below 0.3
   /// for most of daratech's candidates, above for most of fandisk's exact
@@ -42,6 +39,10 @@ struct Stray_normal_options {
   /// reference's genus on all (doc/scans.md).
   double patch_angle = 40;
   std::size_t neighbours = 12;
+  /// The plane's neighbour count; 0: Normal_estimation_options::auto_k(),
+  /// 12 on clean input and more on noisy (a caller that screens and then
+  /// replaces can read it once).
+  int plane_k = 0;
   /// Only where an evenly strided subset of at most screen_samples points
   /// holds at least screen_share stray normals are all points tested (0
   /// samples: always). Fewer strays than that do not change the mesh (the
