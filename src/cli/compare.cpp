@@ -246,6 +246,7 @@ int compare_command(int argc, char** argv) {
       } else {
         Reconstruction_options options = base;
         options.mls.method = Mls_options::parse_method(method);
+        options.replace_stray_normals &= !parameters.estimate_normals;  // estimated normals are no view's
         result = reconstruct_surface(input.cloud, options);
       }
       run.report = result.report;

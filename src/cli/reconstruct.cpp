@@ -164,6 +164,7 @@ int reconstruct_command(int argc, char** argv) {
     normal_options.progress = [&](double fraction) { return bar.update("normals", fraction); };
     const Normal_estimation_report report = estimate_normals(input.cloud, normal_options);
     bar.finish();
+    options.replace_stray_normals = false;  // fitted to the merged points: none is a view's
     if (!args.has("--quiet")) {
       const std::string how = report.k ? "k = " + std::to_string(report.k) : "winding-number consistency";
       std::printf("normals:     %zu estimated (%s, oriented by %s)\n", report.points, how.c_str(),

@@ -314,7 +314,8 @@ const std::vector<Run_option> table = {
      "40% of its 12 nearest in its own tangent plane but within\n"
      "40 degrees of the axis their normals share (a patch of a\n"
      "scan's per-view normals where views disagree) takes the\n"
-     "plane's normal, where a screen of 4000 points finds 0.1%",
+     "plane's normal, where a screen of 4000 points finds 0.1%\n"
+     "(normals from --estimate-normals are not tested)",
      Stage::fit,
      [](const Arguments& a, const char* f, Run_parameters& p) { p.reconstruction.replace_stray_normals = !a.has(f); },
      [](const Run_parameters& p) { return mls_only(p, yes_no(!p.reconstruction.replace_stray_normals)); }},

@@ -48,9 +48,11 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
           if (progress) normal_options.progress = [&](double fraction) { return progress("normals", fraction); };
           estimate_normals(*cloud, normal_options);
           current_.cloud = std::move(cloud);
+          estimated_normals_ = true;
           report_.stages.push_back({"normals", seconds_since(start)});
         } else {
           current_.cloud = std::make_shared<const Point_cloud>(input_);
+          estimated_normals_ = false;
         }
       } else if (parameters.poisson) {
         if (stage == Stage::mesh) {
@@ -60,7 +62,9 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
         }
       } else if (stage == Stage::fit) {
         auto cleaned = std::make_shared<Point_cloud>();
-        const Point_cloud& fitted = clean_stage(*current_.cloud, options, report_, *cleaned);
+        Reconstruction_options cleaning = options;
+        cleaning.replace_stray_normals &= !estimated_normals_;
+        const Point_cloud& fitted = clean_stage(*current_.cloud, cleaning, report_, *cleaned);
         fitted_cloud_ = &fitted == cleaned.get() ? std::shared_ptr<const Point_cloud>(std::move(cleaned)) : current_.cloud;
         current_.function = fit_stage(*fitted_cloud_, options, report_);
       } else if (stage == Stage::sample) {

@@ -63,6 +63,7 @@ class Pipeline {
   std::shared_ptr<const Point_cloud> fitted_cloud_;  // current_.cloud without duplicates and outliers (clean_stage)
   Reconstruction_report report_;                // every stage's fields, as last computed
   bool widened_ = false;  // the cached function is widen_radius_stage()'s, not the parameters' own
+  bool estimated_normals_ = false;  // current_.cloud's normals are estimated: no stray normal is a view's
   std::vector<Stage_time> stage_times_[stage_count];
 };
 
