@@ -53,6 +53,19 @@ run(0 out normals builtin:torus:3000 -o "${WORK}/w.ply" --orient wnnc --compare)
 expect_text("${out}" "; 0.00% flipped")
 run(0 out reconstruct "${WORK}/n.ply" -o "${WORK}/n_mesh.ply" --estimate-normals --k 16)
 expect_text("${out}" "closed, manifold, oriented, 1 component, genus 1")
+if(EXISTS "${DATA}/assignment/luigi.off")
+  # A sparse sample the tree leaves in doubt: the default orientation takes
+  # WNNC's, and normals mlsurf estimated are never a view's strays (the
+  # test would otherwise replace 4 of WNNC's).
+  run(0 out reconstruct "${DATA}/assignment/luigi.off" -o "${WORK}/luigi.ply" --estimate-normals
+      --report "${WORK}/luigi.json" --resolution 64)
+  expect_text("${out}" "oriented by wnnc")
+  file(READ "${WORK}/luigi.json" json)
+  string(JSON replaced GET "${json}" replaced_normals)
+  if(NOT replaced EQUAL 0)
+    message(FATAL_ERROR "estimated normals were taken for strays: replaced_normals=${replaced}")
+  endif()
+endif()
 run(FAIL out normals builtin:torus -o "${WORK}/v.ply" --orient viewpoint)
 expect_text("${out}" "needs --viewpoint")
 
