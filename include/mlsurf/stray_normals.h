@@ -44,8 +44,8 @@ struct Stray_normal_options {
   /// replaces can read it once).
   int plane_k = 0;
   /// Only where an evenly strided subset of at most screen_samples points
-  /// holds at least screen_share stray normals are all points tested (0
-  /// samples: always). Fewer strays than that do not change the mesh (the
+  /// (every point of a smaller cloud) holds at least screen_share stray
+  /// normals are they replaced (0 samples: always). Fewer strays than that do not change the mesh (the
   /// exact samples of doc/scans.md: 0 to 0.05%), and the whole test costs
   /// a neighbour search per point.
   std::size_t screen_samples = 4000;

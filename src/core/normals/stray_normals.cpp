@@ -96,7 +96,7 @@ bool too_few(const Point_cloud& cloud, const Point_index& index, const Stray_nor
 
 bool screen_finds_strays(const Stray_test& test) {
   const std::size_t n = test.cloud.size(), samples = test.options.screen_samples;
-  if (samples == 0 || n <= samples) return true;  // test them all
+  if (samples == 0) return true;  // test them all
   const std::size_t stride = (n + samples - 1) / samples;
   const std::ptrdiff_t count = std::ptrdiff_t((n + stride - 1) / stride);
   std::size_t strays = 0;
