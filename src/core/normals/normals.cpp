@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <tuple>
 
 #include "tree_orientation.h"
@@ -26,14 +27,20 @@ void Normal_estimation_options::validate() const {
 
 int Normal_estimation_options::auto_k(const std::vector<Point>& points) { return auto_k(Point_index(points)); }
 
-int Normal_estimation_options::auto_k(const Point_index& index) {
+namespace {
+
+// auto_k() from a noise estimate already made on `index`.
+int automatic_k(const Point_index& index, const Noise_estimate& noise) {
   constexpr int clean_k = 12, largest_k = 192;
-  const Noise_estimate noise = estimate_noise(index);
   if (!noise.is_noise()) return clean_k;
   const double sigma_in_spacings = noise.sigma / mean_spacing(index);
   const double k = 25 * 3.14159265358979323846 * sigma_in_spacings * sigma_in_spacings;
   return int(std::clamp(std::ceil(k), double(clean_k), double(largest_k)));
 }
+
+}  // namespace
+
+int Normal_estimation_options::auto_k(const Point_index& index) { return automatic_k(index, estimate_noise(index)); }
 
 namespace {
 
@@ -81,41 +88,11 @@ double low_confidence_share(const Point_cloud& cloud) {
   return double(low) / double(confidence.size());
 }
 
-Normal_estimation_report orient_automatically(Point_cloud& cloud, const Normal_estimation_options& options) {
+// estimate_normals() after its checks, for every orientation but the
+// automatic one; `automatic_k` gives the k that options.k = 0 stands for.
+Normal_estimation_report estimate_and_orient(Point_cloud& cloud, const Normal_estimation_options& options,
+                                             const std::function<int()>& automatic_k) {
   using Orientation = Normal_estimation_options::Orientation;
-  Normal_estimation_options tree = options;
-  tree.orientation = Orientation::mst;
-  Normal_estimation_report report = estimate_normals(cloud, tree);
-  if (cloud.size() <= 8 || estimate_noise(Point_index(cloud.points)).is_noise()) return report;
-  const double by_tree = low_confidence_share(cloud);
-  if (by_tree <= Normal_estimation_options::auto_low_share) return report;
-  Point_cloud global;
-  global.points = cloud.points;
-  Normal_estimation_options wnnc = options;
-  wnnc.orientation = Orientation::wnnc;
-  const Normal_estimation_report by_wnnc_report = estimate_normals(global, wnnc);
-  if (2 * low_confidence_share(global) >= by_tree) return report;
-  cloud.normals = std::move(global.normals);
-  return by_wnnc_report;
-}
-
-}  // namespace
-
-Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estimation_options& options) {
-  options.validate();
-  using Orientation = Normal_estimation_options::Orientation;
-  // An explicit k is checked before any work; the automatic one is at most
-  // a fraction of the points.
-  if (options.k > 0 && cloud.size() <= std::size_t(options.k))
-    throw Error("normal estimation with k = " + std::to_string(options.k) + " needs more than " +
-                std::to_string(options.k) + " points, got " + std::to_string(cloud.size()));
-  if (cloud.size() < 10)
-    throw Error("normal estimation needs at least 10 points, got " + std::to_string(cloud.size()));
-  if (options.orientation == Orientation::reference && !cloud.has_normals())
-    throw Error("orientation along reference normals needs a cloud that has normals");
-
-  if (options.orientation == Orientation::automatic) return orient_automatically(cloud, options);
-
   Normal_estimation_report report;
   report.points = cloud.size();
   report.orientation = options.orientation;
@@ -132,9 +109,7 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
     return report;
   }
 
-  const unsigned k = unsigned(options.k > 0 ? options.k
-                                            : std::min<int>(Normal_estimation_options::auto_k(cloud.points),
-                                                            int(cloud.size()) - 1));
+  const unsigned k = unsigned(options.k > 0 ? options.k : std::min<int>(automatic_k(), int(cloud.size()) - 1));
   report.k = int(k);
   // The tree needs neighbours to connect the sheet, not to average noise:
   // past 24 an automatic k only adds edges (and time, and memory).
@@ -169,6 +144,48 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
   cloud.normals = std::move(normals);
   cloud.invalid_normals = 0;
   return report;
+}
+
+// The tree, then WNNC where the tree leaves doubt (Orientation::automatic).
+// One noise estimate decides both the tree's k and whether WNNC may run.
+Normal_estimation_report orient_automatically(Point_cloud& cloud, const Normal_estimation_options& options) {
+  using Orientation = Normal_estimation_options::Orientation;
+  const Point_index index(cloud.points);
+  const Noise_estimate noise = estimate_noise(index);
+  const auto k_from_noise = [&] { return automatic_k(index, noise); };
+  Normal_estimation_options tree = options;
+  tree.orientation = Orientation::mst;
+  Normal_estimation_report report = estimate_and_orient(cloud, tree, k_from_noise);
+  if (noise.is_noise()) return report;
+  const double by_tree = low_confidence_share(cloud);
+  if (by_tree <= Normal_estimation_options::auto_low_share) return report;
+  Point_cloud global;
+  global.points = cloud.points;
+  Normal_estimation_options wnnc = options;
+  wnnc.orientation = Orientation::wnnc;
+  const Normal_estimation_report by_wnnc_report = estimate_and_orient(global, wnnc, k_from_noise);
+  if (2 * low_confidence_share(global) >= by_tree) return report;
+  cloud.normals = std::move(global.normals);
+  return by_wnnc_report;
+}
+
+}  // namespace
+
+Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estimation_options& options) {
+  options.validate();
+  using Orientation = Normal_estimation_options::Orientation;
+  // An explicit k is checked before any work; the automatic one is at most
+  // a fraction of the points.
+  if (options.k > 0 && cloud.size() <= std::size_t(options.k))
+    throw Error("normal estimation with k = " + std::to_string(options.k) + " needs more than " +
+                std::to_string(options.k) + " points, got " + std::to_string(cloud.size()));
+  if (cloud.size() < 10)
+    throw Error("normal estimation needs at least 10 points, got " + std::to_string(cloud.size()));
+  if (options.orientation == Orientation::reference && !cloud.has_normals())
+    throw Error("orientation along reference normals needs a cloud that has normals");
+
+  if (options.orientation == Orientation::automatic) return orient_automatically(cloud, options);
+  return estimate_and_orient(cloud, options, [&] { return Normal_estimation_options::auto_k(cloud.points); });
 }
 
 Normal_comparison compare_normals(const std::vector<Vector>& estimated, const std::vector<Vector>& reference) {
