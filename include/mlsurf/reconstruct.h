@@ -1,5 +1,6 @@
 // mlsurf: the whole pipeline, points to watertight mesh, behind one call.
 #pragma once
+#include <mlsurf/band_sharing.h>
 #include <mlsurf/grid.h>
 #include <mlsurf/internal/grid_values.h>
 #include <mlsurf/mesh_topology.h>
@@ -86,6 +87,9 @@ struct Reconstruction_options {
   bool keep_grid = false;
   int threads = 0;     ///< worker threads of every stage, the function's construction too (0: all cores); the result does not depend on them
   bool dense = false;  ///< evaluate every grid node exactly (reference mode; memory ∝ R³)
+  /// The band's evaluation shared with other processes that run the same
+  /// reconstruction on the same input (mlsurf-mpi): see Band_sharing.
+  Band_sharing band_sharing;
   Progress progress;
 
   void validate() const;  ///< \throws Error
@@ -145,6 +149,7 @@ struct Reconstruction_report {
   std::size_t band_nodes = 0;         ///< nodes of the band's bricks
   std::size_t evaluations = 0;        ///< full evaluations of f on the grid (see evaluate_bricks)
   std::size_t band_bricks = 0;
+  int band_parts = 1;                 ///< processes that shared the band's evaluation (Band_sharing)
   std::size_t hole_front_bricks = 0;  ///< of band_bricks, those that close holes wider than the band
   std::size_t grid_memory_bytes = 0;
   std::size_t merged_duplicates = 0;   ///< points merged into another at the same position (merge_duplicate_points)

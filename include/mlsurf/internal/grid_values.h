@@ -1,5 +1,6 @@
 // mlsurf: sparse, brick-structured storage of values on the nodes of a Grid_3.
 #pragma once
+#include <mlsurf/band_sharing.h>
 #include <mlsurf/grid.h>
 
 #include <cassert>
@@ -141,9 +142,14 @@ using Cluster_evaluator = std::function<void(const Point* xs, std::size_t n, dou
 /// \returns the number of full evaluations of f (it can vary by a few
 ///   between runs: a face node is evaluated twice when its two bricks run at
 ///   the same time).
+/// With `sharing` across processes (Band_sharing), this process fills the
+/// bricks of its part and receives the others': the result is the same in
+/// every process, and the same as one process's; the count returned is all
+/// parts'. Every part must call it with the same arguments but `sharing.part`.
 /// \throws Cancelled when the progress callback asked to stop.
 std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys,
                      const Cluster_evaluator& evaluate, double lipschitz = 0, int threads = 0,
-                     const std::function<bool(std::size_t, std::size_t)>& progress = {});
+                     const std::function<bool(std::size_t, std::size_t)>& progress = {},
+                     const Band_sharing& sharing = {});
 
 }  // namespace mlsurf

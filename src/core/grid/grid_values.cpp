@@ -1,3 +1,4 @@
+#include <mlsurf/band_sharing.h>
 #include <mlsurf/error.h>
 #include <mlsurf/internal/grid_values.h>
 
@@ -8,10 +9,18 @@
 #include <utility>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <mlsurf/internal/threads.h>
 
 namespace mlsurf {
+
+void Band_sharing::validate() const {
+  if (parts < 1 || part < 0 || part >= parts)
+    throw Error("a band sharing needs parts >= 1 and its part in 0 .. parts - 1 (got part " + std::to_string(part) +
+                " of " + std::to_string(parts) + ")");
+  if (parts > 1 && !all_gather) throw Error("a band shared between processes needs their all_gather exchange");
+}
 
 void Grid_values::allocate(std::vector<std::uint64_t> keys) { allocate(std::move(keys), {}); }
 
@@ -508,13 +517,135 @@ void find_unsafe_nodes(const Grid_values& values, std::size_t slot, const Shared
       }
 }
 
+// Band_sharing: the part each of `slots` belongs to, runs of equal brick
+// counts in the Morton order of the bricks, so that a part is a compact
+// region of the band rather than a slab.
+std::uint64_t morton_key(const std::array<int, 3>& b) {
+  std::uint64_t key = 0;
+  for (int bit = 0; bit < 21; ++bit)
+    for (int a = 0; a < 3; ++a) key |= std::uint64_t(b[a] >> bit & 1) << (3 * bit + a);
+  return key;
+}
+
+std::vector<int> band_parts(const Grid_values& values, const std::vector<std::size_t>& slots, int parts) {
+  std::vector<std::uint64_t> keys(slots.size());
+  for (std::size_t q = 0; q < slots.size(); ++q) keys[q] = morton_key(values.brick_coordinates(slots[q]));
+  std::vector<std::size_t> order(slots.size());
+  for (std::size_t q = 0; q < order.size(); ++q) order[q] = q;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+  std::vector<int> part_of(slots.size());
+  for (std::size_t r = 0; r < order.size(); ++r) part_of[order[r]] = int(r * std::size_t(parts) / order.size());
+  return part_of;
+}
+
+bool own(const Band_sharing& sharing, const std::vector<int>& part_of, std::size_t q) {
+  return !sharing.shared() || part_of[q] == sharing.part;
+}
+
+template <class T>
+void append_bytes(std::vector<char>& bytes, const T* data, std::size_t count) {
+  const char* from = reinterpret_cast<const char*>(data);
+  bytes.insert(bytes.end(), from, from + count * sizeof(T));
+}
+
+// Reads the parts' bytes in part order, each part's in the order it wrote them.
+class Part_reader {
+ public:
+  explicit Part_reader(const std::vector<char>& bytes) : bytes_(bytes) {}
+  template <class T>
+  void read(T* into, std::size_t count) {
+    const std::size_t size = count * sizeof(T);
+    if (at_ + size > bytes_.size()) throw Error("the band's exchange returned fewer bytes than the parts wrote");
+    std::memcpy(into, bytes_.data() + at_, size);
+    at_ += size;
+  }
+  void skip(std::size_t size) { at_ += size; }
+  bool done() const { return at_ == bytes_.size(); }
+
+ private:
+  const std::vector<char>& bytes_;
+  std::size_t at_ = 0;
+};
+
+// After the fill: each part's bricks, values and exact bits, to every part.
+// Returns the evaluations of all parts.
+std::size_t exchange_filled_bricks(Grid_values& values, const std::vector<std::size_t>& slots, Shared_nodes& shared,
+                                   const Band_sharing& sharing, const std::vector<int>& part_of,
+                                   std::size_t evaluated) {
+  constexpr std::size_t words = Grid_values::brick_nodes / 64;
+  const std::uint64_t mine = evaluated;
+  std::vector<char> bytes;
+  append_bytes(bytes, &mine, 1);
+  std::vector<std::size_t> by_part(std::size_t(sharing.parts), 0);
+  for (std::size_t q = 0; q < slots.size(); ++q) {
+    ++by_part[std::size_t(part_of[q])];
+    if (part_of[q] != sharing.part) continue;
+    std::uint64_t exact[words];
+    for (std::size_t w = 0; w < words; ++w) exact[w] = shared.exact[slots[q]][w].load(std::memory_order_relaxed);
+    append_bytes(bytes, std::as_const(values).brick_values(slots[q]), Grid_values::brick_nodes);
+    append_bytes(bytes, exact, words);
+  }
+  const std::vector<char> all = sharing.all_gather(bytes);
+  Part_reader reader(all);
+  std::size_t total = 0;
+  for (int part = 0; part < sharing.parts; ++part) {
+    std::uint64_t count = 0;
+    reader.read(&count, 1);
+    total += std::size_t(count);
+    for (std::size_t q = 0; q < slots.size(); ++q) {
+      if (part_of[q] != part) continue;
+      if (part == sharing.part) {
+        reader.skip(Grid_values::brick_nodes * sizeof(float) + words * sizeof(std::uint64_t));
+        continue;
+      }
+      std::uint64_t exact[words];
+      reader.read(values.brick_values(slots[q]), Grid_values::brick_nodes);
+      reader.read(exact, words);
+      for (std::size_t w = 0; w < words; ++w) shared.exact[slots[q]][w].store(exact[w], std::memory_order_relaxed);
+    }
+  }
+  if (!reader.done()) throw Error("the band's exchange returned more bytes than the parts wrote");
+  return total;
+}
+
+// After a round of the unsafe nodes: the values each part evaluated, in the
+// order every part found them (the same everywhere), to every part.
+void exchange_unsafe_nodes(Grid_values& values, const std::vector<std::size_t>& slots,
+                           const std::vector<std::vector<int>>& unsafe, Shared_nodes& shared,
+                           const Band_sharing& sharing, const std::vector<int>& part_of) {
+  std::vector<char> bytes;
+  for (std::size_t q = 0; q < slots.size(); ++q) {
+    if (part_of[q] != sharing.part) continue;
+    const float* v = std::as_const(values).brick_values(slots[q]);
+    for (int local : unsafe[q]) append_bytes(bytes, v + local, 1);
+  }
+  const std::vector<char> all = sharing.all_gather(bytes);
+  Part_reader reader(all);
+  for (int part = 0; part < sharing.parts; ++part)
+    for (std::size_t q = 0; q < slots.size(); ++q) {
+      if (part_of[q] != part) continue;
+      if (part == sharing.part) {
+        reader.skip(unsafe[q].size() * sizeof(float));
+        continue;
+      }
+      float* v = values.brick_values(slots[q]);
+      for (int local : unsafe[q]) {
+        reader.read(v + local, 1);
+        shared.exact[slots[q]][std::size_t(local / 64)].fetch_or(std::uint64_t(1) << (local % 64),
+                                                                  std::memory_order_relaxed);
+      }
+    }
+  if (!reader.done()) throw Error("the band's exchange returned more bytes than the parts wrote");
+}
+
 // Evaluates the unsafe nodes exactly, in rounds until none is left (a node
 // whose exact sign differs can make its neighbours unsafe in turn): marching
 // cubes then sees exact values at both ends of every edge it cuts, whatever
 // |∇f| did. Two phases per round, find then evaluate, so no brick reads a
 // value another is rewriting and the result does not depend on the threads.
 std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::size_t>& slots,
-                                  Shared_nodes& shared, const Cluster_evaluator& evaluate, int threads) {
+                                  Shared_nodes& shared, const Cluster_evaluator& evaluate, int threads,
+                                  const Band_sharing& sharing, const std::vector<int>& part_of) {
   constexpr int B = Grid_values::brick;
   const std::ptrdiff_t n = std::ptrdiff_t(slots.size());
   std::vector<std::vector<int>> unsafe(slots.size());
@@ -555,7 +686,7 @@ std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::si
 #pragma omp for schedule(dynamic, 16)
       for (std::ptrdiff_t q = 0; q < n; ++q) {
         const std::vector<int>& nodes = unsafe[std::size_t(q)];
-        if (nodes.empty()) continue;
+        if (nodes.empty() || !own(sharing, part_of, std::size_t(q))) continue;
         const std::size_t slot = slots[std::size_t(q)];
         const std::array<int, 3> b = values.brick_coordinates(slot);
         xs.clear();
@@ -571,6 +702,7 @@ std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::si
         }
       }
     }
+    if (sharing.shared()) exchange_unsafe_nodes(values, slots, unsafe, shared, sharing, part_of);
   }
   return evaluated;
 }
@@ -578,7 +710,9 @@ std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::si
 }  // namespace
 
 std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys, const Cluster_evaluator& evaluate,
-                     double lipschitz, int threads, const std::function<bool(std::size_t, std::size_t)>& progress) {
+                     double lipschitz, int threads, const std::function<bool(std::size_t, std::size_t)>& progress,
+                     const Band_sharing& sharing) {
+  sharing.validate();
   std::vector<std::size_t> slots;
   if (keys.empty()) {
     for (std::size_t s = 0; s < values.brick_count(); ++s) slots.push_back(s);
@@ -591,7 +725,11 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
   }
   for (std::size_t s : slots) values.make_writable(s);  // a uniform brick asked for is filled like any other
   std::reverse(slots.begin(), slots.end());  // +1 neighbours first: see Shared_nodes
-  const std::ptrdiff_t n = std::ptrdiff_t(slots.size());
+  const std::vector<int> part_of = sharing.shared() ? band_parts(values, slots, sharing.parts) : std::vector<int>();
+  std::vector<std::size_t> filled;  // the indices into slots of this part's bricks, in their order
+  for (std::size_t q = 0; q < slots.size(); ++q)
+    if (own(sharing, part_of, q)) filled.push_back(q);
+  const std::ptrdiff_t n = std::ptrdiff_t(filled.size());
   Shared_nodes shared(values.brick_count());
   std::atomic<std::size_t> done{0};
   std::atomic<bool> cancelled{false};
@@ -602,7 +740,7 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
 #pragma omp for schedule(dynamic, 4)
     for (std::ptrdiff_t q = 0; q < n; ++q) {
       if (cancelled.load(std::memory_order_relaxed)) continue;
-      const std::size_t s = slots[std::size_t(q)];
+      const std::size_t s = slots[filled[std::size_t(q)]];
       fill_brick(values, s, evaluate, lipschitz, shared, scratch);
       const std::size_t bricks_done = ++done;
 #ifdef _OPENMP
@@ -615,8 +753,10 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
     evaluated += scratch.evaluated;
   }
   if (cancelled) throw Cancelled();
-  if (lipschitz > 0) evaluated += evaluate_unsafe_nodes(values, slots, shared, evaluate, threads);
-  return evaluated;
+  std::size_t total = evaluated;
+  if (sharing.shared()) total = exchange_filled_bricks(values, slots, shared, sharing, part_of, total);
+  if (lipschitz > 0) total += evaluate_unsafe_nodes(values, slots, shared, evaluate, threads, sharing, part_of);
+  return total;
 }
 
 }  // namespace mlsurf

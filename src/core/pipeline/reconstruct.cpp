@@ -34,6 +34,7 @@ void Reconstruction_options::validate() const {
   if (!(lipschitz >= 0) || !std::isfinite(lipschitz)) throw Error("lipschitz must be 0 (off) or positive");
   outliers.validate();
   stray_normals.validate();
+  band_sharing.validate();
   for (std::size_t i = 0; i < wider_radii.size(); ++i)
     if (!(wider_radii[i] > (i ? wider_radii[i - 1] : 1.0)) || !std::isfinite(wider_radii[i]))
       throw Error("wider_radii must be factors above 1, each larger than the one before");
@@ -65,7 +66,7 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"handle_windows\": " << handle_windows << ",\n  \"hole_margin\": " << hole_margin
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
-    << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks
+    << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks << ",\n  \"band_parts\": " << band_parts
     << ",\n  \"hole_front_bricks\": " << hole_front_bricks
     << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
     << ",\n  \"merged_duplicates\": " << merged_duplicates << ",\n  \"removed_outliers\": " << removed_outliers << ",\n  \"replaced_normals\": " << replaced_normals << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
@@ -277,7 +278,9 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
       options.dense ? 0.0 : options.lipschitz, options.threads,
       [&](std::size_t done, std::size_t total) {
         return !options.progress || options.progress("evaluate", double(done) / double(total));
-      });
+      },
+      options.band_sharing);
+  report.band_parts = options.band_sharing.parts;
   watch.lap("evaluate");
   // The hole front's zero crossings lie beyond the support too, but they
   // close a hole: no pocket grows into them.

@@ -1,0 +1,39 @@
+// mlsurf: the band's evaluation shared between processes (mlsurf-mpi's ranks).
+#pragma once
+#include <functional>
+#include <vector>
+
+namespace mlsurf {
+
+/// \brief Splits the evaluation of the band between `parts` processes that
+/// each run the same reconstruction on the same input: every process fills
+/// the bricks of its part, then all exchange what they filled, so each ends
+/// with the whole band, and with the same mesh as one process alone, vertex
+/// for vertex.
+///
+/// Why this is exact: a brick's values are its own decisions (which nodes
+/// it evaluates, which it interpolates), and f gives a node the same value
+/// whichever process evaluates it, so a brick filled by another process is
+/// the brick this one would have filled. The parts are runs of the band's
+/// bricks in Morton order, of equal brick counts. The last pass, which
+/// evaluates the interpolated nodes beside a sign change, runs in the same
+/// rounds as in one process: every process finds the nodes of every brick,
+/// evaluates those of its own bricks, and the values are exchanged.
+///
+/// The rest of the run (the fit, the band's layout, the far field, marching
+/// cubes, the topology) is repeated by every process: the evaluation is the
+/// stage that grows with the resolution, and what is shared is its time,
+/// not yet its memory.
+struct Band_sharing {
+  int part = 0;   ///< this process's part, 0 .. parts − 1
+  int parts = 1;  ///< 1: not shared
+  /// Every part's bytes, concatenated in part order, for every part. A
+  /// collective: every part calls it at the same points of the run, with
+  /// its own bytes (MPI_Allgatherv does it). Needed when parts > 1.
+  std::function<std::vector<char>(const std::vector<char>& mine)> all_gather;
+
+  bool shared() const { return parts > 1; }
+  void validate() const;  ///< \throws Error
+};
+
+}  // namespace mlsurf

@@ -1,0 +1,172 @@
+// The band's evaluation shared between parts (Band_sharing): every part
+// ends with the values, and the mesh, of one process alone. The parts run
+// here as threads of one process, exchanging through memory as
+// mlsurf-mpi's ranks do through MPI_Allgatherv.
+#include <mlsurf/band_sharing.h>
+#include <mlsurf/error.h>
+#include <mlsurf/internal/grid_values.h>
+#include <mlsurf/reconstruct.h>
+#include <mlsurf/shapes.h>
+
+#include "test_support.h"
+
+#include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+using namespace mlsurf;
+using mlsurf::test::cube_grid;
+
+namespace {
+
+// An all-gather for `parts` threads: each call blocks until every part has
+// made its own, then returns all parts' bytes in part order.
+class Memory_exchange {
+ public:
+  explicit Memory_exchange(int parts) : parts_(parts), bytes_(std::size_t(parts)) {}
+  Band_sharing sharing(int part) {
+    Band_sharing s;
+    s.part = part, s.parts = parts_;
+    s.all_gather = [this, part](const std::vector<char>& mine) { return gather(part, mine); };
+    return s;
+  }
+  int calls() const { return calls_; }
+
+ private:
+  std::vector<char> gather(int part, const std::vector<char>& mine) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const int round = round_;
+    bytes_[std::size_t(part)] = mine;
+    if (++arrived_ == parts_) {
+      all_.clear();
+      for (const std::vector<char>& b : bytes_) all_.insert(all_.end(), b.begin(), b.end());
+      arrived_ = 0, ++round_, ++calls_;
+      done_.notify_all();
+    } else {
+      done_.wait(lock, [&] { return round_ != round; });
+    }
+    return all_;  // kept until every part has read it: the next round needs them all
+  }
+
+  const int parts_;
+  std::mutex mutex_;
+  std::condition_variable done_;
+  std::vector<std::vector<char>> bytes_;
+  std::vector<char> all_;
+  int arrived_ = 0, round_ = 0, calls_ = 0;
+};
+
+// Runs job(part, sharing) on `parts` threads at once; rethrows a failure.
+void run_parts(int parts, const std::function<void(int, const Band_sharing&)>& job) {
+  Memory_exchange exchange(parts);
+  std::vector<std::thread> threads;
+  std::vector<std::exception_ptr> failures{std::size_t(parts)};
+  for (int part = 0; part < parts; ++part)
+    threads.emplace_back([&, part] {
+      try {
+        job(part, exchange.sharing(part));
+      } catch (...) {
+        failures[std::size_t(part)] = std::current_exception();
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : failures)
+    if (e) std::rethrow_exception(e);
+  EXPECT_GE(exchange.calls(), 1);
+}
+
+bool same_values(const Grid_values& a, const Grid_values& b) {
+  if (a.brick_count() != b.brick_count()) return false;
+  for (std::size_t s = 0; s < a.brick_count(); ++s)
+    for (int q = 0; q < Grid_values::brick_nodes; ++q) {
+      const float x = a.brick_values(s)[q], y = b.brick_values(s)[q];
+      if (!(x == y || (std::isnan(x) && std::isnan(y)))) return false;
+    }
+  return true;
+}
+
+}  // namespace
+
+TEST(BandSharing, PartsFillTheSameValuesAsOne) {
+  // A sphere steeper than the Lipschitz bound: the unsafe rounds run too,
+  // and their nodes fall in every part.
+  const Grid_3 grid = cube_grid(1.0, 40);
+  const Cluster_evaluator f = [](const Point* xs, std::size_t n, double* out) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = 3 * (std::sqrt((xs[i] - CGAL::ORIGIN).squared_length()) - 0.7);
+  };
+  Grid_values one(grid);
+  one.allocate_all();
+  const std::size_t evaluated = evaluate_bricks(one, {}, f, 1.0, 1);
+  for (int parts : {2, 3, 5}) {
+    std::vector<Grid_values> results{std::size_t(parts), Grid_values{grid}};
+    std::vector<std::size_t> counts(std::size_t(parts), 0);
+    run_parts(parts, [&](int part, const Band_sharing& sharing) {
+      Grid_values& v = results[std::size_t(part)];
+      v.allocate_all();
+      counts[std::size_t(part)] = evaluate_bricks(v, {}, f, 1.0, 1, {}, sharing);
+    });
+    for (int part = 0; part < parts; ++part) {
+      EXPECT_TRUE(same_values(one, results[std::size_t(part)])) << parts << " parts, part " << part;
+      // All parts count all evaluations, a few more than one process's:
+      // a brick's face nodes owned by another part are evaluated again.
+      EXPECT_EQ(counts[std::size_t(part)], counts[0]);
+      EXPECT_GE(counts[std::size_t(part)], evaluated);
+      EXPECT_LT(counts[std::size_t(part)], evaluated * 1.3);
+    }
+  }
+}
+
+TEST(BandSharing, PartsReconstructTheSameMeshAsOne) {
+  // A noisy torus (APSS, chosen for the noise) and an exact sample of the
+  // box (constraint MLS, sharp edges); then two threads in one process.
+  struct Case {
+    Point_cloud cloud;
+    const char* name;
+  };
+  Sample_options noisy{20000, 7};
+  noisy.noise = 0.003;
+  std::vector<Case> cases;
+  cases.push_back({sample_shape(*make_torus(), noisy), "noisy torus"});
+  cases.push_back({sample_shape(*make_box(), {15000, 3}), "box"});
+  for (const Case& c : cases) {
+    Reconstruction_options options;
+    options.threads = 2;
+    const Reconstruction one = reconstruct_surface(c.cloud, options);
+    ASSERT_TRUE(one.report.topology.watertight()) << c.name;
+    for (int parts : {2, 3}) {
+      std::vector<Triangle_mesh> meshes{std::size_t(parts)};
+      std::vector<int> reported(std::size_t(parts), 0);
+      run_parts(parts, [&](int part, const Band_sharing& sharing) {
+        Reconstruction_options shared = options;
+        shared.threads = 1;
+        shared.band_sharing = sharing;
+        const Reconstruction r = reconstruct_surface(c.cloud, shared);
+        meshes[std::size_t(part)] = r.mesh;
+        reported[std::size_t(part)] = r.report.band_parts;
+      });
+      for (int part = 0; part < parts; ++part) {
+        const Triangle_mesh& m = meshes[std::size_t(part)];
+        EXPECT_EQ(reported[std::size_t(part)], parts);
+        ASSERT_EQ(m.vertices.size(), one.mesh.vertices.size()) << c.name << ", " << parts << " parts, part " << part;
+        ASSERT_EQ(m.triangles.size(), one.mesh.triangles.size()) << c.name;
+        EXPECT_TRUE(m.vertices == one.mesh.vertices) << c.name << ", " << parts << " parts, part " << part;
+        EXPECT_TRUE(m.triangles == one.mesh.triangles) << c.name << ", " << parts << " parts, part " << part;
+      }
+    }
+  }
+}
+
+TEST(BandSharing, RejectsAPartOutsideTheParts) {
+  Band_sharing sharing;
+  sharing.parts = 2, sharing.part = 2;
+  sharing.all_gather = [](const std::vector<char>& b) { return b; };
+  EXPECT_THROW(sharing.validate(), Error);
+  sharing.part = 1, sharing.all_gather = nullptr;
+  EXPECT_THROW(sharing.validate(), Error);
+  Reconstruction_options options;
+  options.band_sharing.parts = 0;
+  EXPECT_THROW(options.validate(), Error);
+}
