@@ -33,6 +33,8 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.66 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# Optional: mlsurf-mpi, reconstruct across MPI ranks, is built where MPI is found.
+find_package(MPI COMPONENTS CXX)
 
 include(GNUInstallDirs)
 

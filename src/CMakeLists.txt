@@ -92,3 +92,13 @@ if(MLSURF_BUILD_VIEWER)
   add_dependencies(mlsurf_cli mlsurf_view_cli)
   install(TARGETS mlsurf_view_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# mlsurf-mpi: reconstruct across MPI ranks (mpi/main.cpp), built where MPI is found.
+if(MPI_CXX_FOUND)
+  add_executable(mlsurf_mpi mpi/main.cpp cli/reconstruct.cpp)
+  set_target_properties(mlsurf_mpi PROPERTIES OUTPUT_NAME mlsurf-mpi)
+  target_include_directories(mlsurf_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(mlsurf_mpi PRIVATE mlsurf_cli_common MPI::MPI_CXX OpenMP::OpenMP_CXX)
+  target_compile_options(mlsurf_mpi PRIVATE -Wall -Wextra)
+  install(TARGETS mlsurf_mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -109,3 +109,11 @@ endif()
 # The manual: every option described, every link and picture accounted for,
 # no work-log words (test/check_docs.sh).
 add_test(NAME docs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.sh $<TARGET_FILE:mlsurf_cli> ${PROJECT_SOURCE_DIR})
+
+# mlsurf-mpi on 1 to 4 ranks gives the mesh of mlsurf reconstruct, byte for
+# byte; a failing rank stops the run with an error and no output.
+if(TARGET mlsurf_mpi)
+  add_test(NAME mpi_same_mesh COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_same_mesh.sh $<TARGET_FILE:mlsurf_cli>
+           $<TARGET_FILE:mlsurf_mpi> ${MPIEXEC_EXECUTABLE} ${MLSURF_SHARED_DATA} ${CMAKE_CURRENT_BINARY_DIR}/mpi_work)
+  set_tests_properties(mpi_same_mesh PROPERTIES TIMEOUT 600)
+endif()

@@ -1,5 +1,6 @@
 // The mlsurf subcommands; each returns the process exit code.
 #pragma once
+#include <mlsurf/band_sharing.h>
 #include <mlsurf/normals.h>
 #include <mlsurf/reconstruct.h>
 #include <mlsurf/shapes.h>
@@ -13,7 +14,14 @@
 namespace mlsurf::cli {
 
 int info_command(int argc, char** argv);
-int reconstruct_command(int argc, char** argv);
+/// What one process of a distributed run (mlsurf-mpi) changes in reconstruct.
+struct Process_role {
+  Band_sharing sharing;  ///< its part of the band's evaluation
+  bool writes = true;    ///< writes the outputs and prints: the one process of a run that does
+};
+int reconstruct_command(int argc, char** argv, const Process_role& role = {});
+/// reconstruct's --help, for mlsurf-mpi's too.
+std::string reconstruct_help();
 int normals_command(int argc, char** argv);
 int sample_command(int argc, char** argv);
 int scan_command(int argc, char** argv);
@@ -48,7 +56,7 @@ Input load_input(const std::string& spec);
 /// A progress bar on stderr, drawn only when stderr is a terminal.
 class Progress_bar {
  public:
-  Progress_bar();
+  explicit Progress_bar(bool shown = true);  ///< `shown` false: never drawn
   bool update(const std::string& stage, double fraction);
   void finish();
 

@@ -39,7 +39,7 @@ Input load_input(const std::string& spec) {
   return input;
 }
 
-Progress_bar::Progress_bar() : enabled_(::isatty(2) == 1) {}
+Progress_bar::Progress_bar(bool shown) : enabled_(shown && ::isatty(2) == 1) {}
 
 bool Progress_bar::update(const std::string& stage, double fraction) {
   if (!enabled_) return true;

@@ -116,15 +116,17 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
 
 }  // namespace
 
-int reconstruct_command(int argc, char** argv) {
+std::string reconstruct_help() {
+  return std::string(reconstruct_intro) + run_options_help() + reconstruct_output_help;
+}
+
+int reconstruct_command(int argc, char** argv, const Process_role& role) {
   std::set<std::string> values = run_value_options(), flags = run_flags();
   values.insert({"-o", "--output", "--save-constraints", "--save-grid", "--report"});
   flags.insert({"--ascii", "--quiet"});
   Arguments args("reconstruct", argc, argv, values, flags);
   if (args.help()) {
-    std::fputs(reconstruct_intro, stdout);
-    std::fputs(run_options_help().c_str(), stdout);
-    std::fputs(reconstruct_output_help, stdout);
+    if (role.writes) std::fputs(reconstruct_help().c_str(), stdout);
     return 0;
   }
   const std::string output = args.has("-o") ? args.get("-o") : args.get("--output");
@@ -157,15 +159,18 @@ int reconstruct_command(int argc, char** argv) {
     outputs.emplace_back("--save-grid's volume", grid_base + ".vtk");
   }
   require_distinct_files({{"input", args.positional(0, "INPUT")}}, outputs);
+  if (role.sharing.shared() && poisson) throw Error("CGAL's Poisson runs in one process: run it with mlsurf reconstruct");
+  options.band_sharing = role.sharing;
   Input input = load_input(args.positional(0, "INPUT"));
-  Progress_bar bar;
+  const bool quiet = args.has("--quiet") || !role.writes;
+  Progress_bar bar(role.writes);
   if (parameters.estimate_normals) {
     Normal_estimation_options normal_options = parameters.normals;
     normal_options.progress = [&](double fraction) { return bar.update("normals", fraction); };
     const Normal_estimation_report report = estimate_normals(input.cloud, normal_options);
     bar.finish();
     options.replace_stray_normals = false;  // fitted to the merged points: none is a view's
-    if (!args.has("--quiet")) {
+    if (!quiet) {
       const std::string how = report.k ? "k = " + std::to_string(report.k) : "winding-number consistency";
       std::printf("normals:     %zu estimated (%s, oriented by %s)\n", report.points, how.c_str(),
                   Normal_estimation_options::orientation_name(report.orientation));
@@ -177,6 +182,7 @@ int reconstruct_command(int argc, char** argv) {
   bar.finish();
   if (args.has("--save-constraints") && !result.function->constraints())  // before anything is written
     throw no_constraints(result.report.method + ", chosen for noisy input,");
+  if (!role.writes) return 0;
 
   write_mesh(output, result.mesh, args.has("--ascii"));
   if (args.has("--save-constraints")) write_constraints(args.get("--save-constraints"), *result.function->constraints());

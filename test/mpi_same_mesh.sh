@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# mlsurf-mpi on 1 to 4 ranks (oversubscribed beyond the cores) writes the
+# mesh mlsurf reconstruct writes, byte for byte; a run whose input fails
+# exits non-zero and writes nothing. The assignment files run when the
+# shared data is there.
+#
+#   test/mpi_same_mesh.sh MLSURF MLSURF_MPI MPIEXEC DATA WORK_DIR
+set -uo pipefail
+mlsurf=$1 mlsurf_mpi=$2 mpiexec=$3 data=$4 work=$5
+rm -rf "$work"
+mkdir -p "$work"
+launch=("$mpiexec" --oversubscribe)
+[ "$(id -u)" -eq 0 ] && launch+=(--allow-run-as-root)  # CI runs as root
+failures=0
+
+same_mesh() {  # INPUT NAME RANKS...
+  local input=$1 name=$2
+  shift 2
+  "$mlsurf" reconstruct "$input" -o "$work/$name.ply" --quiet || { echo "FAIL $name: mlsurf failed"; failures=$((failures + 1)); return; }
+  for ranks in "$@"; do
+    local out=$work/$name-$ranks.ply
+    if ! "${launch[@]}" -np "$ranks" "$mlsurf_mpi" reconstruct "$input" -o "$out" --quiet > "$work/$name-$ranks.log" 2>&1; then
+      echo "FAIL $name on $ranks ranks: mlsurf-mpi failed"; cat "$work/$name-$ranks.log"; failures=$((failures + 1))
+    elif ! cmp -s "$work/$name.ply" "$out"; then
+      echo "FAIL $name on $ranks ranks: another mesh than one process's"; failures=$((failures + 1))
+    else
+      echo "ok   $name on $ranks ranks"
+    fi
+  done
+}
+
+same_mesh builtin:torus:20000 torus 1 2 3 4
+if [ -d "$data/assignment" ]; then
+  same_mesh "$data/assignment/cat.off" cat 2 3
+  same_mesh "$data/assignment/hound.off" hound 2 3  # refitted at wider radii: every trial is shared
+else
+  echo "skipped the assignment files: no $data/assignment"
+fi
+
+# A missing input: non-zero exit, the error said, no mesh.
+text=$("${launch[@]}" -np 2 "$mlsurf_mpi" reconstruct "$work/missing.ply" -o "$work/none.ply" 2>&1)
+rc=$?
+if [ $rc -eq 0 ] || ! grep -q "cannot open" <<< "$text" || [ -e "$work/none.ply" ]; then
+  echo "FAIL missing input: exit $rc"; echo "$text"; failures=$((failures + 1))
+else
+  echo "ok   missing input: exit $rc, no mesh"
+fi
+
+[ $failures -eq 0 ] || { echo "$failures failures"; exit 1; }
+echo "all meshes the same"
