@@ -92,8 +92,9 @@ bool same_values(const Grid_values& a, const Grid_values& b) {
 
 TEST(BandSharing, PartsFillTheSameValuesAsOne) {
   // A sphere steeper than the Lipschitz bound: the unsafe rounds run too,
-  // and their nodes fall in every part.
-  const Grid_3 grid = cube_grid(1.0, 40);
+  // and their nodes fall in every part. 13³ bricks: two parts exchange
+  // theirs in more than one round.
+  const Grid_3 grid = cube_grid(1.0, 96);
   const Cluster_evaluator f = [](const Point* xs, std::size_t n, double* out) {
     for (std::size_t i = 0; i < n; ++i) out[i] = 3 * (std::sqrt((xs[i] - CGAL::ORIGIN).squared_length()) - 0.7);
   };

@@ -567,44 +567,60 @@ class Part_reader {
   std::size_t at_ = 0;
 };
 
-// After the fill: each part's bricks, values and exact bits, to every part.
+// After the fill: each part's bricks, values and exact bits, to every part,
+// in rounds of at most `round_bricks` bricks a part, so the exchange's
+// buffers stay small beside the band (the 1M-point sample at 512, two
+// parts: 107 MiB more on the peak when the whole band went at once).
 // Returns the evaluations of all parts.
 std::size_t exchange_filled_bricks(Grid_values& values, const std::vector<std::size_t>& slots, Shared_nodes& shared,
                                    const Band_sharing& sharing, const std::vector<int>& part_of,
                                    std::size_t evaluated) {
-  constexpr std::size_t words = Grid_values::brick_nodes / 64;
-  const std::uint64_t mine = evaluated;
-  std::vector<char> bytes;
-  append_bytes(bytes, &mine, 1);
-  std::vector<std::size_t> by_part(std::size_t(sharing.parts), 0);
-  for (std::size_t q = 0; q < slots.size(); ++q) {
-    ++by_part[std::size_t(part_of[q])];
-    if (part_of[q] != sharing.part) continue;
-    std::uint64_t exact[words];
-    for (std::size_t w = 0; w < words; ++w) exact[w] = shared.exact[slots[q]][w].load(std::memory_order_relaxed);
-    append_bytes(bytes, std::as_const(values).brick_values(slots[q]), Grid_values::brick_nodes);
-    append_bytes(bytes, exact, words);
-  }
-  const std::vector<char> all = sharing.all_gather(bytes);
-  Part_reader reader(all);
+  constexpr std::size_t words = Grid_values::brick_nodes / 64, round_bricks = 1024;
+  std::vector<std::vector<std::size_t>> bricks_of(std::size_t(sharing.parts));  // indices into slots, ascending
+  for (std::size_t q = 0; q < slots.size(); ++q) bricks_of[std::size_t(part_of[q])].push_back(q);
+  std::size_t most = 0;
+  for (const auto& b : bricks_of) most = std::max(most, b.size());
+  const std::size_t rounds = std::max<std::size_t>(1, (most + round_bricks - 1) / round_bricks);
+  const std::vector<std::size_t>& mine = bricks_of[std::size_t(sharing.part)];
   std::size_t total = 0;
-  for (int part = 0; part < sharing.parts; ++part) {
-    std::uint64_t count = 0;
-    reader.read(&count, 1);
-    total += std::size_t(count);
-    for (std::size_t q = 0; q < slots.size(); ++q) {
-      if (part_of[q] != part) continue;
-      if (part == sharing.part) {
-        reader.skip(Grid_values::brick_nodes * sizeof(float) + words * sizeof(std::uint64_t));
-        continue;
-      }
-      std::uint64_t exact[words];
-      reader.read(values.brick_values(slots[q]), Grid_values::brick_nodes);
-      reader.read(exact, words);
-      for (std::size_t w = 0; w < words; ++w) shared.exact[slots[q]][w].store(exact[w], std::memory_order_relaxed);
+  std::vector<char> bytes;
+  for (std::size_t round = 0; round < rounds; ++round) {
+    const std::size_t first = round * round_bricks;
+    bytes.clear();
+    if (round == 0) {  // the counts first
+      const std::uint64_t count = evaluated;
+      append_bytes(bytes, &count, 1);
     }
+    for (std::size_t r = first; r < std::min(mine.size(), first + round_bricks); ++r) {
+      const std::size_t slot = slots[mine[r]];
+      std::uint64_t exact[words];
+      for (std::size_t w = 0; w < words; ++w) exact[w] = shared.exact[slot][w].load(std::memory_order_relaxed);
+      append_bytes(bytes, std::as_const(values).brick_values(slot), Grid_values::brick_nodes);
+      append_bytes(bytes, exact, words);
+    }
+    const std::vector<char> all = sharing.all_gather(bytes);
+    Part_reader reader(all);
+    for (int part = 0; part < sharing.parts; ++part) {
+      if (round == 0) {
+        std::uint64_t count = 0;
+        reader.read(&count, 1);
+        total += std::size_t(count);
+      }
+      const std::vector<std::size_t>& theirs = bricks_of[std::size_t(part)];
+      for (std::size_t r = first; r < std::min(theirs.size(), first + round_bricks); ++r) {
+        if (part == sharing.part) {
+          reader.skip(Grid_values::brick_nodes * sizeof(float) + words * sizeof(std::uint64_t));
+          continue;
+        }
+        const std::size_t slot = slots[theirs[r]];
+        std::uint64_t exact[words];
+        reader.read(values.brick_values(slot), Grid_values::brick_nodes);
+        reader.read(exact, words);
+        for (std::size_t w = 0; w < words; ++w) shared.exact[slot][w].store(exact[w], std::memory_order_relaxed);
+      }
+    }
+    if (!reader.done()) throw Error("the band's exchange returned more bytes than the parts wrote");
   }
-  if (!reader.done()) throw Error("the band's exchange returned more bytes than the parts wrote");
   return total;
 }
 
