@@ -1,10 +1,13 @@
 // The band's evaluation shared between parts (Band_sharing): every part
-// ends with the values, and the mesh, of one process alone. The parts run
+// ends with the values, and the mesh, of one process alone, each fitting
+// from the sites near its own bricks. The parts run
 // here as threads of one process, exchanging through memory as
 // mlsurf-mpi's ranks do through MPI_Allgatherv.
 #include <mlsurf/band_sharing.h>
 #include <mlsurf/error.h>
 #include <mlsurf/internal/grid_values.h>
+#include <mlsurf/internal/site_tile.h>
+#include <mlsurf/mls_implicit_function.h>
 #include <mlsurf/reconstruct.h>
 #include <mlsurf/shapes.h>
 
@@ -13,7 +16,9 @@
 #include <cmath>
 #include <condition_variable>
 #include <functional>
+#include <memory>
 #include <mutex>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -60,7 +65,8 @@ class Memory_exchange {
 };
 
 // Runs job(part, sharing) on `parts` threads at once; rethrows a failure.
-void run_parts(int parts, const std::function<void(int, const Band_sharing&)>& job) {
+// Returns how many exchanges they made.
+int run_parts(int parts, const std::function<void(int, const Band_sharing&)>& job) {
   Memory_exchange exchange(parts);
   std::vector<std::thread> threads;
   std::vector<std::exception_ptr> failures{std::size_t(parts)};
@@ -75,7 +81,7 @@ void run_parts(int parts, const std::function<void(int, const Band_sharing&)>& j
   for (std::thread& t : threads) t.join();
   for (const std::exception_ptr& e : failures)
     if (e) std::rethrow_exception(e);
-  EXPECT_GE(exchange.calls(), 1);
+  return exchange.calls();
 }
 
 bool same_values(const Grid_values& a, const Grid_values& b) {
@@ -104,11 +110,12 @@ TEST(BandSharing, PartsFillTheSameValuesAsOne) {
   for (int parts : {2, 3, 5}) {
     std::vector<Grid_values> results{std::size_t(parts), Grid_values{grid}};
     std::vector<std::size_t> counts(std::size_t(parts), 0);
-    run_parts(parts, [&](int part, const Band_sharing& sharing) {
+    const int exchanges = run_parts(parts, [&](int part, const Band_sharing& sharing) {
       Grid_values& v = results[std::size_t(part)];
       v.allocate_all();
       counts[std::size_t(part)] = evaluate_bricks(v, {}, f, 1.0, 1, {}, sharing);
     });
+    EXPECT_GE(exchanges, 3);  // the bricks in two rounds, then the unsafe nodes' rounds
     for (int part = 0; part < parts; ++part) {
       EXPECT_TRUE(same_values(one, results[std::size_t(part)])) << parts << " parts, part " << part;
       // All parts count all evaluations, a few more than one process's:
@@ -122,7 +129,8 @@ TEST(BandSharing, PartsFillTheSameValuesAsOne) {
 
 TEST(BandSharing, PartsReconstructTheSameMeshAsOne) {
   // A noisy torus (APSS, chosen for the noise) and an exact sample of the
-  // box (constraint MLS, sharp edges); then two threads in one process.
+  // box (constraint MLS, sharp edges), each part fitting from the sites
+  // near its bricks; against one process of two threads.
   struct Case {
     Point_cloud cloud;
     const char* name;
@@ -140,6 +148,7 @@ TEST(BandSharing, PartsReconstructTheSameMeshAsOne) {
     for (int parts : {2, 3}) {
       std::vector<Triangle_mesh> meshes{std::size_t(parts)};
       std::vector<int> reported(std::size_t(parts), 0);
+      std::vector<std::size_t> sites(std::size_t(parts), 0);
       run_parts(parts, [&](int part, const Band_sharing& sharing) {
         Reconstruction_options shared = options;
         shared.threads = 1;
@@ -147,10 +156,14 @@ TEST(BandSharing, PartsReconstructTheSameMeshAsOne) {
         const Reconstruction r = reconstruct_surface(c.cloud, shared);
         meshes[std::size_t(part)] = r.mesh;
         reported[std::size_t(part)] = r.report.band_parts;
+        sites[std::size_t(part)] = r.report.part_sites;
       });
       for (int part = 0; part < parts; ++part) {
         const Triangle_mesh& m = meshes[std::size_t(part)];
         EXPECT_EQ(reported[std::size_t(part)], parts);
+        // Each part fitted from the sites near its own bricks alone.
+        EXPECT_GT(sites[std::size_t(part)], 0u) << c.name;
+        EXPECT_LT(sites[std::size_t(part)], one.report.constraints) << c.name << ", " << parts << " parts";
         ASSERT_EQ(m.vertices.size(), one.mesh.vertices.size()) << c.name << ", " << parts << " parts, part " << part;
         ASSERT_EQ(m.triangles.size(), one.mesh.triangles.size()) << c.name;
         EXPECT_TRUE(m.vertices == one.mesh.vertices) << c.name << ", " << parts << " parts, part " << part;
@@ -170,4 +183,54 @@ TEST(BandSharing, RejectsAPartOutsideTheParts) {
   Reconstruction_options options;
   options.band_sharing.parts = 0;
   EXPECT_THROW(options.validate(), Error);
+}
+
+TEST(BandSharing, APartsFunctionIsTheWholeFunction) {
+  // Built as one of two parts, f makes its sites where a query asks, or
+  // takes them from a tile near a region: either way the value and the
+  // gradient one process's f gives, bit for bit. Constraint MLS (the parts
+  // exchange the offsets' ε) and APSS (its sites are the points).
+  Sample_options noisy{8000, 4};
+  noisy.noise = 0.002;
+  const Point_cloud clean = sample_shape(*make_torus(), {8000, 4}), rough = sample_shape(*make_torus(), noisy);
+  for (const Mls_options::Method method : {Mls_options::Method::constraint, Mls_options::Method::apss}) {
+    Mls_options options;
+    options.method = method;
+    const Point_cloud& cloud = method == Mls_options::Method::apss ? rough : clean;
+    const Mls_implicit_function_3 whole(cloud, options);
+    std::vector<std::unique_ptr<Mls_implicit_function_3>> parts(2);
+    const int exchanges = run_parts(2, [&](int part, const Band_sharing& sharing) {
+      parts[std::size_t(part)] = std::make_unique<Mls_implicit_function_3>(cloud, options, sharing);
+    });
+    EXPECT_EQ(exchanges, method == Mls_options::Method::constraint ? 1 : 0);  // the ε, for the offsets
+    const Mls_implicit_function_3& f = *parts[1];
+    ASSERT_TRUE(f.sites_on_request());
+    EXPECT_EQ(f.site_count(), whole.site_count());
+    EXPECT_EQ(f.dropped_offsets(), whole.dropped_offsets());
+    // Points near the surface, inside and out, and beyond the support.
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u(-1.6, 1.6);
+    std::vector<Point> xs;
+    for (int i = 0; i < 400; ++i) xs.emplace_back(u(rng), u(rng), 0.6 * u(rng));
+    for (std::size_t i = 0; i < 400; ++i) xs.push_back(cloud.points[i * 17] + 0.01 * cloud.normals[i * 17]);
+    for (const Point& x : xs) {
+      Vector g_whole, g_part;
+      const double a = whole.value_and_gradient(x, &g_whole), b = f.value_and_gradient(x, &g_part);
+      ASSERT_EQ(a, b) << x;
+      ASSERT_EQ(g_whole, g_part) << x;
+      ASSERT_EQ(whole.beyond_support(x), f.beyond_support(x)) << x;
+    }
+    // A tile of the half x > 0: the same values there from its sites alone,
+    // which are fewer than the fit's.
+    const auto tile = f.sites_near([](const Point& x, double r) { return x.x() > -r; });
+    std::vector<Point> right;
+    for (const Point& x : xs)
+      if (x.x() > 0) right.push_back(x);
+    std::vector<double> from_tile(right.size()), from_whole(right.size());
+    for (std::size_t i = 0; i < right.size(); ++i) {
+      f.evaluate_cluster(&right[i], 1, &from_tile[i], *tile);
+      from_whole[i] = whole(right[i]);
+    }
+    EXPECT_TRUE(from_tile == from_whole) << Mls_options::method_name(method);
+  }
 }

@@ -1,5 +1,6 @@
 // mlsurf: MLS implicit functions (constraint MLS and normal-constraint MLS).
 #pragma once
+#include <mlsurf/band_sharing.h>
 #include <mlsurf/constraints.h>
 #include <mlsurf/point_cloud.h>
 #include <mlsurf/point_index.h>
@@ -11,11 +12,16 @@
 
 #include <CGAL/Bbox_3.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <type_traits>
 
 namespace mlsurf {
+
+namespace internal {
+struct Site_tile;
+}  // namespace internal
 
 /// \brief Options of Mls_implicit_function_3. Lengths are relative to the
 /// data by default, so they need no tuning from one scale to another.
@@ -207,6 +213,17 @@ class Mls_implicit_function_3 {
   /// \throws Error as above, or when the set is inconsistent with the cloud.
   Mls_implicit_function_3(const Point_cloud& cloud, Constraint_set constraints, const Mls_options& options);
 
+  /// \brief The same f for one part of a run shared between processes
+  /// (Band_sharing; mlsurf-mpi's ranks), each fitting the same cloud: the
+  /// offsets' ε are found by the parts, each for its share of the points,
+  /// and exchanged; no part indexes every site, but each indexes those near
+  /// the grid's bricks it evaluates (sites_near()). Every value equals the
+  /// one-process f's bit for bit. For the local methods (constraint MLS,
+  /// normal MLS, IMLS, RIMLS, APSS); the global solves (rbf, csrbf, mpu)
+  /// and the brute-force search index every site as one process does.
+  /// Every part must call it with the same cloud and options.
+  Mls_implicit_function_3(const Point_cloud& cloud, const Mls_options& options, const Band_sharing& sharing);
+
   /// \brief From the points and normals of [first, beyond) read through CGAL
   /// property maps, of any kernel, as CGAL's
   /// `Poisson_reconstruction_function(first, beyond, point_map, normal_map)`
@@ -237,6 +254,18 @@ class Mls_implicit_function_3 {
   /// for bit. Serial; call it from parallel code.
   void evaluate_cluster(const Point* xs, std::size_t n, double* values,
                         Vector* gradients = nullptr) const noexcept;
+
+  /// \brief A part of a run shared between processes (the constructor that
+  /// takes a Band_sharing): the sites within the support of a region,
+  /// `near(x, r)` true wherever x lies within r of it. evaluate_cluster()
+  /// with the tile then gives every point of the region the value f has
+  /// there, bit for bit, from those sites alone.
+  std::shared_ptr<const internal::Site_tile> sites_near(const std::function<bool(const Point&, double)>& near) const;
+  /// f at `n` points of the region of `tile` (sites_near()), from its sites.
+  void evaluate_cluster(const Point* xs, std::size_t n, double* values, const internal::Site_tile& tile) const noexcept;
+  /// True for a part of a shared run: no index of every site; each query
+  /// outside a tile makes the sites near it, slower but the same.
+  bool sites_on_request() const;
 
   /// Signed distance to the nearest input point's tangent plane.
   FT far_field(const Point& x) const noexcept;
@@ -302,7 +331,9 @@ class Mls_implicit_function_3 {
 
  private:
   Mls_implicit_function_3(const Point_cloud& cloud, std::unique_ptr<Constraint_set> given,
-                          const Mls_options& options);
+                          const Mls_options& options, const Band_sharing* sharing = nullptr);
+  void evaluate_cluster(const Point* xs, std::size_t n, double* values, Vector* gradients,
+                        const internal::Site_tile* tile) const noexcept;
   struct State;
   std::shared_ptr<const State> state_;
 };

@@ -6,6 +6,7 @@
 #include <mlsurf/shapes.h>
 #include <mlsurf/types.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -18,6 +19,8 @@ int info_command(int argc, char** argv);
 struct Process_role {
   Band_sharing sharing;  ///< its part of the band's evaluation
   bool writes = true;    ///< writes the outputs and prints: the one process of a run that does
+  /// Called by every process with its report once the mesh is made.
+  std::function<void(const Reconstruction_report&)> finished;
 };
 int reconstruct_command(int argc, char** argv, const Process_role& role = {});
 /// reconstruct's --help, for mlsurf-mpi's too.

@@ -182,6 +182,7 @@ int reconstruct_command(int argc, char** argv, const Process_role& role) {
   bar.finish();
   if (args.has("--save-constraints") && !result.function->constraints())  // before anything is written
     throw no_constraints(result.report.method + ", chosen for noisy input,");
+  if (role.finished) role.finished(result.report);
   if (!role.writes) return 0;
 
   write_mesh(output, result.mesh, args.has("--ascii"));

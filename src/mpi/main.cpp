@@ -105,6 +105,11 @@ int main(int argc, char** argv) {
   role.sharing.part = rank, role.sharing.parts = ranks;
   if (ranks > 1) role.sharing.all_gather = [&](const std::vector<char>& mine) { return exchange.all_gather(mine); };
   role.writes = rank == 0;
+  unsigned long long sites = 0, all_sites = 0;  // this rank's indexed sites, and the fit's
+  role.finished = [&](const mlsurf::Reconstruction_report& report) {
+    sites = report.part_sites ? report.part_sites : report.constraints;
+    all_sites = report.constraints;
+  };
   int code = 0;
   try {
     code = mlsurf::cli::reconstruct_command(argc - 2, argv + 2, role);
@@ -119,15 +124,22 @@ int main(int argc, char** argv) {
     MPI_Finalize();
     return code;
   }
-  // Each rank's peak and what it received, for the summary.
-  const unsigned long long mine[2] = {mlsurf::peak_memory_bytes(), exchange.received()};
-  std::vector<unsigned long long> all(2 * std::size_t(ranks));
-  MPI_Gather(mine, 2, MPI_UNSIGNED_LONG_LONG, all.data(), 2, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  // Each rank's peak, what it received and the sites it indexed, for the summary.
+  constexpr int fields = 3;
+  const unsigned long long mine[fields] = {mlsurf::peak_memory_bytes(), exchange.received(), sites};
+  std::vector<unsigned long long> all(fields * std::size_t(ranks));
+  MPI_Gather(mine, fields, MPI_UNSIGNED_LONG_LONG, all.data(), fields, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
   if (rank == 0 && !has_argument(argc - 2, argv + 2, "--quiet")) {
+    auto field = [&](int r, int f) { return double(all[fields * std::size_t(r) + std::size_t(f)]); };
     std::printf("ranks:       %d sharing the band; peak MiB per rank", ranks);
-    for (int r = 0; r < ranks; ++r) std::printf(" %.0f", double(all[2 * std::size_t(r)]) / 1048576.0);
+    for (int r = 0; r < ranks; ++r) std::printf(" %.0f", field(r, 0) / 1048576.0);
     std::printf("; received MiB per rank");
-    for (int r = 0; r < ranks; ++r) std::printf(" %.1f", double(all[2 * std::size_t(r) + 1]) / 1048576.0);
+    for (int r = 0; r < ranks; ++r) std::printf(" %.1f", field(r, 1) / 1048576.0);
+    double indexed = 0;
+    for (int r = 0; r < ranks; ++r) indexed += field(r, 2);
+    if (all_sites > 0)
+      std::printf("; sites indexed %.2fx the fit's %llu (each rank its bricks' and their support's)", indexed / double(all_sites),
+                  all_sites);
     std::printf("\n");
   }
   MPI_Finalize();

@@ -19,6 +19,21 @@ namespace mlsurf::internal {
 /// constraint sites of a 1M-point cloud took a second to build, where this
 /// is a counting sort. With cells of half the support, a support query
 /// tests the points of 5 × 5 rows, each a short contiguous run in memory.
+/// The cells a Cell_index sorts into: an origin, a side and the counts of
+/// cells along each axis. Indexes of parts of one point set that share the
+/// whole set's lattice (Cell_index(points, lattice)) order the points they
+/// hold as the whole set's index does.
+struct Cell_lattice {
+  double origin[3] = {0, 0, 0};
+  double inverse_cell = 0;
+  int cells[3] = {1, 1, 1};
+  /// The lattice a Cell_index over `n` points within [lo, hi] chooses for
+  /// cells of side `cell`: coarser where the row table would outgrow the points.
+  static Cell_lattice fit(const double lo[3], const double hi[3], std::size_t n, double cell);
+  /// The cell of coordinate x along `axis`, clamped to the lattice.
+  int cell_of(double x, int axis) const;
+};
+
 class Cell_index {
  public:
   /// \param cell the cells' side (made coarser where the row table would
@@ -31,6 +46,10 @@ class Cell_index {
   /// index then holds the only copy (a 1M-point cloud's 3M constraint
   /// sites: 69 MiB fewer while it is built).
   Cell_index(std::vector<Point>&& points, double cell, bool scan = false);
+  /// Points of a larger set, sorted on that set's lattice: given in the
+  /// order of their indices in the larger set, they come out in the order
+  /// its index gives them, their rows a window of its rows.
+  Cell_index(std::vector<Point>&& points, const Cell_lattice& lattice);
 
   std::size_t size() const { return points_.size(); }
   /// The point at index i (in the index's order).
@@ -51,11 +70,14 @@ class Cell_index {
   // Everything but points_ and cell_x_: the cells, the rows and order_;
   // returns each point's x cell, in the points' own order.
   std::vector<std::int32_t> sort_into_cells(const std::vector<Point>& points, double cell);
+  // The same on a given lattice, this index's cells the window of it its points occupy.
+  std::vector<std::int32_t> sort_into_cells(const std::vector<Point>& points, const Cell_lattice& lattice);
+  void place(std::vector<Point>&& points, const std::vector<std::int32_t>& x_of);
 
   bool scan_ = false;
-  double origin_[3] = {0, 0, 0};
-  double inverse_cell_ = 0;
-  int cells_[3] = {1, 1, 1};
+  Cell_lattice lattice_;  // the whole set's
+  int first_[3] = {0, 0, 0};  // this index's first cell of the lattice on each axis
+  int cells_[3] = {1, 1, 1};  // and its cells from there
   std::vector<Point> points_;
   std::vector<std::int32_t> cell_x_;       // x cell of each point
   std::vector<std::uint32_t> row_start_;  // first index of each row; one more entry at the end

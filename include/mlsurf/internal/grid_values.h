@@ -114,6 +114,12 @@ class Grid_values {
 /// Evaluates a cluster of nearby points: fills values[0..n).
 using Cluster_evaluator = std::function<void(const Point* xs, std::size_t n, double* values)>;
 
+/// The slots of the bricks evaluate_bricks() fills in this process with
+/// `sharing`: every allocated brick of `keys` (all when empty) alone, else
+/// this part's.
+std::vector<std::size_t> part_slots(const Grid_values& values, const std::vector<std::uint64_t>& keys,
+                                    const Band_sharing& sharing);
+
 /// \brief Fills the allocated bricks `keys` (all when empty), calling
 /// `evaluate` on clusters of each brick's nodes, in parallel over bricks with
 /// OpenMP (`threads` = 0: all cores). The result does not depend on the

@@ -1,5 +1,6 @@
 #include <mlsurf/constraints.h>
 #include <mlsurf/error.h>
+#include <mlsurf/internal/offset_epsilons.h>
 #include <mlsurf/io.h>
 
 namespace mlsurf {
@@ -21,26 +22,37 @@ Constraint_set build_constraints(const Point_cloud& cloud, const Point_index& in
   return build_constraints(index, cloud.normals, epsilon, max_halvings);
 }
 
+namespace internal {
+
+std::vector<double> offset_epsilons(const Point_index& index, const std::vector<Vector>& normals, double epsilon,
+                                    int max_halvings, std::size_t begin, std::size_t end) {
+  const std::vector<Point>& points = index.points();
+  std::vector<double> eps(end - begin, 0.0);
+  const std::ptrdiff_t count = std::ptrdiff_t(end - begin);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t s = 0; s < count; ++s) {
+    const std::size_t i = begin + std::size_t(s);
+    const Point& p = points[i];
+    const Vector& normal = normals[i];
+    double e = epsilon;
+    for (int h = 0; h <= max_halvings; ++h, e *= 0.5) {
+      if (owns_offset(index, i, offset_site(p, e, normal)) && owns_offset(index, i, offset_site(p, -e, normal))) {
+        eps[std::size_t(s)] = e;
+        break;
+      }
+    }
+  }
+  return eps;
+}
+
+}  // namespace internal
+
 Constraint_set build_constraints(const Point_index& index, const std::vector<Vector>& normals, double epsilon,
                                  int max_halvings) {
   if (normals.size() != index.size()) throw Error("build_constraints needs one normal per indexed point");
   const std::vector<Point>& points = index.points();
   const std::size_t n = points.size();
-  std::vector<double> eps(n, 0.0);
-  const std::ptrdiff_t count = std::ptrdiff_t(n);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t s = 0; s < count; ++s) {
-    const std::size_t i = std::size_t(s);
-    const Point& p = points[i];
-    const Vector& normal = normals[i];
-    double e = epsilon;
-    for (int h = 0; h <= max_halvings; ++h, e *= 0.5) {
-      if (owns_offset(index, i, p + e * normal) && owns_offset(index, i, p - e * normal)) {
-        eps[i] = e;
-        break;
-      }
-    }
-  }
+  std::vector<double> eps = internal::offset_epsilons(index, normals, epsilon, max_halvings, 0, n);
   Constraint_set set;
   set.positions.reserve(3 * n);
   set.values.reserve(3 * n);
@@ -55,11 +67,11 @@ Constraint_set build_constraints(const Point_index& index, const std::vector<Vec
       ++set.dropped_offsets;
       continue;
     }
-    set.positions.push_back(points[i] + eps[i] * normals[i]);
+    set.positions.push_back(internal::offset_site(points[i], eps[i], normals[i]));
     set.values.push_back(eps[i]);
     set.kinds.push_back(Constraint_set::Kind::outside);
     set.sources.push_back(std::uint32_t(i));
-    set.positions.push_back(points[i] - eps[i] * normals[i]);
+    set.positions.push_back(internal::offset_site(points[i], -eps[i], normals[i]));
     set.values.push_back(-eps[i]);
     set.kinds.push_back(Constraint_set::Kind::inside);
     set.sources.push_back(std::uint32_t(i));

@@ -115,9 +115,7 @@ bool fit(const Support_sites& nb, const Moments& sums, const Prior& prior, doubl
 
 // The sites within `radius` of `centre` as candidates.
 void Mls_implicit_function_3::State::candidates_within(const Point& centre, double radius, Candidate_sites& out) const {
-  thread_local std::vector<std::size_t> indices;
-  sites_index().within_radius(centre, radius, indices);
-  out.assign(sites, sites_index(), normals, indices);
+  cluster_candidates(centre, radius, nullptr, out);
 }
 
 // Fills `nb` with the candidates within the support of x.

@@ -91,6 +91,10 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, Const
                                                  const Mls_options& options)
     : Mls_implicit_function_3(cloud, std::make_unique<Constraint_set>(std::move(constraints)), options) {}
 
+Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, const Mls_options& options,
+                                                 const Band_sharing& sharing)
+    : Mls_implicit_function_3(cloud, nullptr, options, &sharing) {}
+
 namespace {
 
 // `cloud` with its points (and normals) in the given order.
@@ -114,8 +118,9 @@ Point_cloud reordered(const Point_cloud& cloud, const std::vector<std::uint32_t>
 // 16.9 s → 11.9 s, most of it in building the constraints). What the caller
 // sees is indexed as the caller's cloud: a constraint's source and ε_i.
 Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud, std::unique_ptr<Constraint_set> given,
-                                                 const Mls_options& options) {
+                                                 const Mls_options& options, const Band_sharing* sharing) {
   options.validate();
+  if (sharing) sharing->validate();
   if (caller_cloud.size() < 2) throw Error("MLS needs at least 2 points");
   for (std::size_t i = 0; i < caller_cloud.size(); ++i) {
     const Point& p = caller_cloud.points[i];
@@ -183,7 +188,13 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
     state->rbf = std::make_unique<Rbf_interpolant>(state->constraints->positions, state->constraints->values,
                                                    options.rbf, state->stats.mean_spacing, state->stats.diagonal);
   }
-  if (state->options.method == Mls_options::Method::constraint) {
+  using Method = Mls_options::Method;
+  const Method method = state->options.method;
+  const bool on_request = sharing && sharing->shared() && options.neighbour_search != Point_index::Search::brute_force &&
+                          method != Method::rbf && method != Method::csrbf && method != Method::mpu;
+  if (on_request) {
+    state->make_sites_on_request(point_radius, factor, *sharing);
+  } else if (state->options.method == Mls_options::Method::constraint) {
     if (given) {
       const Constraint_set& set = *given;
       if (set.values.size() != set.size() || set.sources.size() != set.size() || set.size() == 0)

@@ -42,8 +42,24 @@ void Mls_implicit_function_3::evaluate(const std::vector<Point>& xs, std::vector
 
 void Mls_implicit_function_3::evaluate_cluster(const Point* xs, std::size_t n, double* values,
                                                Vector* gradients) const noexcept {
+  evaluate_cluster(xs, n, values, gradients, nullptr);
+}
+
+void Mls_implicit_function_3::evaluate_cluster(const Point* xs, std::size_t n, double* values,
+                                               const internal::Site_tile& tile) const noexcept {
+  evaluate_cluster(xs, n, values, nullptr, &tile);
+}
+
+std::shared_ptr<const internal::Site_tile> Mls_implicit_function_3::sites_near(
+    const std::function<bool(const Point&, double)>& near) const {
+  return state_->made_tile(near);
+}
+
+bool Mls_implicit_function_3::sites_on_request() const { return state_->sites_on_request; }
+
+void Mls_implicit_function_3::evaluate_cluster(const Point* xs, std::size_t n, double* values, Vector* gradients,
+                                               const internal::Site_tile* tile) const noexcept {
   if (n == 0) return;
-  thread_local std::vector<std::size_t> candidates;
   thread_local Support_sites nb;
   thread_local std::vector<std::uint32_t> order;
   thread_local std::vector<unsigned char> octants;
@@ -67,7 +83,6 @@ void Mls_implicit_function_3::evaluate_cluster(const Point* xs, std::size_t n, d
   };
   Point centre;
   const double radius = reach(0, n, centre);
-  state_->sites_index().within_radius(centre, radius, candidates);
   // The nodes whose cap needs the winding number wait for it, so that one
   // traversal of its tree serves them all (Winding_number::evaluate).
   thread_local std::vector<State::Cap_query> waiting;
@@ -86,7 +101,7 @@ void Mls_implicit_function_3::evaluate_cluster(const Point* xs, std::size_t n, d
   };
   constexpr int max_depth = 8;  // parts of equal nodes do not split
   thread_local std::vector<Candidate_sites> levels(max_depth + 1);
-  levels[0].assign(state_->sites, state_->sites_index(), state_->normals, candidates);
+  state_->cluster_candidates(centre, radius, tile, levels[0]);
   auto split = [&](auto& self, std::size_t begin, std::size_t end, const Point& c, int depth) -> void {
     const Candidate_sites& list = levels[std::size_t(depth)];
     if (end - begin < 16 || depth == max_depth) {
@@ -201,11 +216,14 @@ void Mls_implicit_function_3::negative(const std::vector<Point>& xs, std::vector
 }
 
 bool Mls_implicit_function_3::beyond_support(const Point& x) const {
+  if (state_->sites_on_request) return !state_->any_made_site_within(x, state_->support);
   return !state_->sites_index().any_within(x, state_->support);
 }
 double Mls_implicit_function_3::mean_spacing() const { return state_->stats.mean_spacing; }
 double Mls_implicit_function_3::diagonal() const { return state_->stats.diagonal; }
-std::size_t Mls_implicit_function_3::site_count() const { return state_->sites.size(); }
+std::size_t Mls_implicit_function_3::site_count() const {
+  return state_->sites_on_request ? state_->made_site_count() : state_->sites.size();
+}
 const Constraint_set* Mls_implicit_function_3::constraints() const {
   const State& state = *state_;
   if (state.constraints_on_request) {

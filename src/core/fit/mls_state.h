@@ -8,9 +8,11 @@
 
 #include <mlsurf/internal/candidate_sites.h>
 #include <mlsurf/internal/cell_index.h>
+#include <mlsurf/internal/site_tile.h>
 #include <mlsurf/internal/support_sites.h>
 #include <mlsurf/internal/winding_number.h>
 
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -182,6 +184,37 @@ struct Mls_implicit_function_3::State {
     const double value = fitted(x, candidates, nb, gradient);
     return winding ? capped(x, value, nb, gradient) : value;
   }
+
+  // --- sites made on request (sites_on_request.cpp): a part of a run
+  // shared between processes holds no index of every site. Each point's
+  // sites follow from it, its normal and its ε, so they are made where a
+  // query asks, and listed in the order the whole index would give them; a
+  // Site_tile indexes those near the part's own bricks.
+  bool sites_on_request = false;
+  std::vector<double> epsilons;           // constraint method: ε_i per point (0: no offsets), in the fit's order
+  std::vector<std::uint32_t> first_site;  // constraint method: each point's first site's index, and the count last
+  std::vector<double> point_radius;       // the weight radius per point where the points differ, else empty
+  internal::Cell_lattice site_lattice;    // the lattice of the whole index
+  double largest_epsilon = 0;
+  // The construction's part: each part's ε exchanged, and the lattice.
+  void make_sites_on_request(const std::vector<double>& radii, double factor, const Band_sharing& sharing);
+  std::size_t made_site_count() const { return first_site.empty() ? input.size() : first_site.back(); }
+  // Point i's sites: positions, values and normal references, in index order.
+  struct Point_sites {
+    Point at[3];
+    double d[3];
+    std::uint32_t normal_of[3];
+    std::size_t count;
+  };
+  Point_sites sites_of(std::size_t i) const;
+  double radius_of(std::size_t point) const { return point_radius.empty() ? h : point_radius[point]; }
+  void made_candidates_within(const Point& centre, double radius, internal::Candidate_sites& out) const;
+  bool any_made_site_within(const Point& x, double radius) const;
+  std::shared_ptr<const internal::Site_tile> made_tile(const std::function<bool(const Point&, double)>& near) const;
+  // The candidates within `radius` of `centre`: the tile's where one is
+  // given (the query lies in its region), else the whole index's or made.
+  void cluster_candidates(const Point& centre, double radius, const internal::Site_tile* tile,
+                          internal::Candidate_sites& out) const;
 
   // --- the construction (mls_construction.cpp)
   // The weight radius of each input point's sites (see Mls_options::adaptive_radius).

@@ -725,10 +725,11 @@ std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::si
 
 }  // namespace
 
-std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys, const Cluster_evaluator& evaluate,
-                     double lipschitz, int threads, const std::function<bool(std::size_t, std::size_t)>& progress,
-                     const Band_sharing& sharing) {
-  sharing.validate();
+namespace {
+
+// The allocated bricks of `keys` (all when empty), in the order they are
+// filled: +1 neighbours first (see Shared_nodes).
+std::vector<std::size_t> fill_order(const Grid_values& values, const std::vector<std::uint64_t>& keys) {
   std::vector<std::size_t> slots;
   if (keys.empty()) {
     for (std::size_t s = 0; s < values.brick_count(); ++s) slots.push_back(s);
@@ -739,8 +740,29 @@ std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t
       if (s >= 0) slots.push_back(std::size_t(s));
     }
   }
+  std::reverse(slots.begin(), slots.end());
+  return slots;
+}
+
+}  // namespace
+
+std::vector<std::size_t> part_slots(const Grid_values& values, const std::vector<std::uint64_t>& keys,
+                                    const Band_sharing& sharing) {
+  const std::vector<std::size_t> slots = fill_order(values, keys);
+  if (!sharing.shared()) return slots;
+  const std::vector<int> part_of = band_parts(values, slots, sharing.parts);
+  std::vector<std::size_t> mine;
+  for (std::size_t q = 0; q < slots.size(); ++q)
+    if (part_of[q] == sharing.part) mine.push_back(slots[q]);
+  return mine;
+}
+
+std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys, const Cluster_evaluator& evaluate,
+                     double lipschitz, int threads, const std::function<bool(std::size_t, std::size_t)>& progress,
+                     const Band_sharing& sharing) {
+  sharing.validate();
+  const std::vector<std::size_t> slots = fill_order(values, keys);
   for (std::size_t s : slots) values.make_writable(s);  // a uniform brick asked for is filled like any other
-  std::reverse(slots.begin(), slots.end());  // +1 neighbours first: see Shared_nodes
   const std::vector<int> part_of = sharing.shared() ? band_parts(values, slots, sharing.parts) : std::vector<int>();
   std::vector<std::size_t> filled;  // the indices into slots of this part's bricks, in their order
   for (std::size_t q = 0; q < slots.size(); ++q)

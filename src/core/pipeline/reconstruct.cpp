@@ -6,6 +6,7 @@
 #include <mlsurf/outliers.h>
 #include <mlsurf/internal/peak_memory.h>
 #include <mlsurf/internal/post_process.h>
+#include <mlsurf/internal/site_tile.h>
 #include <mlsurf/internal/small_handles.h>
 #include <mlsurf/internal/statistics.h>
 #include <mlsurf/point_cloud.h>
@@ -66,7 +67,7 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"handle_windows\": " << handle_windows << ",\n  \"hole_margin\": " << hole_margin
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
-    << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks << ",\n  \"band_parts\": " << band_parts
+    << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks << ",\n  \"band_parts\": " << band_parts << ",\n  \"part_sites\": " << part_sites
     << ",\n  \"hole_front_bricks\": " << hole_front_bricks
     << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
     << ",\n  \"merged_duplicates\": " << merged_duplicates << ",\n  \"removed_outliers\": " << removed_outliers << ",\n  \"replaced_normals\": " << replaced_normals << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
@@ -197,6 +198,44 @@ class Stopwatch {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
+// near(x, r) for the sites of a shared run's part: true where x lies
+// within r of a node of one of `slots`' bricks (each a closed box of 8
+// cells a side, in the grid's frame).
+std::function<bool(const Point&, double)> near_bricks(const Grid_values& values, const std::vector<std::size_t>& slots) {
+  constexpr int B = Grid_values::brick;
+  const Grid_3 grid = values.grid();
+  const std::array<int, 3> counts = values.brick_counts();
+  auto owned = std::make_shared<std::vector<char>>(std::size_t(counts[0]) * std::size_t(counts[1]) * std::size_t(counts[2]), 0);
+  auto at = [counts](int i, int j, int k) { return (std::size_t(k) * std::size_t(counts[1]) + std::size_t(j)) * std::size_t(counts[0]) + std::size_t(i); };
+  for (std::size_t slot : slots) {
+    const auto b = values.brick_coordinates(slot);
+    (*owned)[at(b[0], b[1], b[2])] = 1;
+  }
+  return [grid, counts, owned, at](const Point& x, double r) {
+    const std::array<double, 3> t = grid.to_grid(x);
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      const double reach = r / grid.cell_size[a] + 1e-6;  // in cells, and a hair for the frame's rounding
+      lo[a] = int(std::clamp(std::floor((t[a] - reach) / B), 0.0, double(counts[a] - 1)));
+      hi[a] = int(std::clamp(std::floor((t[a] + reach) / B), 0.0, double(counts[a] - 1)));
+    }
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          if (!(*owned)[at(i, j, k)]) continue;
+          const int b[3] = {i, j, k};
+          double d2 = 0;
+          for (int a = 0; a < 3; ++a) {
+            const double first = double(b[a] * B), last = double(std::min(b[a] * B + B, grid.cells[a]));
+            const double gap = std::max({first - t[a], t[a] - last, 0.0}) * grid.cell_size[a];
+            d2 += gap * gap;
+          }
+          if (d2 < (r + 1e-6 * grid.cell_size[0]) * (r + 1e-6 * grid.cell_size[0])) return true;
+        }
+    return false;
+  };
+}
+
 void report_progress(const Reconstruction_options& options, const std::string& stage, double fraction) {
   if (options.progress && !options.progress(stage, fraction)) throw Cancelled();
 }
@@ -210,7 +249,9 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
   const Scoped_team_size team(options.threads);
   Stopwatch watch(report);
   report_progress(options, "fit", 0);
-  auto function = std::make_shared<const Mls_implicit_function_3>(cloud, options.mls);
+  auto function = options.band_sharing.shared()
+                      ? std::make_shared<const Mls_implicit_function_3>(cloud, options.mls, options.band_sharing)
+                      : std::make_shared<const Mls_implicit_function_3>(cloud, options.mls);
   release_free_memory();  // the construction's scratch, before the grid is allocated
   watch.lap("fit");
   report.method = Mls_options::method_name(function->options().method);
@@ -272,9 +313,20 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   report.grid_memory_bytes = values->memory_bytes();
   watch.lap("grid");
 
+  // A shared run's part fits from the sites near its own bricks alone.
+  const std::vector<std::uint64_t>& keys = narrow.band;  // empty when dense: every brick
+  std::shared_ptr<const internal::Site_tile> tile;
+  if (function.sites_on_request())
+    tile = function.sites_near(near_bricks(*values, part_slots(*values, keys, options.band_sharing)));
+  report.part_sites = tile ? tile->index->size() : 0;
   report.evaluations = evaluate_bricks(
-      *values, narrow.band,
-      [&](const Point* xs, std::size_t n, double* out) { function.evaluate_cluster(xs, n, out); },
+      *values, keys,
+      [&](const Point* xs, std::size_t n, double* out) {
+        if (tile)
+          function.evaluate_cluster(xs, n, out, *tile);
+        else
+          function.evaluate_cluster(xs, n, out);
+      },
       options.dense ? 0.0 : options.lipschitz, options.threads,
       [&](std::size_t done, std::size_t total) {
         return !options.progress || options.progress("evaluate", double(done) / double(total));

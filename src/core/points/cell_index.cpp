@@ -20,6 +20,15 @@ Cell_index::Cell_index(const std::vector<Point>& points, double cell, bool scan)
 
 Cell_index::Cell_index(std::vector<Point>&& points, double cell, bool scan) : scan_(scan) {
   const std::vector<std::int32_t> x_of = sort_into_cells(points, cell);
+  place(std::move(points), x_of);
+}
+
+Cell_index::Cell_index(std::vector<Point>&& points, const Cell_lattice& lattice) {
+  const std::vector<std::int32_t> x_of = sort_into_cells(points, lattice);
+  place(std::move(points), x_of);
+}
+
+void Cell_index::place(std::vector<Point>&& points, const std::vector<std::int32_t>& x_of) {
   const std::size_t n = points.size();
   const std::ptrdiff_t count = std::ptrdiff_t(n);
   cell_x_.resize(n);
@@ -47,16 +56,7 @@ Cell_index::Cell_index(std::vector<Point>&& points, double cell, bool scan) : sc
   points_ = std::move(points);
 }
 
-std::vector<std::int32_t> Cell_index::sort_into_cells(const std::vector<Point>& points, double cell) {
-  const std::size_t n = points.size();
-  if (n == 0) {
-    row_start_.assign(2, 0);
-    return {};
-  }
-  double lo[3], hi[3];
-  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = points[0][a];
-  for (const Point& p : points)
-    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+Cell_lattice Cell_lattice::fit(const double lo[3], const double hi[3], std::size_t n, double cell) {
   // The row table holds at most max(2^20, 4 per point) rows, so it stays
   // small beside the points on any data (a flat or thin cloud with a tiny
   // support would otherwise ask for billions); coarser cells only make each
@@ -69,8 +69,45 @@ std::vector<std::int32_t> Cell_index::sort_into_cells(const std::vector<Point>& 
     return std::isfinite(c) ? std::min(c, 1e9) : 1.0;
   };
   while (count_cells(1) * count_cells(2) > row_cap) cell *= 2;
-  for (int a = 0; a < 3; ++a) origin_[a] = lo[a], cells_[a] = int(count_cells(a));
-  inverse_cell_ = 1 / cell;
+  Cell_lattice lattice;
+  for (int a = 0; a < 3; ++a) lattice.origin[a] = lo[a], lattice.cells[a] = int(count_cells(a));
+  lattice.inverse_cell = 1 / cell;
+  return lattice;
+}
+
+int Cell_lattice::cell_of(double x, int axis) const {
+  const double c = std::floor((x - origin[axis]) * inverse_cell);
+  return int(std::clamp(c, 0.0, double(cells[axis] - 1)));
+}
+
+std::vector<std::int32_t> Cell_index::sort_into_cells(const std::vector<Point>& points, double cell) {
+  if (points.empty()) {
+    row_start_.assign(2, 0);
+    return {};
+  }
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = points[0][a];
+  for (const Point& p : points)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+  return sort_into_cells(points, Cell_lattice::fit(lo, hi, points.size(), cell));
+}
+
+std::vector<std::int32_t> Cell_index::sort_into_cells(const std::vector<Point>& points, const Cell_lattice& lattice) {
+  lattice_ = lattice;
+  const std::size_t n = points.size();
+  if (n == 0) {
+    row_start_.assign(2, 0);
+    return {};
+  }
+  // The window of the lattice the points occupy.
+  int lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = lattice_.cell_of(points[0][a], a);
+  for (const Point& p : points)
+    for (int a = 0; a < 3; ++a) {
+      const int c = lattice_.cell_of(p[a], a);
+      lo[a] = std::min(lo[a], c), hi[a] = std::max(hi[a], c);
+    }
+  for (int a = 0; a < 3; ++a) first_[a] = lo[a], cells_[a] = hi[a] - lo[a] + 1;
 
   // Counting sort by row, then each row by x cell (ties by position, so the
   // order is deterministic). The cells and the rows' sorts run in parallel,
@@ -100,8 +137,10 @@ std::vector<std::int32_t> Cell_index::sort_into_cells(const std::vector<Point>& 
   return x_of;
 }
 
+// The cell of the index's window, clamped to the window (a query beyond the
+// points scans the cells at the window's edge, and tests their points).
 int Cell_index::cell_of(double x, int axis) const {
-  const double c = std::floor((x - origin_[axis]) * inverse_cell_);
+  const double c = std::floor((x - lattice_.origin[axis]) * lattice_.inverse_cell) - first_[axis];
   return int(std::clamp(c, 0.0, double(cells_[axis] - 1)));
 }
 

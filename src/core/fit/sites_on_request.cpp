@@ -1,0 +1,184 @@
+// Sites made on request: a part of a run shared between processes fits
+// without an index of every site (see State::sites_on_request).
+#include "mls_state.h"
+
+#include <mlsurf/error.h>
+#include <mlsurf/internal/offset_epsilons.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace mlsurf {
+
+namespace {
+
+using internal::Candidate_sites;
+using internal::Site_array;
+
+// A made site, with what orders it as the whole index does: its row of
+// cells, its x cell, then its index.
+struct Made_site {
+  std::uint64_t row;
+  std::int32_t x_cell;
+  std::uint32_t index;
+  Point at;
+  double d, h;
+  std::uint32_t normal_of;
+  bool operator<(const Made_site& o) const {
+    return row != o.row ? row < o.row : x_cell != o.x_cell ? x_cell < o.x_cell : index < o.index;
+  }
+};
+
+}  // namespace
+
+void Mls_implicit_function_3::State::make_sites_on_request(const std::vector<double>& radii, double factor,
+                                                           const Band_sharing& sharing) {
+  sites_on_request = true;
+  sites.support_factor = factor, sites.uniform_radius = h;
+  if (!std::all_of(radii.begin(), radii.end(), [&](double r) { return r == h; })) point_radius = radii;
+  const std::size_t n = input.size();
+  if (!point_sites()) {
+    // Each part finds the ε of its share of the points (the bulk of the
+    // constraints' cost), and every part gets all of them.
+    const std::size_t begin = n * std::size_t(sharing.part) / std::size_t(sharing.parts);
+    const std::size_t end = n * std::size_t(sharing.part + 1) / std::size_t(sharing.parts);
+    const std::vector<double> mine =
+        internal::offset_epsilons(input, normals, constraint_epsilon, options.max_halvings, begin, end);
+    const char* bytes = reinterpret_cast<const char*>(mine.data());
+    const std::vector<char> all = sharing.all_gather(std::vector<char>(bytes, bytes + mine.size() * sizeof(double)));
+    if (all.size() != n * sizeof(double)) throw Error("the parts' offsets came back with the wrong size");
+    epsilons.resize(n);
+    std::memcpy(epsilons.data(), all.data(), all.size());
+    first_site.resize(n + 1);
+    first_site[0] = 0;
+    own_dropped_offsets = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      own_dropped_offsets += epsilons[i] == 0;
+      first_site[i + 1] = first_site[i] + (epsilons[i] == 0 ? 1 : 3);
+      largest_epsilon = std::max(largest_epsilon, epsilons[i]);
+    }
+    constraints_on_request = true;  // constraints() builds the set, as one process does
+  }
+  // The lattice the whole index would choose, from every site's position.
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = input.point(0)[a];
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point_sites p = sites_of(i);
+    for (std::size_t k = 0; k < p.count; ++k)
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p.at[k][a]), hi[a] = std::max(hi[a], p.at[k][a]);
+  }
+  site_lattice = internal::Cell_lattice::fit(lo, hi, made_site_count(), support / 2);
+}
+
+Mls_implicit_function_3::State::Point_sites Mls_implicit_function_3::State::sites_of(std::size_t i) const {
+  Point_sites s;
+  const Point& p = input.point(i);
+  s.at[0] = p, s.d[0] = 0, s.normal_of[0] = std::uint32_t(i), s.count = 1;
+  if (point_sites() || epsilons[i] == 0) return s;
+  // As build_constraints() orders them: the point, outside, inside.
+  const double e = epsilons[i];
+  s.at[1] = internal::offset_site(p, e, normals[i]), s.d[1] = e, s.normal_of[1] = Site_array::no_normal;
+  s.at[2] = internal::offset_site(p, -e, normals[i]), s.d[2] = -e, s.normal_of[2] = Site_array::no_normal;
+  s.count = 3;
+  return s;
+}
+
+void Mls_implicit_function_3::State::made_candidates_within(const Point& centre, double radius,
+                                                            Candidate_sites& out) const {
+  thread_local std::vector<std::size_t> near;
+  thread_local std::vector<Made_site> made;
+  // An offset site lies ε from its point: search that much wider.
+  input.within_radius(centre, radius + largest_epsilon * (1 + 1e-6), near);
+  made.clear();
+  const double r2 = radius * radius;
+  for (std::size_t i : near) {
+    const Point_sites p = sites_of(i);
+    for (std::size_t k = 0; k < p.count; ++k) {
+      const Point& at = p.at[k];
+      if (!(CGAL::squared_distance(at, centre) < r2)) continue;
+      const std::uint64_t row = std::uint64_t(site_lattice.cell_of(at.z(), 2)) * std::uint64_t(site_lattice.cells[1]) +
+                                std::uint64_t(site_lattice.cell_of(at.y(), 1));
+      const std::uint32_t index = first_site.empty() ? std::uint32_t(i) : first_site[i] + std::uint32_t(k);
+      made.push_back({row, site_lattice.cell_of(at.x(), 0), index, at, p.d[k], radius_of(i), p.normal_of[k]});
+    }
+  }
+  std::sort(made.begin(), made.end());
+  out.count = made.size();
+  const std::size_t n = out.padded();
+  for (std::vector<double>* a : {&out.x, &out.y, &out.z, &out.support2, &out.d, &out.h, &out.inv_h, &out.nx, &out.ny, &out.nz})
+    a->resize(n);
+  for (std::size_t q = 0; q < made.size(); ++q) {  // as Candidate_sites::assign() fills them
+    const Made_site& m = made[q];
+    out.x[q] = m.at.x(), out.y[q] = m.at.y(), out.z[q] = m.at.z(), out.d[q] = m.d;
+    out.h[q] = m.h, out.inv_h[q] = 1 / m.h;
+    out.support2[q] = (m.h * sites.support_factor) * (m.h * sites.support_factor);
+    const Vector nv = m.normal_of == Site_array::no_normal ? Vector(0, 0, 0) : normals[m.normal_of];
+    out.nx[q] = nv.x(), out.ny[q] = nv.y(), out.nz[q] = nv.z();
+  }
+  out.pad();
+}
+
+bool Mls_implicit_function_3::State::any_made_site_within(const Point& x, double radius) const {
+  // Every point is a site: the nearest settles it but within ε of the radius.
+  const double nearest2 = CGAL::squared_distance(input.point(input.nearest(x)), x);
+  if (nearest2 < radius * radius) return true;
+  const double reach = radius + largest_epsilon * (1 + 1e-6);
+  if (!(nearest2 < reach * reach)) return false;
+  thread_local std::vector<std::size_t> near;
+  input.within_radius(x, reach, near);
+  const double r2 = radius * radius;
+  for (std::size_t i : near) {
+    const Point_sites p = sites_of(i);
+    for (std::size_t k = 0; k < p.count; ++k)
+      if (CGAL::squared_distance(p.at[k], x) < r2) return true;
+  }
+  return false;
+}
+
+std::shared_ptr<const internal::Site_tile> Mls_implicit_function_3::State::made_tile(
+    const std::function<bool(const Point&, double)>& near) const {
+  // Every site within the support of the region, in index order: the
+  // tile's index then orders them as the whole index does.
+  const double reach = support * (1 + 1e-6);
+  std::vector<Point> positions;
+  std::vector<double> d, radius;
+  std::vector<std::uint32_t> normal_of;
+  for (std::size_t i = 0; i < input.size(); ++i) {
+    if (!near(input.point(i), reach + largest_epsilon * (1 + 1e-6))) continue;
+    const Point_sites p = sites_of(i);
+    for (std::size_t k = 0; k < p.count; ++k) {
+      if (!near(p.at[k], reach)) continue;
+      positions.push_back(p.at[k]), d.push_back(p.d[k]), normal_of.push_back(p.normal_of[k]);
+      if (!point_radius.empty()) radius.push_back(point_radius[i]);
+    }
+  }
+  auto tile = std::make_shared<internal::Site_tile>();
+  tile->index = std::make_unique<internal::Cell_index>(std::move(positions), site_lattice);
+  const std::vector<std::uint32_t>& order = tile->index->order();
+  Site_array& s = tile->sites;
+  s.support_factor = sites.support_factor, s.uniform_radius = sites.uniform_radius;
+  s.d.resize(order.size()), s.normal_of.resize(order.size());
+  if (!radius.empty()) s.radius.resize(order.size());
+  for (std::size_t q = 0; q < order.size(); ++q) {
+    s.d[q] = d[order[q]], s.normal_of[q] = normal_of[order[q]];
+    if (!radius.empty()) s.radius[q] = radius[order[q]];
+  }
+  return tile;
+}
+
+void Mls_implicit_function_3::State::cluster_candidates(const Point& centre, double radius,
+                                                        const internal::Site_tile* tile, Candidate_sites& out) const {
+  thread_local std::vector<std::size_t> indices;
+  if (tile) {
+    tile->index->within_radius(centre, radius, indices);
+    out.assign(tile->sites, *tile->index, normals, indices);
+  } else if (sites_on_request) {
+    made_candidates_within(centre, radius, out);
+  } else {
+    sites_index().within_radius(centre, radius, indices);
+    out.assign(sites, sites_index(), normals, indices);
+  }
+}
+
+}  // namespace mlsurf
