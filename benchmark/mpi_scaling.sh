@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # mlsurf-mpi on 1, 2 and 4 ranks against mlsurf in one process (1 thread and
-# every core), on the same
-# input: wall time, the evaluation's time (rank 0's), each rank's peak
-# memory, the bytes each rank received, and whether the mesh is the one
-# process's, byte for byte. Prints a Markdown table (doc/distributed.md
-# shows it). Beyond the machine's cores the ranks are oversubscribed, and
-# the table says so.
+# every core), on the same input: wall time, the fit's and the evaluation's
+# time (rank 0's), each rank's peak memory, the bytes each rank received,
+# the sites the ranks indexed against the fit's (each its bricks' and their
+# support's), and whether the mesh is the one process's, byte for byte.
+# Prints a Markdown table (doc/distributed.md shows it). Beyond the
+# machine's cores the ranks are oversubscribed, and the table says so.
 #
 #   benchmark/mpi_scaling.sh [BUILD_DIR] [OUT_DIR]
 #
@@ -24,10 +24,10 @@ cores=$(nproc)
 launch=(mpirun)
 [ "$(id -u)" -eq 0 ] && launch+=(--allow-run-as-root)
 
-evaluate_seconds() { grep -o '"evaluate": [0-9.e-]*' "$1" | head -1 | awk '{printf "%.2f", $2}'; }
+stage_seconds() { grep -o "\"$2\": [0-9.e-]*" "$1" | head -1 | awk '{printf "%.2f", $2}'; }  # REPORT STAGE
 
-echo "| input | run | wall s | evaluate s | peak MiB per rank | received MiB per rank | mesh |"
-echo "|---|---|---|---|---|---|---|"
+echo "| input | run | wall s | fit s | evaluate s | peak MiB per rank | received MiB per rank | sites indexed | mesh |"
+echo "|---|---|---|---|---|---|---|---|---|"
 while read -r name input resolution; do
   [ -f "$input" ] || continue
   "$mlsurf" reconstruct "$input" -o "$out/mpi-one.ply" --resolution "$resolution" --quiet < /dev/null > /dev/null  # warm the cache
@@ -35,7 +35,7 @@ while read -r name input resolution; do
     /usr/bin/time -f "%e %M" -o "$out/mpi.time" "$mlsurf" reconstruct "$input" -o "$out/mpi-one.ply" \
       --resolution "$resolution" --threads "$threads" --report "$out/mpi-one.json" --quiet < /dev/null > /dev/null
     read -r wall kib < "$out/mpi.time"
-    echo "| $name at $resolution | mlsurf, 1 process, $threads thread$([ "$threads" -gt 1 ] && echo s || true) | $wall | $(evaluate_seconds "$out/mpi-one.json") | $((kib / 1024)) | 0 | |"
+    echo "| $name at $resolution | mlsurf, 1 process, $threads thread$([ "$threads" -gt 1 ] && echo s || true) | $wall | $(stage_seconds "$out/mpi-one.json" fit) | $(stage_seconds "$out/mpi-one.json" evaluate) | $((kib / 1024)) | 0 | 1x | |"
   done
   for ranks in 1 2 4; do
     binding=()
@@ -49,9 +49,10 @@ while read -r name input resolution; do
     wall=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN {printf "%.2f", e - s}')
     line=$(grep '^ranks:' "$out/mpi-$ranks.log")
     peaks=$(sed 's/.*peak MiB per rank \([0-9 ]*\);.*/\1/' <<< "$line" | xargs | tr ' ' '/')
-    received=$(sed 's/.*received MiB per rank \([0-9. ]*\)$/\1/' <<< "$line" | xargs | tr ' ' '/')
+    received=$(sed 's/.*received MiB per rank \([0-9. ]*\);.*/\1/' <<< "$line" | xargs | tr ' ' '/')
+    indexed=$(sed 's/.*sites indexed \([0-9.]*x\).*/\1/' <<< "$line")
     same=$(cmp -s "$out/mpi-one.ply" "$out/mpi-$ranks.ply" && echo "the same" || echo "DIFFERS")
-    echo "| $name at $resolution | $label | $wall | $(evaluate_seconds "$out/mpi-$ranks.json") | $peaks | $received | $same |"
+    echo "| $name at $resolution | $label | $wall | $(stage_seconds "$out/mpi-$ranks.json" fit) | $(stage_seconds "$out/mpi-$ranks.json" evaluate) | $peaks | $received | $indexed | $same |"
   done
 done <<INPUTS
 hound.off $data/assignment/hound.off 200
