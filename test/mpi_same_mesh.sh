@@ -13,13 +13,17 @@ launch=("$mpiexec" --oversubscribe)
 [ "$(id -u)" -eq 0 ] && launch+=(--allow-run-as-root)  # CI runs as root
 failures=0
 
-same_mesh() {  # INPUT NAME RANKS...
+same_mesh() {  # INPUT NAME "OPTIONS" RANKS...
   local input=$1 name=$2
-  shift 2
-  "$mlsurf" reconstruct "$input" -o "$work/$name.ply" --quiet || { echo "FAIL $name: mlsurf failed"; failures=$((failures + 1)); return; }
+  local -a options
+  read -r -a options <<< "$3"
+  shift 3
+  "$mlsurf" reconstruct "$input" -o "$work/$name.ply" "${options[@]}" --quiet ||
+    { echo "FAIL $name: mlsurf failed"; failures=$((failures + 1)); return; }
   for ranks in "$@"; do
     local out=$work/$name-$ranks.ply
-    if ! "${launch[@]}" -np "$ranks" "$mlsurf_mpi" reconstruct "$input" -o "$out" --quiet > "$work/$name-$ranks.log" 2>&1; then
+    if ! "${launch[@]}" -np "$ranks" "$mlsurf_mpi" reconstruct "$input" -o "$out" "${options[@]}" --quiet \
+        > "$work/$name-$ranks.log" 2>&1 < /dev/null; then
       echo "FAIL $name on $ranks ranks: mlsurf-mpi failed"; cat "$work/$name-$ranks.log"; failures=$((failures + 1))
     elif ! cmp -s "$work/$name.ply" "$out"; then
       echo "FAIL $name on $ranks ranks: another mesh than one process's"; failures=$((failures + 1))
@@ -29,16 +33,18 @@ same_mesh() {  # INPUT NAME RANKS...
   done
 }
 
-same_mesh builtin:torus:20000 torus 1 2 3 4
+same_mesh builtin:torus:20000 torus "" 1 2 3 4
 if [ -d "$data/assignment" ]; then
-  same_mesh "$data/assignment/cat.off" cat 2 3
-  same_mesh "$data/assignment/hound.off" hound 2 3  # refitted at wider radii: every trial is shared
+  same_mesh "$data/assignment/cat.off" cat "" 2 3
+  same_mesh "$data/assignment/hound.off" hound "" 2 3  # refitted at wider radii: every trial is shared
+  # a radius per point, RIMLS, and the vertices projected onto f with its gradient
+  same_mesh "$data/assignment/cat.off" cat-options "--adaptive-radius --method rimls --project" 2
 else
   echo "skipped the assignment files: no $data/assignment"
 fi
 
 # A missing input: non-zero exit, the error said, no mesh.
-text=$("${launch[@]}" -np 2 "$mlsurf_mpi" reconstruct "$work/missing.ply" -o "$work/none.ply" 2>&1)
+text=$("${launch[@]}" -np 2 "$mlsurf_mpi" reconstruct "$work/missing.ply" -o "$work/none.ply" 2>&1 < /dev/null)
 rc=$?
 if [ $rc -eq 0 ] || ! grep -q "cannot open" <<< "$text" || [ -e "$work/none.ply" ]; then
   echo "FAIL missing input: exit $rc"; echo "$text"; failures=$((failures + 1))

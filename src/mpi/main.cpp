@@ -1,7 +1,7 @@
 // mlsurf-mpi: `mlsurf reconstruct` across MPI ranks. Every rank reads the
-// input and runs the reconstruction; the band's evaluation, the stage that
-// grows with the resolution, is split between them (Band_sharing), and rank
-// 0 writes the mesh, the same mesh as one process's.
+// input and runs the reconstruction; the offsets' ε and the band's bricks
+// are split between them (Band_sharing), and rank 0 writes the mesh, the
+// same mesh as one process's.
 #include <mlsurf/error.h>
 #include <mlsurf/internal/peak_memory.h>
 #include <mlsurf/io.h>
@@ -25,9 +25,10 @@ namespace {
 
 const char* usage = R"(usage: mpirun -np K mlsurf-mpi reconstruct INPUT -o OUTPUT [options]
 
-mlsurf reconstruct across K MPI ranks: each reads INPUT and fits f; the
-band's evaluation is split between them in runs of bricks, and rank 0
-writes OUTPUT, the mesh one process gives, vertex for vertex. A rank runs
+mlsurf reconstruct across K MPI ranks: each reads INPUT; the offsets'
+epsilons and the band's bricks are split between them, each fitting its
+bricks from the sites near them, and rank 0 writes OUTPUT, the mesh one
+process gives, vertex for vertex. A rank runs
 threads on the cores it is bound to, or where it is not bound (mpirun
 --bind-to none), on the node's cores divided by the ranks there, unless
 --threads or OMP_NUM_THREADS says otherwise. 'mlsurf-mpi reconstruct
