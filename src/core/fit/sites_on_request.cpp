@@ -138,31 +138,32 @@ bool Mls_implicit_function_3::State::any_made_site_within(const Point& x, double
 
 std::shared_ptr<const internal::Site_tile> Mls_implicit_function_3::State::made_tile(
     const std::function<bool(const Point&, double)>& near) const {
-  // Every site within the support of the region, in index order: the
-  // tile's index then orders them as the whole index does.
+  // Every site within the support of the region, in index order (point,
+  // then its site): the tile's index then orders them as the whole index
+  // does. Chosen first, so that the positions are allocated once at their
+  // size, and the values made again in the index's order.
   const double reach = support * (1 + 1e-6);
-  std::vector<Point> positions;
-  std::vector<double> d, radius;
-  std::vector<std::uint32_t> normal_of;
+  std::vector<std::uint64_t> chosen;  // 3 × point + site
   for (std::size_t i = 0; i < input.size(); ++i) {
     if (!near(input.point(i), reach + largest_epsilon * (1 + 1e-6))) continue;
     const Point_sites p = sites_of(i);
-    for (std::size_t k = 0; k < p.count; ++k) {
-      if (!near(p.at[k], reach)) continue;
-      positions.push_back(p.at[k]), d.push_back(p.d[k]), normal_of.push_back(p.normal_of[k]);
-      if (!point_radius.empty()) radius.push_back(point_radius[i]);
-    }
+    for (std::size_t k = 0; k < p.count; ++k)
+      if (near(p.at[k], reach)) chosen.push_back(3 * std::uint64_t(i) + k);
   }
+  std::vector<Point> positions(chosen.size());
+  for (std::size_t q = 0; q < chosen.size(); ++q) positions[q] = sites_of(std::size_t(chosen[q] / 3)).at[chosen[q] % 3];
   auto tile = std::make_shared<internal::Site_tile>();
   tile->index = std::make_unique<internal::Cell_index>(std::move(positions), site_lattice);
   const std::vector<std::uint32_t>& order = tile->index->order();
   Site_array& s = tile->sites;
   s.support_factor = sites.support_factor, s.uniform_radius = sites.uniform_radius;
   s.d.resize(order.size()), s.normal_of.resize(order.size());
-  if (!radius.empty()) s.radius.resize(order.size());
+  if (!point_radius.empty()) s.radius.resize(order.size());
   for (std::size_t q = 0; q < order.size(); ++q) {
-    s.d[q] = d[order[q]], s.normal_of[q] = normal_of[order[q]];
-    if (!radius.empty()) s.radius[q] = radius[order[q]];
+    const std::size_t i = std::size_t(chosen[order[q]] / 3), k = std::size_t(chosen[order[q]] % 3);
+    const Point_sites p = sites_of(i);
+    s.d[q] = p.d[k], s.normal_of[q] = p.normal_of[k];
+    if (!point_radius.empty()) s.radius[q] = point_radius[i];
   }
   return tile;
 }
