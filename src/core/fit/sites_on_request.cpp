@@ -142,13 +142,34 @@ std::shared_ptr<const internal::Site_tile> Mls_implicit_function_3::State::made_
   // then its site): the tile's index then orders them as the whole index
   // does. Chosen first, so that the positions are allocated once at their
   // size, and the values made again in the index's order.
-  const double reach = support * (1 + 1e-6);
-  std::vector<std::uint64_t> chosen;  // 3 × point + site
-  for (std::size_t i = 0; i < input.size(); ++i) {
-    if (!near(input.point(i), reach + largest_epsilon * (1 + 1e-6))) continue;
-    const Point_sites p = sites_of(i);
-    for (std::size_t k = 0; k < p.count; ++k)
-      if (near(p.at[k], reach)) chosen.push_back(3 * std::uint64_t(i) + k);
+  const double reach = support * (1 + 1e-6), offset = largest_epsilon * (1 + 1e-6);
+  // In parallel over runs of points, joined in their order.
+  const std::size_t n = input.size(), runs = std::max<std::size_t>(1, std::min<std::size_t>(n / 4096, 256));
+  std::vector<std::vector<std::uint64_t>> chosen_in(runs);  // 3 × point + site
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::ptrdiff_t r = 0; r < std::ptrdiff_t(runs); ++r) {
+    std::vector<std::uint64_t>& mine = chosen_in[std::size_t(r)];
+    for (std::size_t i = n * std::size_t(r) / runs; i < n * (std::size_t(r) + 1) / runs; ++i) {
+      const Point& p = input.point(i);
+      const std::size_t count = point_sites() || epsilons[i] == 0 ? 1 : 3;
+      // A point this far inside the reach has every site within it; one this far out, none.
+      if (reach > offset && near(p, reach - offset)) {
+        for (std::size_t k = 0; k < count; ++k) mine.push_back(3 * std::uint64_t(i) + k);
+        continue;
+      }
+      if (!near(p, reach + offset)) continue;
+      const Point_sites sites_here = sites_of(i);
+      for (std::size_t k = 0; k < count; ++k)
+        if (near(sites_here.at[k], reach)) mine.push_back(3 * std::uint64_t(i) + k);
+    }
+  }
+  std::size_t total = 0;
+  for (const std::vector<std::uint64_t>& run : chosen_in) total += run.size();
+  std::vector<std::uint64_t> chosen;
+  chosen.reserve(total);
+  for (std::vector<std::uint64_t>& run : chosen_in) {
+    chosen.insert(chosen.end(), run.begin(), run.end());
+    std::vector<std::uint64_t>().swap(run);
   }
   std::vector<Point> positions(chosen.size());
   for (std::size_t q = 0; q < chosen.size(); ++q) positions[q] = sites_of(std::size_t(chosen[q] / 3)).at[chosen[q] % 3];
