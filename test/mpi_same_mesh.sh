@@ -43,13 +43,13 @@ else
   echo "skipped the assignment files: no $data/assignment"
 fi
 
-# A missing input: non-zero exit, the error said, no mesh.
-text=$("${launch[@]}" -np 2 "$mlsurf_mpi" reconstruct "$work/missing.ply" -o "$work/none.ply" 2>&1 < /dev/null)
+# A missing input on three ranks: non-zero exit, the error said once, no mesh.
+text=$("${launch[@]}" -np 3 "$mlsurf_mpi" reconstruct "$work/missing.ply" -o "$work/none.ply" 2>&1 < /dev/null)
 rc=$?
-if [ $rc -eq 0 ] || ! grep -q "cannot open" <<< "$text" || [ -e "$work/none.ply" ]; then
+if [ $rc -eq 0 ] || [ "$(grep -c "cannot open" <<< "$text")" -ne 1 ] || [ -e "$work/none.ply" ]; then
   echo "FAIL missing input: exit $rc"; echo "$text"; failures=$((failures + 1))
 else
-  echo "ok   missing input: exit $rc, no mesh"
+  echo "ok   missing input: exit $rc, the error said once, no mesh"
 fi
 
 [ $failures -eq 0 ] || { echo "$failures failures"; exit 1; }

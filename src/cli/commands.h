@@ -19,6 +19,9 @@ int info_command(int argc, char** argv);
 struct Process_role {
   Band_sharing sharing;  ///< its part of the band's evaluation
   bool writes = true;    ///< writes the outputs and prints: the one process of a run that does
+  /// Called by every process once its arguments and input are read, before
+  /// the first exchange.
+  std::function<void()> ready;
   /// Called by every process with its report once the mesh is made.
   std::function<void(const Reconstruction_report&)> finished;
 };

@@ -162,6 +162,7 @@ int reconstruct_command(int argc, char** argv, const Process_role& role) {
   if (role.sharing.shared() && poisson) throw Error("CGAL's Poisson runs in one process: run it with mlsurf reconstruct");
   options.band_sharing = role.sharing;
   Input input = load_input(args.positional(0, "INPUT"));
+  if (role.ready) role.ready();
   const bool quiet = args.has("--quiet") || !role.writes;
   Progress_bar bar(role.writes);
   if (parameters.estimate_normals) {

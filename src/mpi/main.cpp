@@ -111,14 +111,38 @@ int main(int argc, char** argv) {
     sites = report.part_sites ? report.part_sites : report.constraints;
     all_sites = report.constraints;
   };
+  // Before any exchange the ranks agree whether all have read their
+  // arguments and input: where one has not (a typo, a missing file), the
+  // lowest such rank says why, once, and all exit with 1.
+  bool agreed = false;
+  auto agree = [&](bool failed) {
+    int lowest = INT_MAX;
+    const int mine = failed ? rank : INT_MAX;
+    MPI_Allreduce(&mine, &lowest, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    agreed = true;
+    return lowest;
+  };
+  struct Another_rank_failed {};
+  role.ready = [&] {
+    if (agree(false) != INT_MAX) throw Another_rank_failed{};
+  };
   int code = 0;
   try {
     code = mlsurf::cli::reconstruct_command(argc - 2, argv + 2, role);
+  } catch (const Another_rank_failed&) {
+    MPI_Finalize();
+    return 1;
   } catch (const std::exception& e) {
-    // The other ranks may wait in an exchange this one will never join.
-    std::fprintf(stderr, "mlsurf-mpi reconstruct: error%s: %s\n",
-                 ranks > 1 ? (" on rank " + std::to_string(rank)).c_str() : "", e.what());
+    const bool before_agreement = !agreed;
+    if (!before_agreement || agree(true) == rank)
+      std::fprintf(stderr, "mlsurf-mpi reconstruct: error%s: %s\n",
+                   ranks > 1 ? (" on rank " + std::to_string(rank)).c_str() : "", e.what());
     std::fflush(stderr);
+    if (before_agreement) {  // every rank is here or in the agreement: none waits in an exchange
+      MPI_Finalize();
+      return 1;
+    }
+    // Past the agreement, the other ranks may wait in an exchange this one will never join.
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
   if (has_argument(argc - 2, argv + 2, "--help")) {
