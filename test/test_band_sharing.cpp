@@ -202,7 +202,8 @@ TEST(BandSharing, APartsFunctionIsTheWholeFunction) {
     const int exchanges = run_parts(2, [&](int part, const Band_sharing& sharing) {
       parts[std::size_t(part)] = std::make_unique<Mls_implicit_function_3>(cloud, options, sharing);
     });
-    EXPECT_EQ(exchanges, method == Mls_options::Method::constraint ? 1 : 0);  // the ε, for the offsets
+    // The spacing searches (nearest and k-th distances), and the offsets' ε.
+    EXPECT_EQ(exchanges, method == Mls_options::Method::constraint ? 3 : 2);
     const Mls_implicit_function_3& f = *parts[1];
     ASSERT_TRUE(f.sites_on_request());
     EXPECT_EQ(f.site_count(), whole.site_count());

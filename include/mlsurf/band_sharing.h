@@ -1,5 +1,6 @@
 // mlsurf: the band's evaluation shared between processes (mlsurf-mpi's ranks).
 #pragma once
+#include <cstddef>
 #include <functional>
 #include <vector>
 
@@ -34,6 +35,13 @@ struct Band_sharing {
 
   bool shared() const { return parts > 1; }
   void validate() const;  ///< \throws Error
+
+  /// This part's share of n items: [first(n), first(n) at the next part).
+  std::size_t first(std::size_t n) const { return n * std::size_t(part) / std::size_t(parts); }
+  std::size_t end(std::size_t n) const { return n * std::size_t(part + 1) / std::size_t(parts); }
+  /// Every part's `mine` (its share of n values, from first(n) to end(n)),
+  /// joined in order: the n values, in every part. A collective.
+  std::vector<double> gather_shares(const std::vector<double>& mine, std::size_t n) const;
 };
 
 }  // namespace mlsurf

@@ -61,6 +61,9 @@ struct Neighbour_distances {
   std::vector<double> kth;
 };
 Neighbour_distances neighbour_distances(const Point_index& index, std::size_t k);
+/// The same for the points [begin, end) of the index (a part of a shared
+/// run's share): entry i is point begin + i's.
+Neighbour_distances neighbour_distances(const Point_index& index, std::size_t k, std::size_t begin, std::size_t end);
 
 /// \brief Mean distance from each point to its nearest other point: the
 /// scale every data-relative default in mlsurf is measured in.

@@ -161,7 +161,15 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   // One search per point gives the spacing and, for the hole cap, the
   // winding number's areas.
   const std::size_t k = options.cap_holes ? internal::Winding_number::area_neighbours : 1;
-  const Neighbour_distances distances = neighbour_distances(state->input, k);
+  Neighbour_distances distances;
+  if (sharing && sharing->shared()) {  // each part its share of the searches
+    const std::size_t n = state->input.size();
+    const Neighbour_distances mine = neighbour_distances(state->input, k, sharing->first(n), sharing->end(n));
+    distances.nearest = sharing->gather_shares(mine.nearest, n);
+    distances.kth = sharing->gather_shares(mine.kth, n);
+  } else {
+    distances = neighbour_distances(state->input, k);
+  }
   stats.mean_spacing = mlsurf::mean_spacing(distances);
   state->stats = std::move(stats);
   state->h = options.radius.resolve(state->stats.mean_spacing, state->stats.diagonal);

@@ -2,12 +2,10 @@
 // without an index of every site (see State::sites_on_request).
 #include "mls_state.h"
 
-#include <mlsurf/error.h>
 #include <mlsurf/internal/offset_epsilons.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace mlsurf {
 
@@ -41,15 +39,9 @@ void Mls_implicit_function_3::State::make_sites_on_request(const std::vector<dou
   if (!point_sites()) {
     // Each part finds the ε of its share of the points (the bulk of the
     // constraints' cost), and every part gets all of them.
-    const std::size_t begin = n * std::size_t(sharing.part) / std::size_t(sharing.parts);
-    const std::size_t end = n * std::size_t(sharing.part + 1) / std::size_t(sharing.parts);
-    const std::vector<double> mine =
-        internal::offset_epsilons(input, normals, constraint_epsilon, options.max_halvings, begin, end);
-    const char* bytes = reinterpret_cast<const char*>(mine.data());
-    const std::vector<char> all = sharing.all_gather(std::vector<char>(bytes, bytes + mine.size() * sizeof(double)));
-    if (all.size() != n * sizeof(double)) throw Error("the parts' offsets came back with the wrong size");
-    epsilons.resize(n);
-    std::memcpy(epsilons.data(), all.data(), all.size());
+    epsilons = sharing.gather_shares(internal::offset_epsilons(input, normals, constraint_epsilon, options.max_halvings,
+                                                               sharing.first(n), sharing.end(n)),
+                                     n);
     first_site.resize(n + 1);
     first_site[0] = 0;
     own_dropped_offsets = 0;

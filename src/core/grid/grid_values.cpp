@@ -22,6 +22,15 @@ void Band_sharing::validate() const {
   if (parts > 1 && !all_gather) throw Error("a band shared between processes needs their all_gather exchange");
 }
 
+std::vector<double> Band_sharing::gather_shares(const std::vector<double>& mine, std::size_t n) const {
+  const char* bytes = reinterpret_cast<const char*>(mine.data());
+  const std::vector<char> all = all_gather(std::vector<char>(bytes, bytes + mine.size() * sizeof(double)));
+  if (all.size() != n * sizeof(double)) throw Error("the parts' shares came back with the wrong size");
+  std::vector<double> values(n);
+  std::memcpy(values.data(), all.data(), all.size());
+  return values;
+}
+
 void Grid_values::allocate(std::vector<std::uint64_t> keys) { allocate(std::move(keys), {}); }
 
 void Grid_values::allocate(std::vector<std::uint64_t> keys, const std::vector<std::pair<std::uint64_t, float>>& uniform) {

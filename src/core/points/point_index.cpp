@@ -105,8 +105,12 @@ void Point_index::within_radius(const Point& q, double r, std::vector<std::size_
 }
 
 Neighbour_distances neighbour_distances(const Point_index& index, std::size_t k) {
-  const std::ptrdiff_t n = std::ptrdiff_t(index.size());
-  Neighbour_distances d{std::vector<double>(index.size(), 0.0), std::vector<double>(index.size(), 0.0)};
+  return neighbour_distances(index, k, 0, index.size());
+}
+
+Neighbour_distances neighbour_distances(const Point_index& index, std::size_t k, std::size_t begin, std::size_t end) {
+  const std::ptrdiff_t n = std::ptrdiff_t(end - begin);
+  Neighbour_distances d{std::vector<double>(end - begin, 0.0), std::vector<double>(end - begin, 0.0)};
   // The nearest nonzero distance looks at the point and its 7 nearest others:
   // two first, as most points have no duplicate (an 8-neighbour search for
   // every point was a fifth of the fit), or the first 8 of a larger search.
@@ -117,8 +121,8 @@ Neighbour_distances neighbour_distances(const Point_index& index, std::size_t k)
     std::vector<std::size_t> nn;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t s = 0; s < n; ++s) {
-      const std::size_t i = std::size_t(s);
-      const Point& p = index.point(i);
+      const std::size_t i = std::size_t(s);  // of the range; point begin + i
+      const Point& p = index.point(begin + i);
       auto distance_to = [&](std::size_t j) { return std::sqrt(CGAL::squared_distance(p, index.point(j))); };
       index.k_nearest(p, searched, nn);  // the point itself first, or one of its duplicates
       d.kth[i] = distance_to(nn.back());
