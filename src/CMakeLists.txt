@@ -14,7 +14,7 @@ add_library(mlsurf
   core/fit/zero_set_projection.cpp core/fit/sites_on_request.cpp
   core/grid/grid.cpp core/grid/grid_values.cpp core/grid/narrow_band.cpp core/grid/far_field_pockets.cpp
   core/mesh/marching_cubes.cpp core/mesh/mesh_topology.cpp core/mesh/post_process.cpp core/mesh/small_handles.cpp
-  core/pipeline/reconstruct.cpp core/pipeline/poisson.cpp core/pipeline/peak_memory.cpp
+  core/pipeline/reconstruct.cpp core/pipeline/poisson.cpp core/pipeline/peak_memory.cpp core/pipeline/band_sharing.cpp
   core/evaluation/metrics.cpp core/evaluation/mesh_sampling.cpp
   core/synthetic/shapes.cpp core/synthetic/virtual_scan.cpp
   core/projection/projection_options.cpp core/projection/mls_projection.cpp core/projection/point_set_projection.cpp

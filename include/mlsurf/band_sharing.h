@@ -6,25 +6,27 @@
 
 namespace mlsurf {
 
-/// \brief Splits the evaluation of the band between `parts` processes that
-/// each run the same reconstruction on the same input: every process fills
-/// the bricks of its part, then all exchange what they filled, so each ends
-/// with the whole band, and with the same mesh as one process alone, vertex
-/// for vertex.
+/// \brief Splits a reconstruction between `parts` processes that each run
+/// it on the same input, so that each ends with the same mesh as one process
+/// alone, vertex for vertex.
+///
+/// - The searches per point (the offsets' ε, the spacing's neighbour
+///   distances) are split into equal shares of the points and exchanged.
+/// - The band's bricks are split into runs of equal brick counts in Morton
+///   order. Each part indexes the sites near its own run
+///   (Mls_implicit_function_3::sites_near()), fills its bricks, and the
+///   bricks are exchanged. The last pass, which evaluates the interpolated
+///   nodes beside a sign change, runs in the same rounds as in one process:
+///   every part finds the nodes of every brick, evaluates those of its own
+///   bricks, and the values are exchanged.
 ///
 /// Why this is exact: a brick's values are its own decisions (which nodes
 /// it evaluates, which it interpolates), and f gives a node the same value
-/// whichever process evaluates it, so a brick filled by another process is
-/// the brick this one would have filled. The parts are runs of the band's
-/// bricks in Morton order, of equal brick counts. The last pass, which
-/// evaluates the interpolated nodes beside a sign change, runs in the same
-/// rounds as in one process: every process finds the nodes of every brick,
-/// evaluates those of its own bricks, and the values are exchanged.
+/// whichever process evaluates it, its sites summed in the same order.
 ///
-/// The rest of the run (the fit, the band's layout, the far field, marching
-/// cubes, the topology) is repeated by every process: the evaluation is the
-/// stage that grows with the resolution, and what is shared is its time,
-/// not yet its memory.
+/// The rest of the run (the screens, the fit's trees and scalars, the
+/// band's layout, the far field, marching cubes, the topology) is repeated
+/// by every process on the whole input.
 struct Band_sharing {
   int part = 0;   ///< this process's part, 0 .. parts − 1
   int parts = 1;  ///< 1: not shared

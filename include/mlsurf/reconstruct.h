@@ -87,8 +87,8 @@ struct Reconstruction_options {
   bool keep_grid = false;
   int threads = 0;     ///< worker threads of every stage, the function's construction too (0: all cores); the result does not depend on them
   bool dense = false;  ///< evaluate every grid node exactly (reference mode; memory ∝ R³)
-  /// The band's evaluation shared with other processes that run the same
-  /// reconstruction on the same input (mlsurf-mpi): see Band_sharing.
+  /// The run shared with other processes that run the same reconstruction
+  /// on the same input (mlsurf-mpi): see Band_sharing.
   Band_sharing band_sharing;
   Progress progress;
 

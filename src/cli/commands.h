@@ -17,7 +17,7 @@ namespace mlsurf::cli {
 int info_command(int argc, char** argv);
 /// What one process of a distributed run (mlsurf-mpi) changes in reconstruct.
 struct Process_role {
-  Band_sharing sharing;  ///< its part of the band's evaluation
+  Band_sharing sharing;  ///< its part of the run
   bool writes = true;    ///< writes the outputs and prints: the one process of a run that does
   /// Called by every process once its arguments and input are read, before
   /// the first exchange.

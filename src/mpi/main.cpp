@@ -106,8 +106,10 @@ int main(int argc, char** argv) {
   role.sharing.part = rank, role.sharing.parts = ranks;
   if (ranks > 1) role.sharing.all_gather = [&](const std::vector<char>& mine) { return exchange.all_gather(mine); };
   role.writes = rank == 0;
+  bool reconstructed = false;  // else --help
   unsigned long long sites = 0, all_sites = 0;  // this rank's indexed sites, and the fit's
   role.finished = [&](const mlsurf::Reconstruction_report& report) {
+    reconstructed = true;
     sites = report.part_sites ? report.part_sites : report.constraints;
     all_sites = report.constraints;
   };
@@ -145,7 +147,7 @@ int main(int argc, char** argv) {
     // Past the agreement, the other ranks may wait in an exchange this one will never join.
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
-  if (has_argument(argc - 2, argv + 2, "--help")) {
+  if (!reconstructed) {
     MPI_Finalize();
     return code;
   }

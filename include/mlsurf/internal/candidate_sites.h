@@ -51,20 +51,27 @@ struct Candidate_sites {
   /// `cells`' and whose normals index `normals`.
   void assign(const Site_array& sites, const Cell_index& cells, const std::vector<Vector>& normals,
               const std::vector<std::size_t>& indices) {
-    count = indices.size();
-    const std::size_t n = padded();
-    for (std::vector<double>* a : {&x, &y, &z, &support2, &d, &h, &inv_h, &nx, &ny, &nz}) a->resize(n);
+    resize(indices.size());
     for (std::size_t q = 0; q < count; ++q) {
       const std::size_t i = indices[q];
-      const Point& p = cells.point(i);
-      const double radius = sites.h(i);
-      x[q] = p.x(), y[q] = p.y(), z[q] = p.z(), d[q] = sites.d[i];
-      h[q] = radius, inv_h[q] = 1 / radius, support2[q] = (radius * sites.support_factor) * (radius * sites.support_factor);
-      const std::uint32_t from = sites.normal_of[i];
-      const Vector nv = from == Site_array::no_normal ? Vector(0, 0, 0) : normals[from];
-      nx[q] = nv.x(), ny[q] = nv.y(), nz[q] = nv.z();
+      put(q, cells.point(i), sites.d[i], sites.h(i), sites.support_factor, sites.normal_of[i], normals);
     }
     pad();
+  }
+
+  /// Room for `n` candidates (then put() each, and pad()).
+  void resize(std::size_t n) {
+    count = n;
+    for (std::vector<double>* a : {&x, &y, &z, &support2, &d, &h, &inv_h, &nx, &ny, &nz}) a->resize(padded());
+  }
+  /// Candidate q: a site at p of value `value`, weight radius `radius`, and
+  /// the normal normals[normal_of] (none: Site_array::no_normal).
+  void put(std::size_t q, const Point& p, double value, double radius, double support_factor, std::uint32_t normal_of,
+           const std::vector<Vector>& normals) {
+    x[q] = p.x(), y[q] = p.y(), z[q] = p.z(), d[q] = value;
+    h[q] = radius, inv_h[q] = 1 / radius, support2[q] = (radius * support_factor) * (radius * support_factor);
+    const Vector nv = normal_of == Site_array::no_normal ? Vector(0, 0, 0) : normals[normal_of];
+    nx[q] = nv.x(), ny[q] = nv.y(), nz[q] = nv.z();
   }
 
   /// Fills the entries from count to padded() with sites never in support.

@@ -7,18 +7,6 @@
 
 namespace mlsurf::internal {
 
-/// \brief The sites sorted into cubic cells, row by row: a row is the cells
-/// of one (y, z) pair, rows in increasing z·ny + y, the points of a row in
-/// increasing x cell. The index renumbers the points in that order
-/// (order()), so a query that walks its rows in increasing order reports
-/// them in increasing index with no sort.
-///
-/// Why not CGAL's kd-tree, which answers the other queries: the fits sum
-/// their sites in index order, so every query's result had to be sorted, and
-/// the sort took as long as the tree's search; and the tree over the 3N
-/// constraint sites of a 1M-point cloud took a second to build, where this
-/// is a counting sort. With cells of half the support, a support query
-/// tests the points of 5 × 5 rows, each a short contiguous run in memory.
 /// The cells a Cell_index sorts into: an origin, a side and the counts of
 /// cells along each axis. Indexes of parts of one point set that share the
 /// whole set's lattice (Cell_index(points, lattice)) order the points they
@@ -34,6 +22,18 @@ struct Cell_lattice {
   int cell_of(double x, int axis) const;
 };
 
+/// \brief The sites sorted into cubic cells, row by row: a row is the cells
+/// of one (y, z) pair, rows in increasing z·ny + y, the points of a row in
+/// increasing x cell. The index renumbers the points in that order
+/// (order()), so a query that walks its rows in increasing order reports
+/// them in increasing index with no sort.
+///
+/// Why not CGAL's kd-tree, which answers the other queries: the fits sum
+/// their sites in index order, so every query's result had to be sorted, and
+/// the sort took as long as the tree's search; and the tree over the 3N
+/// constraint sites of a 1M-point cloud took a second to build, where this
+/// is a counting sort. With cells of half the support, a support query
+/// tests the points of 5 × 5 rows, each a short contiguous run in memory.
 class Cell_index {
  public:
   /// \param cell the cells' side (made coarser where the row table would

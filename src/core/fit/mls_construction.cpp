@@ -202,7 +202,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
                           method != Method::rbf && method != Method::csrbf && method != Method::mpu;
   if (on_request) {
     state->make_sites_on_request(point_radius, factor, *sharing);
-  } else if (state->options.method == Mls_options::Method::constraint) {
+  } else if (method == Method::constraint) {
     if (given) {
       const Constraint_set& set = *given;
       if (set.values.size() != set.size() || set.sources.size() != set.size() || set.size() == 0)

@@ -96,17 +96,10 @@ void Mls_implicit_function_3::State::made_candidates_within(const Point& centre,
     }
   }
   std::sort(made.begin(), made.end());
-  out.count = made.size();
-  const std::size_t n = out.padded();
-  for (std::vector<double>* a : {&out.x, &out.y, &out.z, &out.support2, &out.d, &out.h, &out.inv_h, &out.nx, &out.ny, &out.nz})
-    a->resize(n);
-  for (std::size_t q = 0; q < made.size(); ++q) {  // as Candidate_sites::assign() fills them
+  out.resize(made.size());
+  for (std::size_t q = 0; q < made.size(); ++q) {
     const Made_site& m = made[q];
-    out.x[q] = m.at.x(), out.y[q] = m.at.y(), out.z[q] = m.at.z(), out.d[q] = m.d;
-    out.h[q] = m.h, out.inv_h[q] = 1 / m.h;
-    out.support2[q] = (m.h * sites.support_factor) * (m.h * sites.support_factor);
-    const Vector nv = m.normal_of == Site_array::no_normal ? Vector(0, 0, 0) : normals[m.normal_of];
-    out.nx[q] = nv.x(), out.ny[q] = nv.y(), out.nz[q] = nv.z();
+    out.put(q, m.at, m.d, m.h, sites.support_factor, m.normal_of, normals);
   }
   out.pad();
 }

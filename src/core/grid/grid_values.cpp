@@ -1,4 +1,3 @@
-#include <mlsurf/band_sharing.h>
 #include <mlsurf/error.h>
 #include <mlsurf/internal/grid_values.h>
 
@@ -9,27 +8,10 @@
 #include <utility>
 #include <cmath>
 #include <limits>
-#include <string>
 
 #include <mlsurf/internal/threads.h>
 
 namespace mlsurf {
-
-void Band_sharing::validate() const {
-  if (parts < 1 || part < 0 || part >= parts)
-    throw Error("a band sharing needs parts >= 1 and its part in 0 .. parts - 1 (got part " + std::to_string(part) +
-                " of " + std::to_string(parts) + ")");
-  if (parts > 1 && !all_gather) throw Error("a band shared between processes needs their all_gather exchange");
-}
-
-std::vector<double> Band_sharing::gather_shares(const std::vector<double>& mine, std::size_t n) const {
-  const char* bytes = reinterpret_cast<const char*>(mine.data());
-  const std::vector<char> all = all_gather(std::vector<char>(bytes, bytes + mine.size() * sizeof(double)));
-  if (all.size() != n * sizeof(double)) throw Error("the parts' shares came back with the wrong size");
-  std::vector<double> values(n);
-  std::memcpy(values.data(), all.data(), all.size());
-  return values;
-}
 
 void Grid_values::allocate(std::vector<std::uint64_t> keys) { allocate(std::move(keys), {}); }
 
@@ -732,10 +714,6 @@ std::size_t evaluate_unsafe_nodes(Grid_values& values, const std::vector<std::si
   return evaluated;
 }
 
-}  // namespace
-
-namespace {
-
 // The allocated bricks of `keys` (all when empty), in the order they are
 // filled: +1 neighbours first (see Shared_nodes).
 std::vector<std::size_t> fill_order(const Grid_values& values, const std::vector<std::uint64_t>& keys) {
@@ -762,7 +740,7 @@ std::vector<std::size_t> part_slots(const Grid_values& values, const std::vector
   const std::vector<int> part_of = band_parts(values, slots, sharing.parts);
   std::vector<std::size_t> mine;
   for (std::size_t q = 0; q < slots.size(); ++q)
-    if (part_of[q] == sharing.part) mine.push_back(slots[q]);
+    if (own(sharing, part_of, q)) mine.push_back(slots[q]);
   return mine;
 }
 
