@@ -52,7 +52,7 @@ find_package(GTest REQUIRED)
 add_executable(test_io_sanitized ${mlsurf_root}/test/test_io.cpp ${mlsurf_root}/test/test_support.cpp
                ${mlsurf_root}/src/io/write_files.cpp ${mlsurf_root}/src/io/write_grid.cpp
                ${mlsurf_root}/src/io/unfinished_outputs.cpp ${mlsurf_root}/src/core/synthetic/shapes.cpp
-               ${mlsurf_root}/src/core/grid/grid_values.cpp
+               ${mlsurf_root}/src/core/grid/grid_values.cpp ${mlsurf_root}/src/core/pipeline/band_sharing.cpp
                $<TARGET_OBJECTS:mlsurf_fuzz_readers>)
 set(plain_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 target_include_directories(test_io_sanitized PRIVATE ${mlsurf_root}/include ${mlsurf_root}/src)
