@@ -119,15 +119,18 @@ void BM_stray_normals(benchmark::State& state) {
 }
 BENCHMARK(BM_stray_normals)->ArgsProduct({{0, 1}, {100000, 1000000}})->Unit(benchmark::kMillisecond);
 
-// Normal estimation with each orientation (0 the spanning tree, 1 WNNC, 2
-// the default, which keeps the tree's normals on these dense samples) on
-// torus samples of 10k, 100k and 1M points: WNNC's growth with N.
+// Normal estimation (args: configuration, points): 0 the spanning tree, 1
+// WNNC, 2 the default (on these dense samples the tree, of jet normals), 3
+// the default with PCA normals; on torus samples of 10k, 100k and 1M points:
+// WNNC's growth with N, and what the jet costs.
 void BM_estimate_normals(benchmark::State& state) {
   const Point_cloud cloud = sample_shape(*make_torus(), {std::size_t(state.range(1)), 1});
   Normal_estimation_options options;
   using Orientation = Normal_estimation_options::Orientation;
-  constexpr Orientation orientations[] = {Orientation::mst, Orientation::wnnc, Orientation::automatic};
+  constexpr Orientation orientations[] = {Orientation::mst, Orientation::wnnc, Orientation::automatic,
+                                          Orientation::automatic};
   options.orientation = orientations[state.range(0)];
+  if (state.range(0) == 3) options.method = Normal_estimation_options::Method::pca;
   for (auto _ : state) {
     Point_cloud copy = cloud;
     estimate_normals(copy, options);
@@ -136,7 +139,7 @@ void BM_estimate_normals(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(1));
 }
 BENCHMARK(BM_estimate_normals)
-    ->ArgsProduct({{0, 1, 2}, {10000, 100000, 1000000}})
+    ->ArgsProduct({{0, 1, 2, 3}, {10000, 100000, 1000000}})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

@@ -1,6 +1,7 @@
 // Normal estimation and orientation against known normals.
 #include <mlsurf/error.h>
 #include <mlsurf/io.h>
+#include <mlsurf/mesh_sampling.h>
 #include <mlsurf/normals.h>
 #include <mlsurf/orient_normals.h>
 #include <mlsurf/shapes.h>
@@ -12,6 +13,8 @@
 
 #include <algorithm>
 #include <cmath>
+
+#include <omp.h>
 
 using namespace mlsurf;
 
@@ -39,6 +42,7 @@ TEST(Normals, PcaWithinTwoDegreesOnCleanSamples) {
     Point_cloud cloud = sample_shape(*shape, {20000, 41});
     const std::vector<Vector> truth = cloud.normals;
     Normal_estimation_options o;
+    o.method = Normal_estimation_options::Method::pca;
     o.orientation = Normal_estimation_options::Orientation::none;
     estimate_normals(cloud, o);
     // Within 2° on average and for 90% of the points; the tail is where 12
@@ -164,6 +168,69 @@ TEST(Normals, JetEstimatesAndComparisonStatistics) {
   EXPECT_LT(c.mean, 1.0);
   EXPECT_LE(c.median, c.p95);
   EXPECT_EQ(c.flipped_fraction, 0.0);
+}
+
+// Method::automatic: the jet's normals on clean input (nearer the truth than
+// PCA's, and the same on one thread), with the default orientation as with
+// the tree alone; PCA's on noisy input. Bit for bit, and the report says
+// which.
+TEST(Normals, AutomaticEstimatorIsTheJetOnCleanInputAndPcaOnNoisy) {
+  using Method = Normal_estimation_options::Method;
+  Sample_options noisy_sample;
+  noisy_sample.count = 20000;
+  noisy_sample.seed = 45;
+  noisy_sample.noise = 0.005;
+  for (const Sample_options& sample : {Sample_options{20000, 45}, noisy_sample}) {
+    const Point_cloud input = sample_shape(*make_torus(), sample);
+    const Method expected = sample.noise > 0 ? Method::pca : Method::jet;
+    Point_cloud automatic = input, by_tree = input, explicit_estimator = input;
+    EXPECT_EQ(estimate_normals(automatic).method, expected) << sample.noise;
+    EXPECT_EQ(estimate_normals(by_tree, tree_options()).method, expected);
+    Normal_estimation_options o = tree_options();
+    o.method = expected;
+    EXPECT_EQ(estimate_normals(explicit_estimator, o).method, expected);
+    EXPECT_EQ(automatic.normals, explicit_estimator.normals) << sample.noise;
+    EXPECT_EQ(by_tree.normals, explicit_estimator.normals) << sample.noise;
+    EXPECT_EQ(compare_normals(automatic.normals, input.normals).flipped_fraction, 0.0);
+    if (expected == Method::jet) {
+      Point_cloud one_thread = input;  // each point's fit is its own
+      const int threads = omp_get_max_threads();
+      omp_set_num_threads(1);
+      estimate_normals(one_thread);
+      omp_set_num_threads(threads);
+      EXPECT_EQ(one_thread.normals, automatic.normals);
+      Point_cloud by_pca = input;
+      o.method = Method::pca;
+      estimate_normals(by_pca, o);
+      EXPECT_LT(compare_normals(automatic.normals, input.normals).mean,
+                0.5 * compare_normals(by_pca.normals, input.normals).mean);
+    }
+  }
+}
+
+// daratech's thin plates: the tree of PCA normals flips 0.10% of a 50k
+// sample, the jet's own tree 0.05%, leaving fewer than half as many doubtful
+// points, so the default takes the jet's tree; horse.off's jet tree turns a
+// patch of the tail, and the default keeps the PCA tree's signs there.
+TEST(Normals, AutomaticEstimatorTakesTheJetsTreeOnlyWhereItIsSurer) {
+  MLSURF_REQUIRE_DATA(daratech, "meshes/daratech.off");
+  MLSURF_REQUIRE_DATA(horse, "assignment/horse.off");
+  Mesh_sample_options sample;
+  sample.count = 50000;
+  const Point_cloud plates = sample_mesh(read_mesh(daratech), sample);
+  Point_cloud automatic = plates, by_pca = plates;
+  EXPECT_EQ(estimate_normals(automatic).method, Normal_estimation_options::Method::jet);
+  Normal_estimation_options pca;
+  pca.method = Normal_estimation_options::Method::pca;
+  estimate_normals(by_pca, pca);
+  EXPECT_LT(compare_normals(automatic.normals, plates.normals).flipped_fraction, 0.0006);
+  EXPECT_GT(compare_normals(by_pca.normals, plates.normals).flipped_fraction, 0.0008);
+
+  const Point_cloud file = read_points(horse);
+  Point_cloud horse_automatic = file, horse_pca = file;
+  estimate_normals(horse_automatic);
+  estimate_normals(horse_pca, pca);
+  for (std::size_t i = 0; i < file.size(); ++i) ASSERT_GE(horse_pca.normals[i] * horse_automatic.normals[i], 0) << i;
 }
 
 TEST(Normals, BadInput) {

@@ -12,7 +12,20 @@ namespace mlsurf {
 struct Normal_estimation_options {
   enum class Method {
     pca,  ///< smallest eigenvector of the k-neighbour covariance (CGAL::pca_estimate_normals)
-    jet   ///< normal of a local quadric jet fit (CGAL::jet_estimate_normals): steadier on curved, noisy data
+    /// Normal of a quadric fitted to the k nearest (CGAL::Monge_via_jet_fitting,
+    /// as CGAL::jet_estimate_normals, but in parallel and with the point
+    /// itself as the fit's origin): follows curved patches and creases.
+    jet,
+    /// The jet where auto_k() is 12 (no noise, or noise well within the
+    /// spacing) and k ≥ 12; PCA elsewhere, whose wider neighbourhoods
+    /// average the noise. The jet follows creases and thin plates more
+    /// closely (a 50k sample of daratech: 3.7° from the mesh's normals on
+    /// average against 5.1°). With Orientation::automatic the signs are
+    /// those of the tree of PCA normals, unless the tree of the jet's leaves
+    /// fewer than half as many doubtful points (that daratech sample: 0.05%
+    /// flipped against 0.10%); the choice of WNNC reads the PCA tree too, as
+    /// measured (doc/normals.md).
+    automatic
   };
   enum class Orientation {
     /// Propagate along a minimum spanning tree of the k-neighbour graph whose
@@ -44,7 +57,7 @@ struct Normal_estimation_options {
     /// noisy or misregistered input, where the tree is kept (doc/normals.md).
     automatic
   };
-  Method method = Method::pca;
+  Method method = Method::automatic;
   Orientation orientation = Orientation::automatic;
   static constexpr double auto_low_confidence = 0.25;
   static constexpr double auto_low_share = 0.002;
@@ -80,6 +93,9 @@ struct Normal_estimation_report {
   std::size_t unoriented = 0;
   std::size_t components = 0;  ///< of the neighbour graph (Orientation::mst)
   int k = 0;                   ///< the neighbour count used (options.k, or auto_k() for 0; 0 for wnnc)
+  /// The estimator whose directions the normals have: the options', or what
+  /// Method::automatic chose (pca or jet); unused for wnnc.
+  Normal_estimation_options::Method method = Normal_estimation_options::Method::pca;
   /// The orientation used: the options', or what Orientation::automatic chose.
   Normal_estimation_options::Orientation orientation = Normal_estimation_options::Orientation::mst;
 };

@@ -207,7 +207,7 @@ int compare_command(int argc, char** argv) {
   }
   const std::vector<std::string> methods = parse_methods(args.get("--methods", "auto,poisson"));
   const Run_parameters parameters = parse_run_parameters(args);
-  const Reconstruction_options& base = parameters.reconstruction;
+  const Reconstruction_options base = parameters.reconstruction_for(parameters.estimate_normals);
   Metric_options metric_options;
   const int samples = args.get_int("--samples", int(metric_options.samples));
   if (samples < 100) throw Error("--samples must be at least 100");
@@ -246,7 +246,6 @@ int compare_command(int argc, char** argv) {
       } else {
         Reconstruction_options options = base;
         options.mls.method = Mls_options::parse_method(method);
-        options.replace_stray_normals &= !parameters.estimate_normals;  // estimated normals are no view's
         result = reconstruct_surface(input.cloud, options);
       }
       run.report = result.report;

@@ -72,8 +72,9 @@ int normals_command(int argc, char** argv) {
   const Normal_estimation_report report = estimate_normals(input.cloud, options);
   bar.finish();
   write_points(output, input.cloud.points, input.cloud.normals);
-  std::printf("%zu normals estimated -> %s (oriented by %s)", report.points, output.c_str(),
-              Normal_estimation_options::orientation_name(report.orientation));
+  std::printf("%zu normals estimated -> %s (", report.points, output.c_str());
+  if (report.k) std::printf("%s, k = %d, ", Normal_estimation_options::method_name(report.method), report.k);
+  std::printf("oriented by %s)", Normal_estimation_options::orientation_name(report.orientation));
   if (report.unoriented) std::printf(" (%zu left unoriented)", report.unoriented);
   std::printf("\n");
   if (args.has("--compare")) {

@@ -134,7 +134,7 @@ int reconstruct_command(int argc, char** argv, const Process_role& role) {
   if (!is_mesh_path(output)) throw Error(output + ": unknown mesh format; use .ply, .off or .obj");
   const Run_parameters parameters = parse_run_parameters(args);  // validated for poisson too: no silent typos
   const bool poisson = parameters.poisson;
-  Reconstruction_options options = parameters.reconstruction;
+  Reconstruction_options options = parameters.reconstruction_for(parameters.estimate_normals);
   options.keep_function = args.has("--save-constraints") || args.has("--save-grid");
   options.keep_grid = args.has("--save-grid");
   // Impossible combinations fail before any work, and before a mesh is written.
@@ -170,9 +170,10 @@ int reconstruct_command(int argc, char** argv, const Process_role& role) {
     normal_options.progress = [&](double fraction) { return bar.update("normals", fraction); };
     const Normal_estimation_report report = estimate_normals(input.cloud, normal_options);
     bar.finish();
-    options.replace_stray_normals = false;  // fitted to the merged points: none is a view's
     if (!quiet) {
-      const std::string how = report.k ? "k = " + std::to_string(report.k) : "winding-number consistency";
+      const std::string how = report.k ? std::string(Normal_estimation_options::method_name(report.method)) +
+                                             ", k = " + std::to_string(report.k)
+                                       : "winding-number consistency";
       std::printf("normals:     %zu estimated (%s, oriented by %s)\n", report.points, how.c_str(),
                   Normal_estimation_options::orientation_name(report.orientation));
     }

@@ -16,6 +16,12 @@ std::string Run_parameters::method_label() const {
   return poisson ? "poisson" : Mls_options::method_name(reconstruction.mls.method);
 }
 
+Reconstruction_options Run_parameters::reconstruction_for(bool normals_estimated) const {
+  Reconstruction_options options = reconstruction;
+  options.replace_stray_normals &= !normals_estimated;
+  return options;
+}
+
 void Run_parameters::set_method(const std::string& label) {
   poisson = label == "poisson";
   if (!poisson) reconstruction.mls.method = Mls_options::parse_method(label);
@@ -355,7 +361,7 @@ const std::vector<Run_option> table = {
      "or untrusted ones)",
      Stage::normals, [](const Arguments& a, const char* f, Run_parameters& p) { p.estimate_normals = a.has(f); },
      [](const Run_parameters& p) { return yes_no(p.estimate_normals); }},
-    {"--normal-method", "M", "normals", "pca (default) or jet (local quadric fit)", Stage::normals,
+    {"--normal-method", "M", "normals", "auto (default: the jet where 12 neighbours\nsuffice, pca where the noise needs more), pca\nor jet (local quadric fit)", Stage::normals,
      [](const Arguments& a, const char* f, Run_parameters& p) {
        if (a.has(f)) p.normals.method = Normal_estimation_options::parse_method(a.get(f));
      },

@@ -25,6 +25,10 @@ struct Run_parameters {
   bool estimate_normals = false;
   Normal_estimation_options normals;
 
+  /// `reconstruction` for a cloud whose normals were estimated or read.
+  /// Estimated normals are fitted to the merged points, so none is a scan
+  /// view's stray: the stray-normal screen runs on a file's normals only.
+  Reconstruction_options reconstruction_for(bool normals_estimated) const;
   /// The label the panel and reports show: "constraint", ..., "poisson".
   std::string method_label() const;
   /// Sets the method from a label; \throws Error on an unknown one.

@@ -62,8 +62,8 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
         }
       } else if (stage == Stage::fit) {
         auto cleaned = std::make_shared<Point_cloud>();
-        Reconstruction_options cleaning = options;
-        cleaning.replace_stray_normals &= !estimated_normals_;
+        Reconstruction_options cleaning = parameters.reconstruction_for(estimated_normals_);
+        cleaning.progress = progress;
         const Point_cloud& fitted = clean_stage(*current_.cloud, cleaning, report_, *cleaned);
         fitted_cloud_ = &fitted == cleaned.get() ? std::shared_ptr<const Point_cloud>(std::move(cleaned)) : current_.cloud;
         current_.function = fit_stage(*fitted_cloud_, options, report_);

@@ -355,7 +355,7 @@ class Viewer_app {
     if (ImGui::Combo("source", &source, "file\0estimated\0")) parameters_.estimate_normals = source == 1;
     Normal_estimation_options& n = parameters_.normals;
     int estimator = int(n.method);
-    if (ImGui::Combo("estimator", &estimator, "pca\0jet\0")) n.method = Normal_estimation_options::Method(estimator);
+    if (ImGui::Combo("estimator", &estimator, "pca\0jet\0auto\0")) n.method = Normal_estimation_options::Method(estimator);
     // The orientations that need nothing but the points (viewpoint and
     // reference ones are the command line's: --orient).
     using Orientation = Normal_estimation_options::Orientation;

@@ -6,7 +6,7 @@
 #include <mlsurf/point_index.h>
 #include <mlsurf/scale_estimation.h>
 
-#include <CGAL/jet_estimate_normals.h>
+#include <CGAL/Monge_via_jet_fitting.h>
 #include <CGAL/mst_orient_normals.h>
 #include <CGAL/pca_estimate_normals.h>
 #include <CGAL/property_map.h>
@@ -14,7 +14,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <tuple>
+#include <utility>
 
 #include "tree_orientation.h"
 
@@ -29,9 +31,11 @@ int Normal_estimation_options::auto_k(const std::vector<Point>& points) { return
 
 namespace {
 
+constexpr int clean_k = 12;
+
 // auto_k() from a noise estimate already made on `index`.
 int automatic_k(const Point_index& index, const Noise_estimate& noise) {
-  constexpr int clean_k = 12, largest_k = 192;
+  constexpr int largest_k = 192;
   if (!noise.is_noise()) return clean_k;
   const double sigma_in_spacings = noise.sigma / mean_spacing(index);
   const double k = 25 * 3.14159265358979323846 * sigma_in_spacings * sigma_in_spacings;
@@ -51,16 +55,16 @@ namespace {
 constexpr double wnnc_width_min = 0.5, wnnc_width_max = 4.0;
 constexpr int wnnc_iterations = 20;
 
-constexpr const char* estimator_names[] = {"pca", "jet"};  // in Method's order
+constexpr const char* estimator_names[] = {"pca", "jet", "auto"};  // in Method's order
 constexpr const char* orientation_names[] = {"mst",       "cgal-mst", "wnnc", "viewpoint",
                                             "reference", "none",     "auto"};  // Orientation's order
 
 }  // namespace
 
 Normal_estimation_options::Method Normal_estimation_options::parse_method(const std::string& name) {
-  for (int m = 0; m < 2; ++m)
+  for (int m = 0; m < 3; ++m)
     if (name == estimator_names[m]) return Method(m);
-  throw Error("unknown normal estimator '" + name + "'; use pca or jet");
+  throw Error("unknown normal estimator '" + name + "'; use auto, pca or jet");
 }
 
 const char* Normal_estimation_options::method_name(Method method) { return estimator_names[int(method)]; }
@@ -88,11 +92,61 @@ double low_confidence_share(const Point_cloud& cloud) {
   return double(low) / double(confidence.size());
 }
 
+// The jet's unit normals, in parallel: CGAL's jet_estimate_normals fits the
+// same quadric (degree 2, Monge degree 1) to the same k nearest (the point
+// among them), but runs in one thread without TBB, and the jet costs about
+// ten times the plane. Each point's fit is its own, so the normals do not
+// depend on the thread count.
+std::vector<Vector> jet_directions(const std::vector<Point>& points, unsigned k) {
+  using Fitting = CGAL::Monge_via_jet_fitting<Epick>;
+  constexpr unsigned degree = 2, monge_degree = 1;
+  const Point_index index(points);
+  std::vector<Vector> normals(points.size());
+#pragma omp parallel
+  {
+    std::vector<std::size_t> near;
+    std::vector<Point> neighbourhood;
+#pragma omp for schedule(dynamic, 1024)
+    for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(points.size()); ++i) {
+      index.k_nearest(points[std::size_t(i)], k, near);
+      neighbourhood.clear();
+      for (std::size_t j : near) neighbourhood.push_back(points[j]);
+      Fitting fitting;
+      normals[std::size_t(i)] = fitting(neighbourhood.begin(), neighbourhood.end(), degree, monge_degree).normal_direction();
+    }
+  }
+  return normals;
+}
+
+// Unit normals of a local fit of each point's k neighbours, of any sign, in
+// the cloud's order.
+std::vector<Vector> fitted_directions(const std::vector<Point>& points, unsigned k,
+                                      Normal_estimation_options::Method method) {
+  if (method == Normal_estimation_options::Method::jet) return jet_directions(points, k);
+  using Item = std::pair<Point, Vector>;
+  std::vector<Item> items;
+  items.reserve(points.size());
+  for (const Point& p : points) items.emplace_back(p, CGAL::NULL_VECTOR);
+  const auto parameters = CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Item>())
+                              .normal_map(CGAL::Second_of_pair_property_map<Item>());
+  CGAL::pca_estimate_normals<CGAL::Sequential_tag>(items, k, parameters);
+  std::vector<Vector> directions(points.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Vector& n = items[i].second;
+    const double length = std::sqrt(n.squared_length());
+    directions[i] = length > 0 ? n / length : Vector(0, 0, 1);
+  }
+  return directions;
+}
+
 // estimate_normals() after its checks, for every orientation but the
-// automatic one; `automatic_k` gives the k that options.k = 0 stands for.
+// automatic one; `automatic_k` gives the k that options.k = 0 stands for,
+// and tells Method::automatic whether the noise leaves 12 neighbours enough
+// for the jet.
 Normal_estimation_report estimate_and_orient(Point_cloud& cloud, const Normal_estimation_options& options,
                                              const std::function<int()>& automatic_k) {
   using Orientation = Normal_estimation_options::Orientation;
+  using Method = Normal_estimation_options::Method;
   Normal_estimation_report report;
   report.points = cloud.size();
   report.orientation = options.orientation;
@@ -111,34 +165,31 @@ Normal_estimation_report estimate_and_orient(Point_cloud& cloud, const Normal_es
 
   const unsigned k = unsigned(options.k > 0 ? options.k : std::min<int>(automatic_k(), int(cloud.size()) - 1));
   report.k = int(k);
+  // The jet's quadric needs more neighbours than a plane: no fewer than 12.
+  const bool jet = options.method == Method::jet ||
+                   (options.method == Method::automatic && k >= unsigned(clean_k) && automatic_k() == clean_k);
+  report.method = jet ? Method::jet : Method::pca;
   // The tree needs neighbours to connect the sheet, not to average noise:
   // past 24 an automatic k only adds edges (and time, and memory).
   const unsigned tree_k = options.k > 0 ? k : std::min(k, 24u);
-  // (point, normal, original index): the index survives MST's reordering.
-  using Item = std::tuple<Point, Vector, std::size_t>;
-  std::vector<Item> items;
-  items.reserve(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) items.emplace_back(cloud.points[i], CGAL::NULL_VECTOR, i);
-  const auto parameters = CGAL::parameters::point_map(CGAL::Nth_of_tuple_property_map<0, Item>())
-                              .normal_map(CGAL::Nth_of_tuple_property_map<1, Item>());
-  if (options.method == Normal_estimation_options::Method::pca)
-    CGAL::pca_estimate_normals<CGAL::Sequential_tag>(items, k, parameters);
-  else
-    CGAL::jet_estimate_normals<CGAL::Sequential_tag>(items, k, parameters);
+  std::vector<Vector> normals = fitted_directions(cloud.points, k, report.method);
 
   if (options.orientation == Orientation::cgal_mst) {
+    // (point, normal, original index): the index survives MST's reordering.
+    using Item = std::tuple<Point, Vector, std::size_t>;
+    std::vector<Item> items;
+    items.reserve(cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i) items.emplace_back(cloud.points[i], normals[i], i);
+    const auto parameters = CGAL::parameters::point_map(CGAL::Nth_of_tuple_property_map<0, Item>())
+                                .normal_map(CGAL::Nth_of_tuple_property_map<1, Item>());
     const auto unoriented = CGAL::mst_orient_normals(items, tree_k, parameters);
     report.unoriented = std::size_t(items.end() - unoriented);
+    for (const Item& item : items) normals[std::get<2>(item)] = std::get<1>(item);
   }
-  std::vector<Vector> normals(cloud.size());
-  for (const Item& item : items) {
-    const std::size_t i = std::get<2>(item);
-    Vector n = std::get<1>(item);
-    const double length = std::sqrt(n.squared_length());
-    n = length > 0 ? n / length : Vector(0, 0, 1);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    Vector& n = normals[i];
     if (options.orientation == Orientation::viewpoint && (options.viewpoint - cloud.points[i]) * n < 0) n = -n;
     if (options.orientation == Orientation::reference && cloud.normals[i] * n < 0) n = -n;
-    normals[i] = n;
   }
   if (options.orientation == Orientation::mst) report.components = internal::orient_along_tree(cloud.points, normals, int(tree_k));
   cloud.normals = std::move(normals);
@@ -146,25 +197,66 @@ Normal_estimation_report estimate_and_orient(Point_cloud& cloud, const Normal_es
   return report;
 }
 
+// An orientation replaces another only where it leaves fewer than half as
+// many points with a low orientation_confidence().
+constexpr double clearly_fewer_doubtful = 0.5;
+
+// Method::automatic where the jet fits, after the tree of PCA normals
+// `by_pca` (its `report`), which left `pca_share` doubtful points: the jet's
+// directions, oriented by their own tree where that leaves clearly fewer
+// doubtful points (a 50k sample of daratech, doc/normals.md), else given
+// by_pca's signs (horse.off: the jet's tree turns a patch of the tail).
+Normal_estimation_report jet_with_the_surer_signs(Point_cloud& cloud, Normal_estimation_options tree,
+                                                 const std::function<int()>& automatic_k,
+                                                 Normal_estimation_report report, std::vector<Vector> by_pca,
+                                                 double pca_share) {
+  tree.method = Normal_estimation_options::Method::jet;
+  report.method = tree.method;
+  if (pca_share > 0) {  // with no doubtful point left, no tree can be surer
+    estimate_and_orient(cloud, tree, automatic_k);
+    if (low_confidence_share(cloud) < clearly_fewer_doubtful * pca_share) return report;
+  } else {
+    cloud.normals = jet_directions(cloud.points, unsigned(report.k));
+  }
+  for (std::size_t i = 0; i < by_pca.size(); ++i)
+    if (cloud.normals[i] * by_pca[i] < 0) cloud.normals[i] = -cloud.normals[i];
+  return report;
+}
+
 // The tree, then WNNC where the tree leaves doubt (Orientation::automatic).
-// One noise estimate decides both the tree's k and whether WNNC may run.
+// One noise estimate decides the tree's k, whether WNNC may run and, for
+// Method::automatic, the estimator. Both choices read the tree of PCA
+// normals, on which WNNC's was measured: oriented along the jet's instead,
+// luigi.off leaves too few doubtful points to hand over (doc/normals.md).
 Normal_estimation_report orient_automatically(Point_cloud& cloud, const Normal_estimation_options& options) {
   using Orientation = Normal_estimation_options::Orientation;
+  using Method = Normal_estimation_options::Method;
   const Point_index index(cloud.points);
   const Noise_estimate noise = estimate_noise(index);
-  const auto k_from_noise = [&] { return automatic_k(index, noise); };
+  std::optional<int> k;  // made on first use, once
+  const auto k_from_noise = [&] {
+    if (!k) k = automatic_k(index, noise);
+    return *k;
+  };
   Normal_estimation_options tree = options;
   tree.orientation = Orientation::mst;
-  Normal_estimation_report report = estimate_and_orient(cloud, tree, k_from_noise);
-  if (noise.is_noise()) return report;
+  if (tree.method == Method::automatic) tree.method = Method::pca;
+  const Normal_estimation_report report = estimate_and_orient(cloud, tree, k_from_noise);
+  const bool jet_fits =
+      options.method == Method::automatic && report.k >= clean_k && k_from_noise() == clean_k;
+  if (noise.is_noise() && !jet_fits) return report;
   const double by_tree = low_confidence_share(cloud);
-  if (by_tree <= Normal_estimation_options::auto_low_share) return report;
+  const auto keep_tree = [&] {
+    return jet_fits ? jet_with_the_surer_signs(cloud, tree, k_from_noise, report, cloud.normals /* a copy */, by_tree)
+                    : report;
+  };
+  if (noise.is_noise() || by_tree <= Normal_estimation_options::auto_low_share) return keep_tree();
   Point_cloud global;
   global.points = cloud.points;
   Normal_estimation_options wnnc = options;
   wnnc.orientation = Orientation::wnnc;
   const Normal_estimation_report by_wnnc_report = estimate_and_orient(global, wnnc, k_from_noise);
-  if (2 * low_confidence_share(global) >= by_tree) return report;
+  if (low_confidence_share(global) >= clearly_fewer_doubtful * by_tree) return keep_tree();
   cloud.normals = std::move(global.normals);
   return by_wnnc_report;
 }
@@ -185,7 +277,11 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
     throw Error("orientation along reference normals needs a cloud that has normals");
 
   if (options.orientation == Orientation::automatic) return orient_automatically(cloud, options);
-  return estimate_and_orient(cloud, options, [&] { return Normal_estimation_options::auto_k(cloud.points); });
+  std::optional<int> k;  // auto_k(), made on first use, once
+  return estimate_and_orient(cloud, options, [&] {
+    if (!k) k = Normal_estimation_options::auto_k(cloud.points);
+    return *k;
+  });
 }
 
 Normal_comparison compare_normals(const std::vector<Vector>& estimated, const std::vector<Vector>& reference) {
