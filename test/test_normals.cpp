@@ -90,8 +90,9 @@ TEST(Normals, OrientsCgalEstimatesInPointSetProcessingStyle) {
 TEST(Normals, MstOrientsHoundOutwardExceptItsHead) {
   // Known gap: hound's thin parts (ears, lips, the mouth's inside), where the
   // voxel test cannot tell the sides apart, still defeat the spanning tree:
-  // 6.0% of all normals end up flipped (10.4% without the exterior seeds,
-  // CGAL's own MST 13.8%). The bound guards the gain; the goal is 0.
+  // 5.3% of the default estimator's (the jet's) normals end up flipped, 6.0%
+  // of PCA's (10.4% without the exterior seeds; CGAL's own MST 13.8%). The
+  // bound guards the gain; the goal is 0.
   MLSURF_REQUIRE_DATA(path, "assignment/hound.off");
   Point_cloud cloud = read_points(path);
   const std::vector<Vector> truth = cloud.normals;
