@@ -234,6 +234,20 @@ TEST(Normals, AutomaticEstimatorTakesTheJetsTreeOnlyWhereItIsSurer) {
   for (std::size_t i = 0; i < file.size(); ++i) ASSERT_GE(horse_pca.normals[i] * horse_automatic.normals[i], 0) << i;
 }
 
+// Twelve coincident neighbours leave the jet's quadric undetermined (CGAL's
+// fit crashes on them): those points take the plane's normal, and every
+// normal is a finite unit vector.
+TEST(Normals, JetTakesThePlaneWhereNeighboursCoincide) {
+  Point_cloud cloud = sample_shape(*make_sphere(), {2000, 47});
+  const std::size_t distinct = cloud.size();
+  for (std::size_t i = 0; i < 100; ++i)
+    for (int copy = 0; copy < 13; ++copy) cloud.points.push_back(cloud.points[i]);
+  cloud.normals.clear();
+  EXPECT_EQ(estimate_normals(cloud).method, Normal_estimation_options::Method::jet);
+  ASSERT_EQ(cloud.normals.size(), distinct + 1300);
+  for (const Vector& n : cloud.normals) ASSERT_NEAR(n.squared_length(), 1.0, 1e-9);
+}
+
 TEST(Normals, BadInput) {
   Point_cloud tiny = sample_shape(*make_sphere(), {5, 1});
   EXPECT_THROW(estimate_normals(tiny), Error);

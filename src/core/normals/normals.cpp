@@ -7,6 +7,7 @@
 #include <mlsurf/scale_estimation.h>
 
 #include <CGAL/Monge_via_jet_fitting.h>
+#include <CGAL/linear_least_squares_fitting_3.h>
 #include <CGAL/mst_orient_normals.h>
 #include <CGAL/pca_estimate_normals.h>
 #include <CGAL/property_map.h>
@@ -92,25 +93,43 @@ double low_confidence_share(const Point_cloud& cloud) {
   return double(low) / double(confidence.size());
 }
 
+// Whether `points` holds fewer than `count` distinct points; `scratch` is
+// overwritten.
+bool fewer_distinct_than(const std::vector<Point>& points, std::size_t count, std::vector<Point>& scratch) {
+  scratch = points;
+  std::sort(scratch.begin(), scratch.end());
+  return std::size_t(std::unique(scratch.begin(), scratch.end()) - scratch.begin()) < count;
+}
+
 // The jet's unit normals, in parallel: CGAL's jet_estimate_normals fits the
 // same quadric (degree 2, Monge degree 1) to the same k nearest (the point
-// among them), but runs in one thread without TBB, and the jet costs about
-// ten times the plane. Each point's fit is its own, so the normals do not
-// depend on the thread count.
+// among them), but runs in one thread without TBB. Each point's fit is its
+// own, so the normals do not depend on the thread count.
 std::vector<Vector> jet_directions(const std::vector<Point>& points, unsigned k) {
   using Fitting = CGAL::Monge_via_jet_fitting<Epick>;
-  constexpr unsigned degree = 2, monge_degree = 1;
+  constexpr unsigned degree = 2, monge_degree = 1, quadric_coefficients = 6;
   const Point_index index(points);
   std::vector<Vector> normals(points.size());
 #pragma omp parallel
   {
     std::vector<std::size_t> near;
-    std::vector<Point> neighbourhood;
+    std::vector<Point> neighbourhood, scratch;  // the point first: the fit's origin
 #pragma omp for schedule(dynamic, 1024)
     for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(points.size()); ++i) {
       index.k_nearest(points[std::size_t(i)], k, near);
       neighbourhood.clear();
       for (std::size_t j : near) neighbourhood.push_back(points[j]);
+      if (fewer_distinct_than(neighbourhood, quadric_coefficients, scratch)) {
+        // A quadric through fewer distinct points is undetermined (and
+        // crashes CGAL's fit): the plane, as PCA fits it, instead.
+        CGAL::Epick::Plane_3 plane;
+        CGAL::linear_least_squares_fitting_3(neighbourhood.begin(), neighbourhood.end(), plane,
+                                             CGAL::Dimension_tag<0>());
+        const Vector n = plane.orthogonal_vector();
+        const double length = std::sqrt(n.squared_length());
+        normals[std::size_t(i)] = length > 0 ? n / length : Vector(0, 0, 1);
+        continue;
+      }
       Fitting fitting;
       normals[std::size_t(i)] = fitting(neighbourhood.begin(), neighbourhood.end(), degree, monge_degree).normal_direction();
     }
@@ -139,6 +158,12 @@ std::vector<Vector> fitted_directions(const std::vector<Point>& points, unsigned
   return directions;
 }
 
+// Method::automatic's test: the jet where the noise leaves 12 neighbours
+// (auto_k()) enough, and k is no fewer: its quadric needs more than a plane.
+bool jet_fits(unsigned k, const std::function<int()>& automatic_k) {
+  return k >= unsigned(clean_k) && automatic_k() == clean_k;
+}
+
 // estimate_normals() after its checks, for every orientation but the
 // automatic one; `automatic_k` gives the k that options.k = 0 stands for,
 // and tells Method::automatic whether the noise leaves 12 neighbours enough
@@ -165,10 +190,9 @@ Normal_estimation_report estimate_and_orient(Point_cloud& cloud, const Normal_es
 
   const unsigned k = unsigned(options.k > 0 ? options.k : std::min<int>(automatic_k(), int(cloud.size()) - 1));
   report.k = int(k);
-  // The jet's quadric needs more neighbours than a plane: no fewer than 12.
-  const bool jet = options.method == Method::jet ||
-                   (options.method == Method::automatic && k >= unsigned(clean_k) && automatic_k() == clean_k);
-  report.method = jet ? Method::jet : Method::pca;
+  report.method = options.method == Method::jet || (options.method == Method::automatic && jet_fits(k, automatic_k))
+                      ? Method::jet
+                      : Method::pca;
   // The tree needs neighbours to connect the sheet, not to average noise:
   // past 24 an automatic k only adds edges (and time, and memory).
   const unsigned tree_k = options.k > 0 ? k : std::min(k, 24u);
@@ -242,13 +266,12 @@ Normal_estimation_report orient_automatically(Point_cloud& cloud, const Normal_e
   tree.orientation = Orientation::mst;
   if (tree.method == Method::automatic) tree.method = Method::pca;
   const Normal_estimation_report report = estimate_and_orient(cloud, tree, k_from_noise);
-  const bool jet_fits =
-      options.method == Method::automatic && report.k >= clean_k && k_from_noise() == clean_k;
-  if (noise.is_noise() && !jet_fits) return report;
+  const bool jet = options.method == Method::automatic && jet_fits(unsigned(report.k), k_from_noise);
+  if (noise.is_noise() && !jet) return report;
   const double by_tree = low_confidence_share(cloud);
   const auto keep_tree = [&] {
-    return jet_fits ? jet_with_the_surer_signs(cloud, tree, k_from_noise, report, cloud.normals /* a copy */, by_tree)
-                    : report;
+    return jet ? jet_with_the_surer_signs(cloud, tree, k_from_noise, report, cloud.normals /* a copy */, by_tree)
+             : report;
   };
   if (noise.is_noise() || by_tree <= Normal_estimation_options::auto_low_share) return keep_tree();
   Point_cloud global;
