@@ -18,6 +18,16 @@ option(MLSURF_BUILD_VIEWER "Build the interactive viewer (mlsurf view)" ${MLSURF
 # -march=native is for local experiments only: its library runs on the
 # building CPU alone.
 option(MLSURF_NATIVE "Optimise all of mlsurf for the building machine's CPU (-march=native)" OFF)
+# CGAL's kernel header alone takes about 7 s to parse, most of a small file's
+# compile time: each target parses it (and Eigen) once, into a precompiled
+# header its files share (mlsurf_precompile()).
+option(MLSURF_PRECOMPILE_HEADERS "Precompile CGAL's kernel and Eigen once per target" ON)
+function(mlsurf_precompile target)
+  if(MLSURF_PRECOMPILE_HEADERS)
+    target_precompile_headers(${target} PRIVATE <CGAL/Exact_predicates_inexact_constructions_kernel.h> <Eigen/Dense>
+                              ${ARGN})
+  endif()
+endfunction()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()

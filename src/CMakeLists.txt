@@ -30,6 +30,7 @@ target_link_libraries(mlsurf PUBLIC CGAL::CGAL PRIVATE Eigen3::Eigen OpenMP::Ope
 # vectorise a loop that takes a square root (the MLS weights).
 # -Wno-psabi: vectors of four doubles pass between functions of one file only.
 target_compile_options(mlsurf PRIVATE -Wall -Wextra -fno-math-errno -Wno-psabi)
+mlsurf_precompile(mlsurf)
 
 # The site kernels (core/fit/site_kernels.cpp), once per instruction set, each in
 # its own namespace; core/fit/site_kernel_dispatch.cpp picks the widest the CPU
@@ -68,6 +69,8 @@ install(TARGETS mlsurf EXPORT mlsurfTargets
 add_library(mlsurf_cli_common STATIC cli/arguments.cpp cli/outputs.cpp cli/input.cpp cli/run_options.cpp cli/normals.cpp)
 target_link_libraries(mlsurf_cli_common PUBLIC mlsurf)
 target_compile_options(mlsurf_cli_common PRIVATE -Wall -Wextra)
+target_link_libraries(mlsurf_cli_common PRIVATE Eigen3::Eigen)  # for the precompiled header
+mlsurf_precompile(mlsurf_cli_common)
 
 add_executable(mlsurf_cli cli/main.cpp cli/info.cpp cli/reconstruct.cpp cli/sample.cpp cli/scan.cpp cli/metrics.cpp
   cli/smooth.cpp cli/resample.cpp cli/projection_arguments.cpp
@@ -76,6 +79,7 @@ set_target_properties(mlsurf_cli PROPERTIES OUTPUT_NAME mlsurf)
 target_link_libraries(mlsurf_cli PRIVATE mlsurf_cli_common Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_definitions(mlsurf_cli PRIVATE MLSURF_VERSION="${PROJECT_VERSION}")
 target_compile_options(mlsurf_cli PRIVATE -Wall -Wextra)
+mlsurf_precompile(mlsurf_cli)
 install(TARGETS mlsurf_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The viewer is its own program beside mlsurf (cli/viewer_process.h says why);
 # `mlsurf view` and compare's pictures start it, so building mlsurf builds it.
@@ -85,6 +89,7 @@ if(MLSURF_BUILD_VIEWER)
   target_link_libraries(mlsurf_viewer PUBLIC mlsurf_cli_common Eigen3::Eigen PkgConfig::MLSURF_VIEWER_DEPS Threads::Threads)
   target_include_directories(mlsurf_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})  # "viewer/scene.h", for its tests
   target_compile_options(mlsurf_viewer PRIVATE -Wall -Wextra)
+  mlsurf_precompile(mlsurf_viewer)
   add_executable(mlsurf_view_cli cli/view_main.cpp cli/view.cpp)
   set_target_properties(mlsurf_view_cli PROPERTIES OUTPUT_NAME mlsurf-view)
   target_link_libraries(mlsurf_view_cli PRIVATE mlsurf_cli_common mlsurf_viewer)

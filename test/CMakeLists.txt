@@ -4,11 +4,22 @@ include(GoogleTest)
 # Third-party data lives beside the project checkout; tests skip without it.
 set(MLSURF_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared test data")
 
+# The helpers every suite shares, compiled once (each copy took as long as a
+# suite: CGAL's and GoogleTest's headers).
+# Internal headers the tests use need Eigen, and tests set OpenMP thread
+# counts. Every suite compiles with these same flags, so all share its
+# precompiled header.
+add_library(mlsurf_test_support STATIC test_support.cpp)
+target_link_libraries(mlsurf_test_support PUBLIC mlsurf Eigen3::Eigen OpenMP::OpenMP_CXX GTest::gtest)
+target_compile_definitions(mlsurf_test_support PUBLIC MLSURF_SHARED_DATA="${MLSURF_SHARED_DATA}")
+mlsurf_precompile(mlsurf_test_support <gtest/gtest.h>)
+
 function(mlsurf_test name)
-  add_executable(${name} ${name}.cpp test_support.cpp)
-  # Internal headers the tests use need Eigen, and tests set OpenMP thread counts.
-  target_link_libraries(${name} PRIVATE mlsurf Eigen3::Eigen OpenMP::OpenMP_CXX GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE MLSURF_SHARED_DATA="${MLSURF_SHARED_DATA}")
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE mlsurf_test_support GTest::gtest_main)
+  if(MLSURF_PRECOMPILE_HEADERS)
+    target_precompile_headers(${name} REUSE_FROM mlsurf_test_support)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -57,9 +68,8 @@ if(MLSURF_BUILD_VIEWER)
   target_link_libraries(test_viewer_pipeline PRIVATE mlsurf_viewer)
   # OpenGL needs a display: under xvfb-run (scripts/setup installs xvfb) when
   # there is none; the test skips itself when neither is there.
-  add_executable(test_viewer_render test_viewer_render.cpp test_support.cpp)
-  target_link_libraries(test_viewer_render PRIVATE mlsurf_viewer GTest::gtest GTest::gtest_main)
-  target_compile_definitions(test_viewer_render PRIVATE MLSURF_SHARED_DATA="${MLSURF_SHARED_DATA}")
+  add_executable(test_viewer_render test_viewer_render.cpp)
+  target_link_libraries(test_viewer_render PRIVATE mlsurf_test_support mlsurf_viewer GTest::gtest GTest::gtest_main)
   find_program(XVFB_RUN xvfb-run)
   if(XVFB_RUN)
     add_test(NAME viewer_render COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:test_viewer_render>)
@@ -94,7 +104,9 @@ add_test(NAME install_and_consume COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT
          -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_work
          -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -DVALGRIND=${MLSURF_VALGRIND}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900)
+# The longest test (it builds the examples): first, so the suites fill the
+# other core meanwhile instead of waiting for it at the end.
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 900 COST 10000)
 
 # Each public header compiles alone with plain flags.
 add_test(NAME public_headers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_public_headers.sh ${CMAKE_CXX_COMPILER}
