@@ -57,6 +57,40 @@ TEST(Normals, PcaWithinTwoDegreesOnCleanSamples) {
   }
 }
 
+// mlsurf fits the planes on OpenMP threads, along a Hilbert curve: the same
+// normals as CGAL's serial pca_estimate_normals, bit for bit, on any thread
+// count; and the tree's signs do not depend on the threads either.
+TEST(Normals, PcaIsCgalsFitOnAnyThreadCountAndTheTreeToo) {
+  const Point_cloud cloud = sample_shape(*make_torus(), {20000, 43});
+  using Pair = std::pair<Point, Vector>;
+  std::vector<Pair> pairs;
+  for (const Point& p : cloud.points) pairs.emplace_back(p, CGAL::NULL_VECTOR);
+  CGAL::pca_estimate_normals<CGAL::Sequential_tag>(
+      pairs, 12, CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Pair>())
+                     .normal_map(CGAL::Second_of_pair_property_map<Pair>()));
+  Normal_estimation_options pca;
+  pca.method = Normal_estimation_options::Method::pca;
+  pca.orientation = Normal_estimation_options::Orientation::none;
+  pca.k = 12;
+  Normal_estimation_options tree = pca;
+  tree.orientation = Normal_estimation_options::Orientation::mst;
+  const int threads = omp_get_max_threads();
+  std::vector<Vector> oriented_first;
+  for (int team : {1, 3}) {
+    omp_set_num_threads(team);
+    Point_cloud fitted = cloud, oriented = cloud;
+    estimate_normals(fitted, pca);
+    estimate_normals(oriented, tree);
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const Vector& n = pairs[i].second;
+      ASSERT_EQ(fitted.normals[i], n / std::sqrt(n.squared_length())) << i << " on " << team;
+    }
+    if (oriented_first.empty()) oriented_first = oriented.normals;
+    EXPECT_EQ(oriented.normals, oriented_first) << "on " << team;
+  }
+  omp_set_num_threads(threads);
+}
+
 TEST(Normals, MstOrientsTheTorusOutward) {
   Point_cloud cloud = sample_shape(*make_torus(), {20000, 42});
   const std::vector<Vector> truth = cloud.normals;

@@ -11,7 +11,7 @@ namespace mlsurf {
 
 struct Normal_estimation_options {
   enum class Method {
-    pca,  ///< smallest eigenvector of the k-neighbour covariance (CGAL::pca_estimate_normals)
+    pca,  ///< smallest eigenvector of the k-neighbour covariance (as CGAL::pca_estimate_normals fits it)
     /// Normal of a quadric fitted to the k nearest (CGAL::Monge_via_jet_fitting,
     /// as CGAL::jet_estimate_normals, but in parallel and with the point
     /// itself as the fit's origin): follows curved patches and creases.

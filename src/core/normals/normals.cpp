@@ -1,5 +1,6 @@
 // Normal estimation through CGAL's point-set processing, keeping attributes aligned.
 #include <mlsurf/error.h>
+#include <mlsurf/internal/hilbert_order.h>
 #include <mlsurf/internal/orientation_confidence.h>
 #include <mlsurf/internal/winding_consistency.h>
 #include <mlsurf/normals.h>
@@ -9,7 +10,6 @@
 #include <CGAL/Monge_via_jet_fitting.h>
 #include <CGAL/linear_least_squares_fitting_3.h>
 #include <CGAL/mst_orient_normals.h>
-#include <CGAL/pca_estimate_normals.h>
 #include <CGAL/property_map.h>
 
 #include <algorithm>
@@ -101,61 +101,65 @@ bool fewer_distinct_than(const std::vector<Point>& points, std::size_t count, st
   return std::size_t(std::unique(scratch.begin(), scratch.end()) - scratch.begin()) < count;
 }
 
-// The jet's unit normals, in parallel: CGAL's jet_estimate_normals fits the
-// same quadric (degree 2, Monge degree 1) to the same k nearest (the point
-// among them), but runs in one thread without TBB. Each point's fit is its
-// own, so the normals do not depend on the thread count.
-std::vector<Vector> jet_directions(const std::vector<Point>& points, unsigned k) {
-  using Fitting = CGAL::Monge_via_jet_fitting<Epick>;
-  constexpr unsigned degree = 2, monge_degree = 1, quadric_coefficients = 6;
+// The unit normal of the least-squares plane through `neighbourhood`, as
+// CGAL's pca_estimate_normals fits it.
+Vector plane_normal(const std::vector<Point>& neighbourhood) {
+  CGAL::Epick::Plane_3 plane;
+  CGAL::linear_least_squares_fitting_3(neighbourhood.begin(), neighbourhood.end(), plane, CGAL::Dimension_tag<0>());
+  const Vector n = plane.orthogonal_vector();
+  const double length = std::sqrt(n.squared_length());
+  return length > 0 ? n / length : Vector(0, 0, 1);
+}
+
+// fit(neighbourhood) for every point, its `count` nearest (the point first),
+// in parallel and along a Hilbert curve, so that consecutive searches read
+// the same parts of the tree (1M torus samples, PCA: 8.1 s in one thread in
+// the cloud's order, 3.7 s on two, 2.5 s on two along the curve). Each
+// point's fit is its own, so the result does not depend on the threads.
+template <class Fit>
+std::vector<Vector> fit_neighbourhoods(const std::vector<Point>& points, unsigned count, const Fit& fit) {
   const Point_index index(points);
+  const std::vector<std::uint32_t> order = internal::hilbert_order(points);
   std::vector<Vector> normals(points.size());
 #pragma omp parallel
   {
     std::vector<std::size_t> near;
-    std::vector<Point> neighbourhood, scratch;  // the point first: the fit's origin
+    std::vector<Point> neighbourhood;
 #pragma omp for schedule(dynamic, 1024)
-    for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(points.size()); ++i) {
-      index.k_nearest(points[std::size_t(i)], k, near);
+    for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(points.size()); ++t) {
+      const std::size_t i = order[std::size_t(t)];
+      index.k_nearest(points[i], count, near);
       neighbourhood.clear();
       for (std::size_t j : near) neighbourhood.push_back(points[j]);
-      if (fewer_distinct_than(neighbourhood, quadric_coefficients, scratch)) {
-        // A quadric through fewer distinct points is undetermined (and
-        // crashes CGAL's fit): the plane, as PCA fits it, instead.
-        CGAL::Epick::Plane_3 plane;
-        CGAL::linear_least_squares_fitting_3(neighbourhood.begin(), neighbourhood.end(), plane,
-                                             CGAL::Dimension_tag<0>());
-        const Vector n = plane.orthogonal_vector();
-        const double length = std::sqrt(n.squared_length());
-        normals[std::size_t(i)] = length > 0 ? n / length : Vector(0, 0, 1);
-        continue;
-      }
-      Fitting fitting;
-      normals[std::size_t(i)] = fitting(neighbourhood.begin(), neighbourhood.end(), degree, monge_degree).normal_direction();
+      normals[i] = fit(neighbourhood);
     }
   }
   return normals;
 }
 
+// The jet's unit normals: CGAL's jet_estimate_normals fits the same quadric
+// (degree 2, Monge degree 1) to the same k nearest, but with the first
+// point its search returns as the fit's origin, which need not be the
+// point, and in one thread without TBB.
+std::vector<Vector> jet_directions(const std::vector<Point>& points, unsigned k) {
+  return fit_neighbourhoods(points, k, [](const std::vector<Point>& neighbourhood) {
+    constexpr unsigned degree = 2, monge_degree = 1, quadric_coefficients = 6;
+    thread_local std::vector<Point> scratch;
+    // A quadric through fewer distinct points is undetermined (and crashes
+    // CGAL's fit): the plane instead.
+    if (fewer_distinct_than(neighbourhood, quadric_coefficients, scratch)) return plane_normal(neighbourhood);
+    CGAL::Monge_via_jet_fitting<Epick> fitting;
+    return fitting(neighbourhood.begin(), neighbourhood.end(), degree, monge_degree).normal_direction();
+  });
+}
+
 // Unit normals of a local fit of each point's k neighbours, of any sign, in
-// the cloud's order.
+// the cloud's order. PCA fits the point and its k nearest, as CGAL's
+// pca_estimate_normals does; the jet the k nearest, the point among them.
 std::vector<Vector> fitted_directions(const std::vector<Point>& points, unsigned k,
                                       Normal_estimation_options::Method method) {
   if (method == Normal_estimation_options::Method::jet) return jet_directions(points, k);
-  using Item = std::pair<Point, Vector>;
-  std::vector<Item> items;
-  items.reserve(points.size());
-  for (const Point& p : points) items.emplace_back(p, CGAL::NULL_VECTOR);
-  const auto parameters = CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Item>())
-                              .normal_map(CGAL::Second_of_pair_property_map<Item>());
-  CGAL::pca_estimate_normals<CGAL::Sequential_tag>(items, k, parameters);
-  std::vector<Vector> directions(points.size());
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    const Vector& n = items[i].second;
-    const double length = std::sqrt(n.squared_length());
-    directions[i] = length > 0 ? n / length : Vector(0, 0, 1);
-  }
-  return directions;
+  return fit_neighbourhoods(points, k + 1, plane_normal);
 }
 
 // Method::automatic's test: the jet where the noise leaves 12 neighbours

@@ -3,6 +3,7 @@
 #include "tree_orientation.h"
 
 #include <mlsurf/error.h>
+#include <mlsurf/internal/hilbert_order.h>
 #include <mlsurf/normals.h>
 #include <mlsurf/point_index.h>
 #include <mlsurf/scale_estimation.h>
@@ -42,14 +43,34 @@ constexpr double seed_min_cosine = 0.1;
 std::size_t orient_along_tree(const std::vector<Point>& points, std::vector<Vector>& normals, int k) {
   const Point_index index(points);
   const std::size_t n = points.size();
-  std::vector<std::vector<std::uint32_t>> neighbours(n);
-  std::vector<std::size_t> nn;
-  for (std::size_t i = 0; i < n; ++i) {
-    index.k_nearest(points[i], std::size_t(k) + 1, nn);
-    for (std::size_t j : nn)
-      if (j != i) neighbours[i].push_back(std::uint32_t(j)), neighbours[j].push_back(std::uint32_t(i));
+  // The searches in parallel and along a Hilbert curve (neighbours searched
+  // near each other), into rows of k + 1 (the unused ends marked with n);
+  // the symmetric lists are then sorted, so they depend on neither.
+  const std::size_t row = std::size_t(k) + 1;
+  std::vector<std::uint32_t> nearest(n * row, std::uint32_t(n));
+  {
+    const std::vector<std::uint32_t> order = hilbert_order(points);
+#pragma omp parallel
+    {
+      std::vector<std::size_t> nn;
+#pragma omp for schedule(dynamic, 1024)
+      for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(n); ++t) {
+        const std::size_t i = order[std::size_t(t)];
+        index.k_nearest(points[i], row, nn);
+        std::copy(nn.begin(), nn.end(), nearest.begin() + std::ptrdiff_t(i * row));
+      }
+    }
   }
-  for (auto& list : neighbours) {
+  std::vector<std::vector<std::uint32_t>> neighbours(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t q = 0; q < row; ++q) {
+      const std::uint32_t j = nearest[i * row + q];
+      if (j != i && j < n) neighbours[i].push_back(j), neighbours[j].push_back(std::uint32_t(i));
+    }
+  nearest = {};
+#pragma omp parallel for schedule(dynamic, 4096)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i) {
+    auto& list = neighbours[std::size_t(i)];
     std::sort(list.begin(), list.end());
     list.erase(std::unique(list.begin(), list.end()), list.end());
   }
