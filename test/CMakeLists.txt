@@ -5,10 +5,9 @@ include(GoogleTest)
 set(MLSURF_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared test data")
 
 # The helpers every suite shares, compiled once (each copy took as long as a
-# suite: CGAL's and GoogleTest's headers).
-# Internal headers the tests use need Eigen, and tests set OpenMP thread
-# counts. Every suite compiles with these same flags, so all share its
-# precompiled header.
+# suite: CGAL's and GoogleTest's headers). Internal headers the tests use
+# need Eigen, and tests set OpenMP thread counts; every suite compiles with
+# these same flags, so all share its precompiled header.
 add_library(mlsurf_test_support STATIC test_support.cpp)
 target_link_libraries(mlsurf_test_support PUBLIC mlsurf Eigen3::Eigen OpenMP::OpenMP_CXX GTest::gtest)
 target_compile_definitions(mlsurf_test_support PUBLIC MLSURF_SHARED_DATA="${MLSURF_SHARED_DATA}")

@@ -1,6 +1,5 @@
 // Normal estimation through CGAL's point-set processing, keeping attributes aligned.
 #include <mlsurf/error.h>
-#include <mlsurf/internal/hilbert_order.h>
 #include <mlsurf/internal/orientation_confidence.h>
 #include <mlsurf/internal/winding_consistency.h>
 #include <mlsurf/normals.h>
@@ -19,6 +18,7 @@
 #include <tuple>
 #include <utility>
 
+#include "cloud_searches.h"
 #include "tree_orientation.h"
 
 namespace mlsurf {
@@ -82,6 +82,8 @@ const char* Normal_estimation_options::orientation_name(Orientation orientation)
 
 namespace {
 
+using internal::Cloud_searches;
+
 // The share of points whose orientation_confidence() is low, read on at
 // most 20000 evenly strided ones: the same ones for both orientations.
 double low_confidence_share(const Point_cloud& cloud) {
@@ -112,14 +114,13 @@ Vector plane_normal(const std::vector<Point>& neighbourhood) {
 }
 
 // fit(neighbourhood) for every point, its `count` nearest (the point first),
-// in parallel and along a Hilbert curve, so that consecutive searches read
+// in parallel and along the Hilbert order, so that consecutive searches read
 // the same parts of the tree (1M torus samples, PCA: 8.1 s in one thread in
 // the cloud's order, 3.7 s on two, 2.5 s on two along the curve). Each
 // point's fit is its own, so the result does not depend on the threads.
 template <class Fit>
-std::vector<Vector> fit_neighbourhoods(const std::vector<Point>& points, unsigned count, const Fit& fit) {
-  const Point_index index(points);
-  const std::vector<std::uint32_t> order = internal::hilbert_order(points);
+std::vector<Vector> fit_neighbourhoods(const Cloud_searches& searches, unsigned count, const Fit& fit) {
+  const std::vector<Point>& points = searches.points();
   std::vector<Vector> normals(points.size());
 #pragma omp parallel
   {
@@ -127,8 +128,8 @@ std::vector<Vector> fit_neighbourhoods(const std::vector<Point>& points, unsigne
     std::vector<Point> neighbourhood;
 #pragma omp for schedule(dynamic, 1024)
     for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(points.size()); ++t) {
-      const std::size_t i = order[std::size_t(t)];
-      index.k_nearest(points[i], count, near);
+      const std::size_t i = searches.order[std::size_t(t)];
+      searches.index.k_nearest(points[i], count, near);
       neighbourhood.clear();
       for (std::size_t j : near) neighbourhood.push_back(points[j]);
       normals[i] = fit(neighbourhood);
@@ -141,8 +142,8 @@ std::vector<Vector> fit_neighbourhoods(const std::vector<Point>& points, unsigne
 // (degree 2, Monge degree 1) to the same k nearest, but with the first
 // point its search returns as the fit's origin, which need not be the
 // point, and in one thread without TBB.
-std::vector<Vector> jet_directions(const std::vector<Point>& points, unsigned k) {
-  return fit_neighbourhoods(points, k, [](const std::vector<Point>& neighbourhood) {
+std::vector<Vector> jet_directions(const Cloud_searches& searches, unsigned k) {
+  return fit_neighbourhoods(searches, k, [](const std::vector<Point>& neighbourhood) {
     constexpr unsigned degree = 2, monge_degree = 1, quadric_coefficients = 6;
     thread_local std::vector<Point> scratch;
     // A quadric through fewer distinct points is undetermined (and crashes
@@ -156,10 +157,10 @@ std::vector<Vector> jet_directions(const std::vector<Point>& points, unsigned k)
 // Unit normals of a local fit of each point's k neighbours, of any sign, in
 // the cloud's order. PCA fits the point and its k nearest, as CGAL's
 // pca_estimate_normals does; the jet the k nearest, the point among them.
-std::vector<Vector> fitted_directions(const std::vector<Point>& points, unsigned k,
+std::vector<Vector> fitted_directions(const Cloud_searches& searches, unsigned k,
                                       Normal_estimation_options::Method method) {
-  if (method == Normal_estimation_options::Method::jet) return jet_directions(points, k);
-  return fit_neighbourhoods(points, k + 1, plane_normal);
+  if (method == Normal_estimation_options::Method::jet) return jet_directions(searches, k);
+  return fit_neighbourhoods(searches, k + 1, plane_normal);
 }
 
 // Method::automatic's test: the jet where the noise leaves 12 neighbours
@@ -169,10 +170,11 @@ bool jet_fits(unsigned k, const std::function<int()>& automatic_k) {
 }
 
 // estimate_normals() after its checks, for every orientation but the
-// automatic one; `automatic_k` gives the k that options.k = 0 stands for,
-// and tells Method::automatic whether the noise leaves 12 neighbours enough
-// for the jet.
-Normal_estimation_report estimate_and_orient(Point_cloud& cloud, const Normal_estimation_options& options,
+// automatic one, with `searches` made on cloud.points; `automatic_k` gives
+// the k that options.k = 0 stands for, and tells Method::automatic whether
+// the noise leaves 12 neighbours enough for the jet.
+Normal_estimation_report estimate_and_orient(Point_cloud& cloud, const Cloud_searches& searches,
+                                             const Normal_estimation_options& options,
                                              const std::function<int()>& automatic_k) {
   using Orientation = Normal_estimation_options::Orientation;
   using Method = Normal_estimation_options::Method;
@@ -183,7 +185,7 @@ Normal_estimation_report estimate_and_orient(Point_cloud& cloud, const Normal_es
     // The whole normal, not only a sign for the local fit's: the gradient of
     // the global field is nearer the surface's normal where a plane fit spans
     // two sheets or a sparse neighbourhood (doc/normals.md).
-    const double spacing = mean_spacing(Point_index(cloud.points));
+    const double spacing = mean_spacing(searches.index);
     std::vector<Vector> normals = internal::winding_consistency_normals(
         cloud.points, wnnc_width_min * spacing, wnnc_width_max * spacing, wnnc_iterations, options.progress);
     if (normals.empty()) throw Cancelled();
@@ -200,7 +202,7 @@ Normal_estimation_report estimate_and_orient(Point_cloud& cloud, const Normal_es
   // The tree needs neighbours to connect the sheet, not to average noise:
   // past 24 an automatic k only adds edges (and time, and memory).
   const unsigned tree_k = options.k > 0 ? k : std::min(k, 24u);
-  std::vector<Vector> normals = fitted_directions(cloud.points, k, report.method);
+  std::vector<Vector> normals = fitted_directions(searches, k, report.method);
 
   if (options.orientation == Orientation::cgal_mst) {
     // (point, normal, original index): the index survives MST's reordering.
@@ -219,7 +221,7 @@ Normal_estimation_report estimate_and_orient(Point_cloud& cloud, const Normal_es
     if (options.orientation == Orientation::viewpoint && (options.viewpoint - cloud.points[i]) * n < 0) n = -n;
     if (options.orientation == Orientation::reference && cloud.normals[i] * n < 0) n = -n;
   }
-  if (options.orientation == Orientation::mst) report.components = internal::orient_along_tree(cloud.points, normals, int(tree_k));
+  if (options.orientation == Orientation::mst) report.components = internal::orient_along_tree(searches, normals, int(tree_k));
   cloud.normals = std::move(normals);
   cloud.invalid_normals = 0;
   return report;
@@ -234,17 +236,18 @@ constexpr double clearly_fewer_doubtful = 0.5;
 // directions, oriented by their own tree where that leaves clearly fewer
 // doubtful points (a 50k sample of daratech, doc/normals.md), else given
 // by_pca's signs (horse.off: the jet's tree turns a patch of the tail).
-Normal_estimation_report jet_with_the_surer_signs(Point_cloud& cloud, Normal_estimation_options tree,
+Normal_estimation_report jet_with_the_surer_signs(Point_cloud& cloud, const Cloud_searches& searches,
+                                                 Normal_estimation_options tree,
                                                  const std::function<int()>& automatic_k,
                                                  Normal_estimation_report report, std::vector<Vector> by_pca,
                                                  double pca_share) {
   tree.method = Normal_estimation_options::Method::jet;
   report.method = tree.method;
   if (pca_share > 0) {  // with no doubtful point left, no tree can be surer
-    estimate_and_orient(cloud, tree, automatic_k);
+    estimate_and_orient(cloud, searches, tree, automatic_k);
     if (low_confidence_share(cloud) < clearly_fewer_doubtful * pca_share) return report;
   } else {
-    cloud.normals = jet_directions(cloud.points, unsigned(report.k));
+    cloud.normals = jet_directions(searches, unsigned(report.k));
   }
   for (std::size_t i = 0; i < by_pca.size(); ++i)
     if (cloud.normals[i] * by_pca[i] < 0) cloud.normals[i] = -cloud.normals[i];
@@ -259,22 +262,22 @@ Normal_estimation_report jet_with_the_surer_signs(Point_cloud& cloud, Normal_est
 Normal_estimation_report orient_automatically(Point_cloud& cloud, const Normal_estimation_options& options) {
   using Orientation = Normal_estimation_options::Orientation;
   using Method = Normal_estimation_options::Method;
-  const Point_index index(cloud.points);
-  const Noise_estimate noise = estimate_noise(index);
+  const Cloud_searches searches(cloud.points);
+  const Noise_estimate noise = estimate_noise(searches.index);
   std::optional<int> k;  // made on first use, once
   const auto k_from_noise = [&] {
-    if (!k) k = automatic_k(index, noise);
+    if (!k) k = automatic_k(searches.index, noise);
     return *k;
   };
   Normal_estimation_options tree = options;
   tree.orientation = Orientation::mst;
   if (tree.method == Method::automatic) tree.method = Method::pca;
-  const Normal_estimation_report report = estimate_and_orient(cloud, tree, k_from_noise);
+  const Normal_estimation_report report = estimate_and_orient(cloud, searches, tree, k_from_noise);
   const bool jet = options.method == Method::automatic && jet_fits(unsigned(report.k), k_from_noise);
   if (noise.is_noise() && !jet) return report;
   const double by_tree = low_confidence_share(cloud);
   const auto keep_tree = [&] {
-    return jet ? jet_with_the_surer_signs(cloud, tree, k_from_noise, report, cloud.normals /* a copy */, by_tree)
+    return jet ? jet_with_the_surer_signs(cloud, searches, tree, k_from_noise, report, cloud.normals /* a copy */, by_tree)
              : report;
   };
   if (noise.is_noise() || by_tree <= Normal_estimation_options::auto_low_share) return keep_tree();
@@ -282,7 +285,7 @@ Normal_estimation_report orient_automatically(Point_cloud& cloud, const Normal_e
   global.points = cloud.points;
   Normal_estimation_options wnnc = options;
   wnnc.orientation = Orientation::wnnc;
-  const Normal_estimation_report by_wnnc_report = estimate_and_orient(global, wnnc, k_from_noise);
+  const Normal_estimation_report by_wnnc_report = estimate_and_orient(global, searches, wnnc, k_from_noise);
   if (low_confidence_share(global) >= clearly_fewer_doubtful * by_tree) return keep_tree();
   cloud.normals = std::move(global.normals);
   return by_wnnc_report;
@@ -305,7 +308,7 @@ Normal_estimation_report estimate_normals(Point_cloud& cloud, const Normal_estim
 
   if (options.orientation == Orientation::automatic) return orient_automatically(cloud, options);
   std::optional<int> k;  // auto_k(), made on first use, once
-  return estimate_and_orient(cloud, options, [&] {
+  return estimate_and_orient(cloud, Cloud_searches(cloud.points), options, [&] {
     if (!k) k = Normal_estimation_options::auto_k(cloud.points);
     return *k;
   });

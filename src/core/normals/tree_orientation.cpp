@@ -3,7 +3,6 @@
 #include "tree_orientation.h"
 
 #include <mlsurf/error.h>
-#include <mlsurf/internal/hilbert_order.h>
 #include <mlsurf/normals.h>
 #include <mlsurf/point_index.h>
 #include <mlsurf/scale_estimation.h>
@@ -40,25 +39,23 @@ constexpr double seed_min_cosine = 0.1;
 
 // A spanning forest whose roots are right by construction (the votes), so a
 // wrong turn in the tree stays local.
-std::size_t orient_along_tree(const std::vector<Point>& points, std::vector<Vector>& normals, int k) {
-  const Point_index index(points);
+std::size_t orient_along_tree(const Cloud_searches& searches, std::vector<Vector>& normals, int k) {
+  const Point_index& index = searches.index;
+  const std::vector<Point>& points = searches.points();
   const std::size_t n = points.size();
-  // The searches in parallel and along a Hilbert curve (neighbours searched
-  // near each other), into rows of k + 1 (the unused ends marked with n);
-  // the symmetric lists are then sorted, so they depend on neither.
+  // The searches in parallel and along the Hilbert order, into rows of
+  // k + 1 (the unused ends marked with n); the symmetric lists are then
+  // sorted, so they depend on neither.
   const std::size_t row = std::size_t(k) + 1;
   std::vector<std::uint32_t> nearest(n * row, std::uint32_t(n));
-  {
-    const std::vector<std::uint32_t> order = hilbert_order(points);
 #pragma omp parallel
-    {
-      std::vector<std::size_t> nn;
+  {
+    std::vector<std::size_t> nn;
 #pragma omp for schedule(dynamic, 1024)
-      for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(n); ++t) {
-        const std::size_t i = order[std::size_t(t)];
-        index.k_nearest(points[i], row, nn);
-        std::copy(nn.begin(), nn.end(), nearest.begin() + std::ptrdiff_t(i * row));
-      }
+    for (std::ptrdiff_t t = 0; t < std::ptrdiff_t(n); ++t) {
+      const std::size_t i = searches.order[std::size_t(t)];
+      index.k_nearest(points[i], row, nn);
+      std::copy(nn.begin(), nn.end(), nearest.begin() + std::ptrdiff_t(i * row));
     }
   }
   std::vector<std::vector<std::uint32_t>> neighbours(n);
@@ -205,7 +202,7 @@ std::size_t orient_normals(const std::vector<Point>& points, std::vector<Vector>
   if (points.size() <= std::size_t(k))
     throw Error("normal orientation with k = " + std::to_string(k) + " needs more than " + std::to_string(k) +
                 " points, got " + std::to_string(points.size()));
-  return internal::orient_along_tree(points, normals, k);
+  return internal::orient_along_tree(internal::Cloud_searches(points), normals, k);
 }
 
 }  // namespace mlsurf

@@ -2,6 +2,8 @@
 #pragma once
 #include <mlsurf/types.h>
 
+#include "cloud_searches.h"
+
 #include <cstddef>
 #include <vector>
 
@@ -12,6 +14,6 @@ namespace mlsurf::internal {
 /// exterior_votes() tells and from one extreme point of each component. An
 /// edge between two sheets that face each other across a gap or a thin slab
 /// gives opposite normals. Returns the number of components of the graph.
-std::size_t orient_along_tree(const std::vector<Point>& points, std::vector<Vector>& normals, int k);
+std::size_t orient_along_tree(const Cloud_searches& searches, std::vector<Vector>& normals, int k);
 
 }  // namespace mlsurf::internal
