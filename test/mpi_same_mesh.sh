@@ -34,6 +34,15 @@ same_mesh() {  # INPUT NAME "OPTIONS" RANKS...
 }
 
 same_mesh builtin:torus:20000 torus "" 1 2 3 4
+# Tiles filled in turn, in one process and within each of two ranks.
+"$mlsurf" reconstruct builtin:torus:20000 -o "$work/torus-tiles.ply" --tiles 5 --quiet &&
+  "${launch[@]}" -np 2 "$mlsurf_mpi" reconstruct builtin:torus:20000 -o "$work/torus-tiles-2.ply" --tiles 3 --quiet \
+    > "$work/torus-tiles-2.log" 2>&1 < /dev/null
+if [ $? -ne 0 ] || ! cmp -s "$work/torus.ply" "$work/torus-tiles.ply" || ! cmp -s "$work/torus.ply" "$work/torus-tiles-2.ply"; then
+  echo "FAIL torus in tiles: another mesh than one process's without them"; failures=$((failures + 1))
+else
+  echo "ok   torus in 5 tiles, and on 2 ranks of 3 tiles each"
+fi
 if [ -d "$data/assignment" ]; then
   same_mesh "$data/assignment/cat.off" cat "" 2 3
   same_mesh "$data/assignment/hound.off" hound "" 2 3  # refitted at wider radii: every trial is shared

@@ -13,6 +13,7 @@
 
 #include "test_support.h"
 
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <functional>
@@ -127,6 +128,76 @@ TEST(BandSharing, PartsFillTheSameValuesAsOne) {
   }
 }
 
+TEST(BandSharing, TilesFillTheSameValuesAsOne) {
+  // One process's bricks in tiles one after another, each from an evaluator
+  // made for it alone; and two parts of two tiles each.
+  const Grid_3 grid = cube_grid(1.0, 96);
+  const Cluster_evaluator f = [](const Point* xs, std::size_t n, double* out) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = 3 * (std::sqrt((xs[i] - CGAL::ORIGIN).squared_length()) - 0.7);
+  };
+  Grid_values one(grid);
+  one.allocate_all();
+  evaluate_bricks(one, {}, f, 1.0, 1);
+  // The last pass gets `f`, the tiles their own; a tile's evaluator used
+  // after its tile would be a bug.
+  const Cluster_evaluator refused = [](const Point*, std::size_t, double*) { FAIL() << "no tile's evaluator here"; };
+  Grid_values tiled(grid);
+  tiled.allocate_all();
+  std::vector<std::size_t> seen;
+  Band_sharing three;
+  three.tiles = 3;
+  Brick_tiles tiles;
+  int live = 0;  // tile evaluators not yet dropped
+  tiles.make = [&](const std::vector<std::size_t>& slots) -> Cluster_evaluator {
+    seen.insert(seen.end(), slots.begin(), slots.end());
+    EXPECT_EQ(live, 0) << "a tile made before the last was dropped";
+    auto alive = std::shared_ptr<int>(&++live, [](int* count) { --*count; });
+    return [f, alive](const Point* xs, std::size_t n, double* out) { f(xs, n, out); };
+  };
+  evaluate_bricks(tiled, {}, f, 1.0, 1, {}, three, tiles);
+  EXPECT_EQ(live, 0);
+  EXPECT_TRUE(same_values(one, tiled));
+  std::sort(seen.begin(), seen.end());
+  ASSERT_EQ(seen.size(), one.brick_count());  // every brick in one tile
+  for (std::size_t s = 0; s < seen.size(); ++s) EXPECT_EQ(seen[s], s);
+  Brick_tiles none;
+  EXPECT_THROW(evaluate_bricks(tiled, {}, refused, 1.0, 1, {}, three, none), Error);
+
+  std::vector<Grid_values> parts{2, Grid_values{grid}};
+  run_parts(2, [&](int part, const Band_sharing& sharing) {
+    Band_sharing two_tiles = sharing;
+    two_tiles.tiles = 2;
+    Brick_tiles own;
+    own.make = [&](const std::vector<std::size_t>&) { return f; };
+    parts[std::size_t(part)].allocate_all();
+    evaluate_bricks(parts[std::size_t(part)], {}, f, 1.0, 1, {}, two_tiles, own);
+  });
+  for (const Grid_values& v : parts) EXPECT_TRUE(same_values(one, v));
+}
+
+TEST(BandSharing, TilesReconstructTheSameMeshAsOne) {
+  // In one process, each tile fitting from the sites near its bricks alone:
+  // the mesh of the run without tiles, vertex for vertex. APSS on a noisy
+  // torus, constraint MLS on the box.
+  Sample_options noisy{20000, 7};
+  noisy.noise = 0.003;
+  for (const Point_cloud& cloud : {sample_shape(*make_torus(), noisy), sample_shape(*make_box(), {15000, 3})}) {
+    Reconstruction_options options;
+    options.threads = 2;
+    const Reconstruction one = reconstruct_surface(cloud, options);
+    ASSERT_TRUE(one.report.topology.watertight());
+    EXPECT_EQ(one.report.tiles, 1);
+    options.band_sharing.tiles = 5;
+    const Reconstruction tiled = reconstruct_surface(cloud, options);
+    EXPECT_EQ(tiled.report.tiles, 5);
+    EXPECT_GT(tiled.report.tile_sites_most, 0u);
+    EXPECT_LT(tiled.report.tile_sites_most, one.report.constraints / 2);  // no tile held half the sites
+    EXPECT_GE(tiled.report.part_sites, one.report.constraints);           // every site in some tile
+    EXPECT_TRUE(tiled.mesh.vertices == one.mesh.vertices);
+    EXPECT_TRUE(tiled.mesh.triangles == one.mesh.triangles);
+  }
+}
+
 TEST(BandSharing, PartsReconstructTheSameMeshAsOne) {
   // A noisy torus (APSS, chosen for the noise) and an exact sample of the
   // box (constraint MLS, sharp edges), each part fitting from the sites
@@ -182,6 +253,16 @@ TEST(BandSharing, RejectsAPartOutsideTheParts) {
   EXPECT_THROW(sharing.validate(), Error);
   Reconstruction_options options;
   options.band_sharing.parts = 0;
+  EXPECT_THROW(options.validate(), Error);
+  options.band_sharing.parts = 1, options.band_sharing.tiles = 0;
+  EXPECT_THROW(options.validate(), Error);
+  // Tiles need a local fit and sites indexed near each tile.
+  options.band_sharing.tiles = 2;
+  EXPECT_NO_THROW(options.validate());
+  options.mls.method = Mls_options::Method::rbf;
+  EXPECT_THROW(options.validate(), Error);
+  options.mls.method = Mls_options::Method::constraint;
+  options.mls.neighbour_search = Point_index::Search::brute_force;
   EXPECT_THROW(options.validate(), Error);
 }
 

@@ -1,4 +1,5 @@
-// mlsurf: the band's evaluation shared between processes (mlsurf-mpi's ranks).
+// mlsurf: the band's evaluation shared between processes (mlsurf-mpi's
+// ranks) and split into tiles within one.
 #pragma once
 #include <cstddef>
 #include <functional>
@@ -27,22 +28,31 @@ namespace mlsurf {
 /// The rest of the run (the screens, the fit's trees and scalars, the
 /// band's layout, the far field, marching cubes, the topology) is repeated
 /// by every process on the whole input.
+///
+/// Within a process, `tiles` > 1 fills its bricks in that many runs of
+/// equal brick counts in Morton order, one after another, each from the
+/// sites near its own bricks alone, made for it and freed after it: the
+/// same values, without an index of every site at once.
 struct Band_sharing {
   int part = 0;   ///< this process's part, 0 .. parts − 1
   int parts = 1;  ///< 1: not shared
+  int tiles = 1;  ///< this process's bricks filled in this many tiles in turn (1: at once)
   /// Every part's bytes, concatenated in part order, for every part. A
   /// collective: every part calls it at the same points of the run, with
   /// its own bytes (MPI_Allgatherv does it). Needed when parts > 1.
   std::function<std::vector<char>(const std::vector<char>& mine)> all_gather;
 
   bool shared() const { return parts > 1; }
+  /// Sites made where the bricks ask for them rather than indexed whole.
+  bool sites_on_request() const { return shared() || tiles > 1; }
   void validate() const;  ///< \throws Error
 
   /// This part's share of n items: [first(n), first(n) at the next part).
   std::size_t first(std::size_t n) const { return n * std::size_t(part) / std::size_t(parts); }
   std::size_t end(std::size_t n) const { return n * std::size_t(part + 1) / std::size_t(parts); }
   /// Every part's `mine` (its share of n values, from first(n) to end(n)),
-  /// joined in order: the n values, in every part. A collective.
+  /// joined in order: the n values, in every part. A collective (`mine`
+  /// itself when not shared).
   std::vector<double> gather_shares(const std::vector<double>& mine, std::size_t n) const;
 };
 

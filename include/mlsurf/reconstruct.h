@@ -150,9 +150,15 @@ struct Reconstruction_report {
   std::size_t evaluations = 0;        ///< full evaluations of f on the grid (see evaluate_bricks)
   std::size_t band_bricks = 0;
   int band_parts = 1;                 ///< processes that shared the band's evaluation (Band_sharing)
-  /// A shared run's part: the sites it indexed, those near its own bricks
-  /// (0 where it indexed every site, as one process does).
+  /// A shared run's part or a run in tiles: the sites it indexed, those
+  /// near its own bricks, counted once per tile (0 where it indexed every
+  /// site, as one process does).
   std::size_t part_sites = 0;
+  /// The tiles this process filled its bricks in (Band_sharing::tiles; 1:
+  /// at once), and the most sites one of them indexed (part_sites: all of
+  /// them together).
+  int tiles = 1;
+  std::size_t tile_sites_most = 0;
   std::size_t hole_front_bricks = 0;  ///< of band_bricks, those that close holes wider than the band
   std::size_t grid_memory_bytes = 0;
   std::size_t merged_duplicates = 0;   ///< points merged into another at the same position (merge_duplicate_points)

@@ -93,6 +93,10 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
                 100.0 * double(r.band_nodes) / double(r.grid_nodes), double(r.grid_memory_bytes) / 1048576.0);
     std::printf("evaluated:   f at %zu nodes (%.1f%% of the band), the rest interpolated where proven\n",
                 r.evaluations, 100.0 * double(r.evaluations) / double(std::max<std::size_t>(r.band_nodes, 1)));
+    if (r.tiles > 1)
+      std::printf("tiles:       %d filled in turn, at most %zu sites indexed at once; %.2fx the fit's %zu sites in all\n",
+                  r.tiles, r.tile_sites_most, double(r.part_sites) / double(std::max<std::size_t>(r.constraints, 1)),
+                  r.constraints);
     if (r.hole_front_bricks)
       std::printf("holes:       %zu bricks beyond the band evaluated, closing holes wider than it\n",
                   r.hole_front_bricks);
@@ -160,7 +164,10 @@ int reconstruct_command(int argc, char** argv, const Process_role& role) {
   }
   require_distinct_files({{"input", args.positional(0, "INPUT")}}, outputs);
   if (role.sharing.shared() && poisson) throw Error("CGAL's Poisson runs in one process: run it with mlsurf reconstruct");
-  options.band_sharing = role.sharing;
+  if (options.band_sharing.tiles > 1 && poisson) throw Error("CGAL's Poisson solves one global system: drop --tiles");
+  options.band_sharing.part = role.sharing.part;  // --tiles stays the option's
+  options.band_sharing.parts = role.sharing.parts;
+  options.band_sharing.all_gather = role.sharing.all_gather;
   Input input = load_input(args.positional(0, "INPUT"));
   if (role.ready) role.ready();
   const bool quiet = args.has("--quiet") || !role.writes;

@@ -114,6 +114,12 @@ class Grid_values {
 /// Evaluates a cluster of nearby points: fills values[0..n).
 using Cluster_evaluator = std::function<void(const Point* xs, std::size_t n, double* values)>;
 
+/// The evaluator of the bricks of one tile (Band_sharing::tiles), by their
+/// slots: made when the tile is filled, dropped after it.
+struct Brick_tiles {
+  std::function<Cluster_evaluator(const std::vector<std::size_t>& slots)> make;
+};
+
 /// The slots of the bricks evaluate_bricks() fills in this process with
 /// `sharing`: every allocated brick of `keys` (all when empty) alone, else
 /// this part's.
@@ -152,10 +158,14 @@ std::vector<std::size_t> part_slots(const Grid_values& values, const std::vector
 /// bricks of its part and receives the others': the result is the same in
 /// every process, and the same as one process's; the count returned is all
 /// parts'. Every part must call it with the same arguments but `sharing.part`.
+/// With `tiles` (Band_sharing::tiles > 1), this process's bricks are filled
+/// in tiles one after another, each by the evaluator tiles.make() returns
+/// for its bricks, dropped when they are filled; `evaluate` then serves the
+/// last pass alone. Every evaluator must give a node the same value.
 /// \throws Cancelled when the progress callback asked to stop.
 std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys,
                      const Cluster_evaluator& evaluate, double lipschitz = 0, int threads = 0,
                      const std::function<bool(std::size_t, std::size_t)>& progress = {},
-                     const Band_sharing& sharing = {});
+                     const Band_sharing& sharing = {}, const Brick_tiles& tiles = {});
 
 }  // namespace mlsurf

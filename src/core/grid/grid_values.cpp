@@ -746,38 +746,60 @@ std::vector<std::size_t> part_slots(const Grid_values& values, const std::vector
 
 std::size_t evaluate_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys, const Cluster_evaluator& evaluate,
                      double lipschitz, int threads, const std::function<bool(std::size_t, std::size_t)>& progress,
-                     const Band_sharing& sharing) {
+                     const Band_sharing& sharing, const Brick_tiles& tiles) {
   sharing.validate();
+  if (sharing.tiles > 1 && !tiles.make) throw Error("a band filled in tiles needs each tile's evaluator");
   const std::vector<std::size_t> slots = fill_order(values, keys);
   for (std::size_t s : slots) values.make_writable(s);  // a uniform brick asked for is filled like any other
   const std::vector<int> part_of = sharing.shared() ? band_parts(values, slots, sharing.parts) : std::vector<int>();
   std::vector<std::size_t> filled;  // the indices into slots of this part's bricks, in their order
   for (std::size_t q = 0; q < slots.size(); ++q)
     if (own(sharing, part_of, q)) filled.push_back(q);
-  const std::ptrdiff_t n = std::ptrdiff_t(filled.size());
+  // The tiles: runs of equal brick counts in Morton order, each in fill order.
+  std::vector<std::vector<std::size_t>> tile_bricks(1);  // indices into slots
+  if (sharing.tiles > 1) {
+    std::vector<std::size_t> mine;
+    for (std::size_t q : filled) mine.push_back(slots[q]);
+    const std::vector<int> tile_of = band_parts(values, mine, sharing.tiles);
+    tile_bricks.assign(std::size_t(sharing.tiles), {});
+    for (std::size_t r = 0; r < filled.size(); ++r) tile_bricks[std::size_t(tile_of[r])].push_back(filled[r]);
+  } else {
+    tile_bricks[0] = filled;
+  }
   Shared_nodes shared(values.brick_count());
   std::atomic<std::size_t> done{0};
   std::atomic<bool> cancelled{false};
   std::atomic<std::size_t> evaluated{0};
-#pragma omp parallel num_threads(team_size(threads))
-  {
-    Scratch scratch;
-#pragma omp for schedule(dynamic, 4)
-    for (std::ptrdiff_t q = 0; q < n; ++q) {
-      if (cancelled.load(std::memory_order_relaxed)) continue;
-      const std::size_t s = slots[filled[std::size_t(q)]];
-      fill_brick(values, s, evaluate, lipschitz, shared, scratch);
-      const std::size_t bricks_done = ++done;
-#ifdef _OPENMP
-      const bool reporter = omp_get_thread_num() == 0;
-#else
-      const bool reporter = true;
-#endif
-      if (progress && reporter && !progress(bricks_done, std::size_t(n))) cancelled = true;
+  for (const std::vector<std::size_t>& tile : tile_bricks) {
+    if (tile.empty()) continue;
+    Cluster_evaluator own_evaluator;
+    if (sharing.tiles > 1) {
+      std::vector<std::size_t> tile_slots;
+      for (std::size_t q : tile) tile_slots.push_back(slots[q]);
+      own_evaluator = tiles.make(tile_slots);
     }
-    evaluated += scratch.evaluated;
+    const Cluster_evaluator& tile_evaluate = sharing.tiles > 1 ? own_evaluator : evaluate;
+    const std::ptrdiff_t n = std::ptrdiff_t(tile.size());
+#pragma omp parallel num_threads(team_size(threads))
+    {
+      Scratch scratch;
+#pragma omp for schedule(dynamic, 4)
+      for (std::ptrdiff_t q = 0; q < n; ++q) {
+        if (cancelled.load(std::memory_order_relaxed)) continue;
+        const std::size_t s = slots[tile[std::size_t(q)]];
+        fill_brick(values, s, tile_evaluate, lipschitz, shared, scratch);
+        const std::size_t bricks_done = ++done;
+#ifdef _OPENMP
+        const bool reporter = omp_get_thread_num() == 0;
+#else
+        const bool reporter = true;
+#endif
+        if (progress && reporter && !progress(bricks_done, filled.size())) cancelled = true;
+      }
+      evaluated += scratch.evaluated;
+    }
+    if (cancelled) throw Cancelled();
   }
-  if (cancelled) throw Cancelled();
   std::size_t total = evaluated;
   if (sharing.shared()) total = exchange_filled_bricks(values, slots, shared, sharing, part_of, total);
   if (lipschitz > 0) total += evaluate_unsafe_nodes(values, slots, shared, evaluate, threads, sharing, part_of);

@@ -11,9 +11,14 @@ void Band_sharing::validate() const {
     throw Error("a band sharing needs parts >= 1 and its part in 0 .. parts - 1 (got part " + std::to_string(part) +
                 " of " + std::to_string(parts) + ")");
   if (parts > 1 && !all_gather) throw Error("a band shared between processes needs their all_gather exchange");
+  if (tiles < 1) throw Error("a band needs at least 1 tile (got " + std::to_string(tiles) + ")");
 }
 
 std::vector<double> Band_sharing::gather_shares(const std::vector<double>& mine, std::size_t n) const {
+  if (!shared()) {
+    if (mine.size() != n) throw Error("a process's share is not every value when it runs alone");
+    return mine;
+  }
   const char* bytes = reinterpret_cast<const char*>(mine.data());
   const std::vector<char> all = all_gather(std::vector<char>(bytes, bytes + mine.size() * sizeof(double)));
   if (all.size() != n * sizeof(double)) throw Error("the parts' shares came back with the wrong size");

@@ -36,6 +36,12 @@ void Reconstruction_options::validate() const {
   outliers.validate();
   stray_normals.validate();
   band_sharing.validate();
+  using Method = Mls_options::Method;
+  if (band_sharing.tiles > 1 && (mls.method == Method::rbf || mls.method == Method::csrbf || mls.method == Method::mpu))
+    throw Error(std::string("tiles split the band of a local fit; ") + Mls_options::method_name(mls.method) +
+                " fits one global function: use 1 tile");
+  if (band_sharing.tiles > 1 && mls.neighbour_search == Point_index::Search::brute_force)
+    throw Error("tiles index the sites near each tile, which the brute-force search does not: use 1 tile");
   for (std::size_t i = 0; i < wider_radii.size(); ++i)
     if (!(wider_radii[i] > (i ? wider_radii[i - 1] : 1.0)) || !std::isfinite(wider_radii[i]))
       throw Error("wider_radii must be factors above 1, each larger than the one before");
@@ -68,6 +74,7 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
     << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks << ",\n  \"band_parts\": " << band_parts << ",\n  \"part_sites\": " << part_sites
+    << ",\n  \"tiles\": " << tiles << ",\n  \"tile_sites_most\": " << tile_sites_most
     << ",\n  \"hole_front_bricks\": " << hole_front_bricks
     << ",\n  \"grid_memory_bytes\": " << grid_memory_bytes
     << ",\n  \"merged_duplicates\": " << merged_duplicates << ",\n  \"removed_outliers\": " << removed_outliers << ",\n  \"replaced_normals\": " << replaced_normals << ",\n  \"removed_components\": " << removed_components << ",\n  \"far_field_pockets\": " << far_field_pockets
@@ -249,7 +256,7 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
   const Scoped_team_size team(options.threads);
   Stopwatch watch(report);
   report_progress(options, "fit", 0);
-  auto function = options.band_sharing.shared()
+  auto function = options.band_sharing.sites_on_request()
                       ? std::make_shared<const Mls_implicit_function_3>(cloud, options.mls, options.band_sharing)
                       : std::make_shared<const Mls_implicit_function_3>(cloud, options.mls);
   release_free_memory();  // the construction's scratch, before the grid is allocated
@@ -313,12 +320,24 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   report.grid_memory_bytes = values->memory_bytes();
   watch.lap("grid");
 
-  // A shared run's part fits from the sites near its own bricks alone.
+  // A shared run's part fits from the sites near its own bricks alone, or
+  // each of its tiles from the sites near the tile's; the last pass's few
+  // nodes make their sites on request.
   const std::vector<std::uint64_t>& keys = narrow.band;  // empty when dense: every brick
   std::shared_ptr<const internal::Site_tile> tile;
-  if (function.sites_on_request())
+  const bool tiled = function.sites_on_request() && options.band_sharing.tiles > 1;
+  if (function.sites_on_request() && !tiled)
     tile = function.sites_near(near_bricks(*values, part_slots(*values, keys, options.band_sharing)));
   report.part_sites = tile ? tile->index->size() : 0;
+  report.tiles = tiled ? options.band_sharing.tiles : 1;
+  Brick_tiles tiles;
+  if (tiled)
+    tiles.make = [&](const std::vector<std::size_t>& slots) -> Cluster_evaluator {
+      std::shared_ptr<const internal::Site_tile> own = function.sites_near(near_bricks(*values, slots));
+      report.part_sites += own->index->size();
+      report.tile_sites_most = std::max(report.tile_sites_most, own->index->size());
+      return [&function, own](const Point* xs, std::size_t n, double* out) { function.evaluate_cluster(xs, n, out, *own); };
+    };
   report.evaluations = evaluate_bricks(
       *values, keys,
       [&](const Point* xs, std::size_t n, double* out) {
@@ -331,7 +350,7 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
       [&](std::size_t done, std::size_t total) {
         return !options.progress || options.progress("evaluate", double(done) / double(total));
       },
-      options.band_sharing);
+      options.band_sharing, tiles);
   report.band_parts = options.band_sharing.parts;
   watch.lap("evaluate");
   // The hole front's zero crossings lie beyond the support too, but they
