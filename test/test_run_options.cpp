@@ -24,7 +24,7 @@ const std::map<std::string, std::string> example_values = {
     {"--power", "3"},               {"--radius", "8s"},          {"--epsilon", "0.02d"},
     {"--far-field-weight", "0.3"},  {"--hole-margin", "3s"},     {"--resolution", "40,50,60"},
     {"--cell-size", "0.125"},       {"--align", "pca"},          {"--lipschitz", "3"},
-    {"--min-component", "0.2"},     {"--threads", "1"},          {"--memory-limit", "2G"},
+    {"--min-component", "0.2"},     {"--threads", "1"},          {"--tiles", "3"},            {"--memory-limit", "2G"},
     {"--normal-method", "jet"},     {"--k", "16"},               {"--orient", "cgal-mst"},
     {"--viewpoint", "1,2,3"},       {"--rbf-kernel", "thin-plate"}, {"--rbf-accuracy", "0.5s"},
     {"--rbf-centres", "1000"},      {"--mpu-tolerance", "0.1s"}, {"--mpu-sharp-angle", "40"},
@@ -113,6 +113,7 @@ TEST(RunOptions, BadValuesAndCombinationsAreRefused) {
   EXPECT_THROW(parse_run_parameters(parse({"--viewpoint", "1,2"})), Error);
   EXPECT_THROW(parse_run_parameters(parse({"--cell-size", "-1"})), Error);
   EXPECT_THROW(parse_run_parameters(parse({"--memory-limit", "0.5"})), Error);
+  EXPECT_THROW(parse_run_parameters(parse({"--tiles", "0"})), Error);
   EXPECT_THROW(parse_run_parameters(parse({"--degree", "two"})), Error);
   EXPECT_THROW(parse_run_parameters(parse({"--method", "marching"})), Error);
   for (const char* factors : {"0.8", "1.5,1.2", "1.5,", "x", ""})
