@@ -184,6 +184,7 @@ TEST(BandSharing, TilesReconstructTheSameMeshAsOne) {
   for (const Point_cloud& cloud : {sample_shape(*make_torus(), noisy), sample_shape(*make_box(), {15000, 3})}) {
     Reconstruction_options options;
     options.threads = 2;
+    options.band_sharing.tiles = 1;
     const Reconstruction one = reconstruct_surface(cloud, options);
     ASSERT_TRUE(one.report.topology.watertight());
     EXPECT_EQ(one.report.tiles, 1);
@@ -196,6 +197,25 @@ TEST(BandSharing, TilesReconstructTheSameMeshAsOne) {
     EXPECT_TRUE(tiled.mesh.vertices == one.mesh.vertices);
     EXPECT_TRUE(tiled.mesh.triangles == one.mesh.triangles);
   }
+}
+
+TEST(BandSharing, TilesChosenByTheProcesssShareOfThePoints) {
+  Reconstruction_options options;  // tiles 0: chosen
+  EXPECT_EQ(options.band_sharing_for(12515).tiles, 1);
+  EXPECT_EQ(options.band_sharing_for(249999).tiles, 1);
+  EXPECT_EQ(options.band_sharing_for(250000).tiles, 2);
+  EXPECT_EQ(options.band_sharing_for(1000000).tiles, 8);
+  EXPECT_EQ(options.band_sharing_for(100000000).tiles, Band_sharing::most_tiles);
+  options.band_sharing.parts = 2;  // each rank tiles its half
+  options.band_sharing.all_gather = [](const std::vector<char>& b) { return b; };
+  EXPECT_EQ(options.band_sharing_for(1000000).tiles, 4);
+  options.band_sharing.parts = 1;
+  options.mls.method = Mls_options::Method::rbf;  // one global function: nothing to tile
+  EXPECT_EQ(options.band_sharing_for(1000000).tiles, 1);
+  options.mls.method = Mls_options::Method::apss;
+  options.band_sharing.tiles = 3;  // as asked
+  EXPECT_EQ(options.band_sharing_for(1000).tiles, 3);
+  EXPECT_EQ(options.band_sharing_for(10000000).tiles, 3);
 }
 
 TEST(BandSharing, PartsReconstructTheSameMeshAsOne) {
@@ -254,7 +274,7 @@ TEST(BandSharing, RejectsAPartOutsideTheParts) {
   Reconstruction_options options;
   options.band_sharing.parts = 0;
   EXPECT_THROW(options.validate(), Error);
-  options.band_sharing.parts = 1, options.band_sharing.tiles = 0;
+  options.band_sharing.parts = 1, options.band_sharing.tiles = -1;
   EXPECT_THROW(options.validate(), Error);
   // Tiles need a local fit and sites indexed near each tile.
   options.band_sharing.tiles = 2;

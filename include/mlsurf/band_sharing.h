@@ -32,18 +32,30 @@ namespace mlsurf {
 /// Within a process, `tiles` > 1 fills its bricks in that many runs of
 /// equal brick counts in Morton order, one after another, each from the
 /// sites near its own bricks alone, made for it and freed after it: the
-/// same values, without an index of every site at once.
+/// same values, without an index of every site at once. 0 chooses
+/// (tiles_for()): one tile per points_per_tile of the process's share of
+/// the points, at most most_tiles.
 struct Band_sharing {
   int part = 0;   ///< this process's part, 0 .. parts − 1
   int parts = 1;  ///< 1: not shared
-  int tiles = 1;  ///< this process's bricks filled in this many tiles in turn (1: at once)
+  int tiles = 0;  ///< this process's bricks filled in this many tiles in turn (1: at once; 0: tiles_for())
+  /// From 250k points a process's share on, tiles cost no time and save
+  /// the site index's memory (the 1M-point bunny sample at the default
+  /// resolution: peak 428 → 309 MiB at 8 tiles); below, their passes over
+  /// the points cost more than the index (hound.off: +10% at 4 tiles).
+  static constexpr std::size_t points_per_tile = 125000;
+  static constexpr int most_tiles = 16;
   /// Every part's bytes, concatenated in part order, for every part. A
   /// collective: every part calls it at the same points of the run, with
   /// its own bytes (MPI_Allgatherv does it). Needed when parts > 1.
   std::function<std::vector<char>(const std::vector<char>& mine)> all_gather;
 
   bool shared() const { return parts > 1; }
-  /// Sites made where the bricks ask for them rather than indexed whole.
+  /// The tiles for a fit of `points` points: `tiles`, or where it is 0 the
+  /// automatic count.
+  int tiles_for(std::size_t points) const;
+  /// Sites made where the bricks ask for them rather than indexed whole,
+  /// with `tiles` resolved (not 0).
   bool sites_on_request() const { return shared() || tiles > 1; }
   void validate() const;  ///< \throws Error
 

@@ -88,11 +88,17 @@ struct Reconstruction_options {
   int threads = 0;     ///< worker threads of every stage, the function's construction too (0: all cores); the result does not depend on them
   bool dense = false;  ///< evaluate every grid node exactly (reference mode; memory ∝ R³)
   /// The run shared with other processes that run the same reconstruction
-  /// on the same input (mlsurf-mpi): see Band_sharing.
+  /// on the same input (mlsurf-mpi), and the tiles of this process's part
+  /// of the band: see Band_sharing.
   Band_sharing band_sharing;
   Progress progress;
 
   void validate() const;  ///< \throws Error
+  /// band_sharing with its tiles resolved for a cloud of `points`: the
+  /// automatic count (Band_sharing::tiles_for()) for a local fit, 1 for
+  /// rbf, csrbf, mpu and the brute-force search, which have no sites to
+  /// split.
+  Band_sharing band_sharing_for(std::size_t points) const;
 };
 
 struct Stage_time {

@@ -350,14 +350,19 @@ const std::vector<Run_option> table = {
     {"--tiles", "N", "mesh",
      "fill the band in N tiles in turn, each from the sites\n"
      "near it alone: the same mesh without every site indexed\n"
-     "at once (default 1; local fits only, not rbf, csrbf, mpu)",
+     "at once (default auto: one per 125k points, at most 16;\n"
+     "local fits only, not rbf, csrbf, mpu)",
      Stage::none,
      [](const Arguments& a, const char* f, Run_parameters& p) {
-       p.reconstruction.band_sharing.tiles = a.get_int(f, 1);
+       if (!a.has(f) || a.get(f) == "auto") return;
+       p.reconstruction.band_sharing.tiles = a.get_int(f, 0);
        if (p.reconstruction.band_sharing.tiles < 1)
-         throw Error("bad --tiles " + a.get(f) + ": give 1 or more tiles");
+         throw Error("bad --tiles " + a.get(f) + ": give auto or 1 or more tiles");
      },
-     [](const Run_parameters& p) { return mls_only(p, std::to_string(p.reconstruction.band_sharing.tiles)); }},
+     [](const Run_parameters& p) {
+       const int tiles = p.reconstruction.band_sharing.tiles;
+       return mls_only(p, tiles ? std::to_string(tiles) : std::string("auto"));
+     }},
     {"--memory-limit", "S", "mesh",
      "fail before allocating if the grid needs more than S\n"
      "(e.g. 512M, 2G), naming a resolution that fits",

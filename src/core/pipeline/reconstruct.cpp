@@ -42,6 +42,16 @@ void Reconstruction_options::validate() const {
                 " fits one global function: use 1 tile");
   if (band_sharing.tiles > 1 && mls.neighbour_search == Point_index::Search::brute_force)
     throw Error("tiles index the sites near each tile, which the brute-force search does not: use 1 tile");
+}
+
+Band_sharing Reconstruction_options::band_sharing_for(std::size_t points) const {
+  using Method = Mls_options::Method;
+  // The global fits and the brute-force search have no sites to split.
+  const bool local = mls.method != Method::rbf && mls.method != Method::csrbf && mls.method != Method::mpu &&
+                     mls.neighbour_search != Point_index::Search::brute_force;
+  Band_sharing sharing = band_sharing;
+  sharing.tiles = local ? band_sharing.tiles_for(points) : 1;
+  return sharing;
   for (std::size_t i = 0; i < wider_radii.size(); ++i)
     if (!(wider_radii[i] > (i ? wider_radii[i - 1] : 1.0)) || !std::isfinite(wider_radii[i]))
       throw Error("wider_radii must be factors above 1, each larger than the one before");
@@ -256,8 +266,9 @@ std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& clou
   const Scoped_team_size team(options.threads);
   Stopwatch watch(report);
   report_progress(options, "fit", 0);
-  auto function = options.band_sharing.sites_on_request()
-                      ? std::make_shared<const Mls_implicit_function_3>(cloud, options.mls, options.band_sharing)
+  const Band_sharing sharing = options.band_sharing_for(cloud.size());
+  auto function = sharing.sites_on_request()
+                      ? std::make_shared<const Mls_implicit_function_3>(cloud, options.mls, sharing)
                       : std::make_shared<const Mls_implicit_function_3>(cloud, options.mls);
   release_free_memory();  // the construction's scratch, before the grid is allocated
   watch.lap("fit");
@@ -325,11 +336,12 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   // nodes make their sites on request.
   const std::vector<std::uint64_t>& keys = narrow.band;  // empty when dense: every brick
   std::shared_ptr<const internal::Site_tile> tile;
-  const bool tiled = function.sites_on_request() && options.band_sharing.tiles > 1;
+  const Band_sharing sharing = options.band_sharing_for(cloud.size());
+  const bool tiled = function.sites_on_request() && sharing.tiles > 1;
   if (function.sites_on_request() && !tiled)
-    tile = function.sites_near(near_bricks(*values, part_slots(*values, keys, options.band_sharing)));
+    tile = function.sites_near(near_bricks(*values, part_slots(*values, keys, sharing)));
   report.part_sites = tile ? tile->index->size() : 0;
-  report.tiles = tiled ? options.band_sharing.tiles : 1;
+  report.tiles = tiled ? sharing.tiles : 1;
   Brick_tiles tiles;
   if (tiled)
     tiles.make = [&](const std::vector<std::size_t>& slots) -> Cluster_evaluator {
@@ -350,8 +362,8 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
       [&](std::size_t done, std::size_t total) {
         return !options.progress || options.progress("evaluate", double(done) / double(total));
       },
-      options.band_sharing, tiles);
-  report.band_parts = options.band_sharing.parts;
+      sharing, tiles);
+  report.band_parts = sharing.parts;
   watch.lap("evaluate");
   // The hole front's zero crossings lie beyond the support too, but they
   // close a hole: no pocket grows into them.
