@@ -210,6 +210,9 @@ TEST(BandSharing, TilesChosenByTheProcesssShareOfThePoints) {
   options.band_sharing.all_gather = [](const std::vector<char>& b) { return b; };
   EXPECT_EQ(options.band_sharing_for(1000000).tiles, 4);
   options.band_sharing.parts = 1;
+  options.exact_normals = true;  // f asked at every vertex: the whole index
+  EXPECT_EQ(options.band_sharing_for(1000000).tiles, 1);
+  options.exact_normals = false;
   options.mls.method = Mls_options::Method::rbf;  // one global function: nothing to tile
   EXPECT_EQ(options.band_sharing_for(1000000).tiles, 1);
   options.mls.method = Mls_options::Method::apss;

@@ -97,7 +97,9 @@ struct Reconstruction_options {
   /// band_sharing with its tiles resolved for a cloud of `points`: the
   /// automatic count (Band_sharing::tiles_for()) for a local fit, 1 for
   /// rbf, csrbf, mpu and the brute-force search, which have no sites to
-  /// split.
+  /// split; and where tiles are automatic, 1 where f is used after the band
+  /// (keep_function, project, exact_normals), which an index of every site
+  /// answers faster.
   Band_sharing band_sharing_for(std::size_t points) const;
 };
 

@@ -49,8 +49,11 @@ Band_sharing Reconstruction_options::band_sharing_for(std::size_t points) const 
   // The global fits and the brute-force search have no sites to split.
   const bool local = mls.method != Method::rbf && mls.method != Method::csrbf && mls.method != Method::mpu &&
                      mls.neighbour_search != Point_index::Search::brute_force;
+  // Where f is asked after the band (at every vertex, or by the caller), a
+  // whole index answers each query faster than sites made for it.
+  const bool f_after_the_band = keep_function || project || exact_normals;
   Band_sharing sharing = band_sharing;
-  sharing.tiles = local ? band_sharing.tiles_for(points) : 1;
+  sharing.tiles = !local ? 1 : band_sharing.tiles == 0 && f_after_the_band ? 1 : band_sharing.tiles_for(points);
   return sharing;
   for (std::size_t i = 0; i < wider_radii.size(); ++i)
     if (!(wider_radii[i] > (i ? wider_radii[i - 1] : 1.0)) || !std::isfinite(wider_radii[i]))
