@@ -41,7 +41,7 @@ struct Band_sharing {
   int tiles = 0;  ///< this process's bricks filled in this many tiles in turn (1: at once; 0: tiles_for())
   /// From 250k points a process's share on, tiles cost no time and save
   /// the site index's memory (the 1M-point bunny sample at the default
-  /// resolution: peak 428 → 309 MiB at 8 tiles); below, their passes over
+  /// resolution: peak 414 → 302 MiB at 8 tiles); below, their passes over
   /// the points cost more than the index (hound.off: +10% at 4 tiles).
   static constexpr std::size_t points_per_tile = 125000;
   static constexpr int most_tiles = 16;
