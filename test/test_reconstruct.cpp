@@ -233,6 +233,11 @@ TEST(Reconstruct, RefusesCloudsWithoutASurface) {
   Reconstruction_options bad;
   bad.min_component = 2;
   EXPECT_THROW(reconstruct_surface(sample_shape(*make_sphere(), {500, 1}), bad), Error);
+  for (const std::vector<double>& factors : {std::vector<double>{0.8}, std::vector<double>{1.5, 1.2}}) {
+    Reconstruction_options narrower;
+    narrower.wider_radii = factors;
+    EXPECT_THROW(narrower.validate(), Error) << factors.front();
+  }
   // Cells larger than the shape: no grid edge meets the surface, and an
   // empty mesh would pass for a result.
   Reconstruction_options coarse;

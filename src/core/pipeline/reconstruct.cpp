@@ -42,6 +42,9 @@ void Reconstruction_options::validate() const {
                 " fits one global function: use 1 tile");
   if (band_sharing.tiles > 1 && mls.neighbour_search == Point_index::Search::brute_force)
     throw Error("tiles index the sites near each tile, which the brute-force search does not: use 1 tile");
+  for (std::size_t i = 0; i < wider_radii.size(); ++i)
+    if (!(wider_radii[i] > (i ? wider_radii[i - 1] : 1.0)) || !std::isfinite(wider_radii[i]))
+      throw Error("wider_radii must be factors above 1, each larger than the one before");
 }
 
 Band_sharing Reconstruction_options::band_sharing_for(std::size_t points) const {
@@ -55,9 +58,6 @@ Band_sharing Reconstruction_options::band_sharing_for(std::size_t points) const 
   Band_sharing sharing = band_sharing;
   sharing.tiles = !local ? 1 : band_sharing.tiles == 0 && f_after_the_band ? 1 : band_sharing.tiles_for(points);
   return sharing;
-  for (std::size_t i = 0; i < wider_radii.size(); ++i)
-    if (!(wider_radii[i] > (i ? wider_radii[i - 1] : 1.0)) || !std::isfinite(wider_radii[i]))
-      throw Error("wider_radii must be factors above 1, each larger than the one before");
 }
 
 double Reconstruction_report::total_seconds() const {
