@@ -147,6 +147,11 @@ struct Mls_options {
 
   /// \throws Error on a degree outside 0..2 or another impossible value.
   void validate() const;
+  /// Whether the fit's sites can be made near a region alone (a shared
+  /// run's part, a tile of the band): for the local fits with the indexed
+  /// search; rbf, csrbf and mpu fit one global function, and the
+  /// brute-force search scans every point.
+  bool sites_split_by_region() const;
   static Method parse_method(const std::string& name);  ///< \throws Error
   static const char* method_name(Method method);
 };

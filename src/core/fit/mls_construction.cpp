@@ -198,8 +198,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   }
   using Method = Mls_options::Method;
   const Method method = state->options.method;
-  const bool on_request = sharing && sharing->sites_on_request() && options.neighbour_search != Point_index::Search::brute_force &&
-                          method != Method::rbf && method != Method::csrbf && method != Method::mpu;
+  const bool on_request = sharing && sharing->sites_on_request() && state->options.sites_split_by_region();
   if (on_request) {
     state->make_sites_on_request(point_radius, factor, *sharing);
   } else if (method == Method::constraint) {

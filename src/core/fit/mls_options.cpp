@@ -36,6 +36,11 @@ void Mls_options::validate() const {
     throw Error("the csrbf regularisation must be zero (exact interpolation) or positive");
 }
 
+bool Mls_options::sites_split_by_region() const {
+  return method != Method::rbf && method != Method::csrbf && method != Method::mpu &&
+         neighbour_search != Point_index::Search::brute_force;
+}
+
 Mls_options::Method Mls_options::parse_method(const std::string& name) {
   if (name == "constraint") return Method::constraint;
   if (name == "normal") return Method::normal;

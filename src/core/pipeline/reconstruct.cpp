@@ -36,27 +36,25 @@ void Reconstruction_options::validate() const {
   outliers.validate();
   stray_normals.validate();
   band_sharing.validate();
-  using Method = Mls_options::Method;
-  if (band_sharing.tiles > 1 && (mls.method == Method::rbf || mls.method == Method::csrbf || mls.method == Method::mpu))
-    throw Error(std::string("tiles split the band of a local fit; ") + Mls_options::method_name(mls.method) +
-                " fits one global function: use 1 tile");
-  if (band_sharing.tiles > 1 && mls.neighbour_search == Point_index::Search::brute_force)
-    throw Error("tiles index the sites near each tile, which the brute-force search does not: use 1 tile");
+  if (band_sharing.tiles > 1 && !mls.sites_split_by_region())
+    throw Error(mls.neighbour_search == Point_index::Search::brute_force
+                    ? std::string("tiles index the sites near each tile, which the brute-force search does not: use 1 tile")
+                    : std::string("tiles split the band of a local fit; ") + Mls_options::method_name(mls.method) +
+                          " fits one global function: use 1 tile");
   for (std::size_t i = 0; i < wider_radii.size(); ++i)
     if (!(wider_radii[i] > (i ? wider_radii[i - 1] : 1.0)) || !std::isfinite(wider_radii[i]))
       throw Error("wider_radii must be factors above 1, each larger than the one before");
 }
 
 Band_sharing Reconstruction_options::band_sharing_for(std::size_t points) const {
-  using Method = Mls_options::Method;
-  // The global fits and the brute-force search have no sites to split.
-  const bool local = mls.method != Method::rbf && mls.method != Method::csrbf && mls.method != Method::mpu &&
-                     mls.neighbour_search != Point_index::Search::brute_force;
   // Where f is asked after the band (at every vertex, or by the caller), a
   // whole index answers each query faster than sites made for it.
   const bool f_after_the_band = keep_function || project || exact_normals;
   Band_sharing sharing = band_sharing;
-  sharing.tiles = !local ? 1 : band_sharing.tiles == 0 && f_after_the_band ? 1 : band_sharing.tiles_for(points);
+  if (!mls.sites_split_by_region() || (band_sharing.tiles == 0 && f_after_the_band))
+    sharing.tiles = 1;
+  else
+    sharing.tiles = band_sharing.tiles_for(points);
   return sharing;
 }
 
