@@ -21,7 +21,8 @@ std::vector<Point> random_points(std::size_t n, unsigned seed, double scale = 1)
 }
 
 // Every query's result is the brute-force ball, as indices of the index's
-// own order, ascending; any_within agrees; order() is a permutation.
+// own order, ascending; any_within agrees, and any_nearer at the distance of
+// points of the set (ties with duplicates included); order() is a permutation.
 void expect_brute_force(const std::vector<Point>& points, double cell, const std::vector<Point>& queries,
                         double r) {
   for (bool scan : {false, true}) {
@@ -39,6 +40,13 @@ void expect_brute_force(const std::vector<Point>& points, double cell, const std
       index.within_radius(q, r, found);
       EXPECT_EQ(found, expected) << "cell " << cell << " scan " << scan;
       EXPECT_EQ(index.any_within(q, r), !expected.empty());
+      // any_nearer compares squares: a point exactly that far is not nearer.
+      for (std::size_t i = 0; i < index.size(); i += 97) {
+        const double d2 = CGAL::squared_distance(index.point(i), q);
+        bool nearer = false;
+        for (std::size_t j = 0; j < index.size() && !nearer; ++j) nearer = CGAL::squared_distance(index.point(j), q) < d2;
+        EXPECT_EQ(index.any_nearer(q, d2), nearer) << "cell " << cell << " scan " << scan << " point " << i;
+      }
     }
   }
 }

@@ -60,6 +60,9 @@ class Cell_index {
   void within_radius(const Point& q, double r, std::vector<std::size_t>& out) const;
   /// True when some point has ‖p − q‖ < r.
   bool any_within(const Point& q, double r) const;
+  /// True when some point has ‖p − q‖² < `squared`, compared as squares:
+  /// a point exactly that far is not nearer.
+  bool any_nearer(const Point& q, double squared) const;
 
  private:
   // Calls visit(i) for the points of the cells the box [q − r, q + r]

@@ -1,5 +1,6 @@
 #include <mlsurf/constraints.h>
 #include <mlsurf/error.h>
+#include <mlsurf/internal/cell_index.h>
 #include <mlsurf/internal/offset_epsilons.h>
 #include <mlsurf/io.h>
 
@@ -8,9 +9,8 @@ namespace mlsurf {
 namespace {
 
 // True when no input point is strictly closer to q than p_i is.
-bool owns_offset(const Point_index& index, std::size_t i, const Point& q) {
-  const std::size_t j = index.nearest(q);
-  return j == i || CGAL::squared_distance(index.point(j), q) >= CGAL::squared_distance(index.point(i), q);
+bool owns_offset(const internal::Cell_index& cells, const Point& p, const Point& q) {
+  return !cells.any_nearer(q, CGAL::squared_distance(p, q));
 }
 
 }  // namespace
@@ -28,6 +28,10 @@ std::vector<double> offset_epsilons(const Point_index& index, const std::vector<
                                     int max_halvings, std::size_t begin, std::size_t end) {
   const std::vector<Point>& points = index.points();
   std::vector<double> eps(end - begin, 0.0);
+  // Two searches a point, each for any point nearer than the one it came
+  // from: cells of ε answer them from a few points each, where the
+  // kd-tree's nearest-point search took a third of a 1M-point fit.
+  const internal::Cell_index cells(points, epsilon, index.search() == Point_index::Search::brute_force);
   const std::ptrdiff_t count = std::ptrdiff_t(end - begin);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t s = 0; s < count; ++s) {
@@ -36,7 +40,7 @@ std::vector<double> offset_epsilons(const Point_index& index, const std::vector<
     const Vector& normal = normals[i];
     double e = epsilon;
     for (int h = 0; h <= max_halvings; ++h, e *= 0.5) {
-      if (owns_offset(index, i, offset_site(p, e, normal)) && owns_offset(index, i, offset_site(p, -e, normal))) {
+      if (owns_offset(cells, p, offset_site(p, e, normal)) && owns_offset(cells, p, offset_site(p, -e, normal))) {
         eps[std::size_t(s)] = e;
         break;
       }

@@ -225,12 +225,21 @@ std::function<bool(const Point&, double)> near_bricks(const Grid_values& values,
   const std::array<int, 3> counts = values.brick_counts();
   auto owned = std::make_shared<std::vector<char>>(std::size_t(counts[0]) * std::size_t(counts[1]) * std::size_t(counts[2]), 0);
   auto at = [counts](int i, int j, int k) { return (std::size_t(k) * std::size_t(counts[1]) + std::size_t(j)) * std::size_t(counts[0]) + std::size_t(i); };
+  // The bricks' bounding box, in cells: most points of a tile's query lie
+  // far outside it, and are told so without a look at any brick.
+  std::array<double, 3> first = {double(counts[0]), double(counts[1]), double(counts[2])}, last = {0, 0, 0};
   for (std::size_t slot : slots) {
     const auto b = values.brick_coordinates(slot);
     (*owned)[at(b[0], b[1], b[2])] = 1;
+    for (int a = 0; a < 3; ++a)
+      first[a] = std::min(first[a], double(b[a] * B)), last[a] = std::max(last[a], double(b[a] * B + B));
   }
-  return [grid, counts, owned, at](const Point& x, double r) {
+  return [grid, counts, owned, at, first, last](const Point& x, double r) {
     const std::array<double, 3> t = grid.to_grid(x);
+    for (int a = 0; a < 3; ++a) {
+      const double reach = r / grid.cell_size[a] + 1;  // a cell to spare: only what is surely far
+      if (t[a] + reach < first[a] || t[a] - reach > last[a]) return false;
+    }
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       const double reach = r / grid.cell_size[a] + 1e-6;  // in cells, and a hair for the frame's rounding

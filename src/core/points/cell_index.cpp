@@ -182,4 +182,13 @@ bool Cell_index::any_within(const Point& q, double r) const {
   return found;
 }
 
+bool Cell_index::any_nearer(const Point& q, double squared) const {
+  bool found = false;
+  for_each_in_box(q, std::sqrt(squared) * (1 + 1e-9), [&](std::size_t i) {  // the box holds every nearer point
+    found = CGAL::squared_distance(points_[i], q) < squared;
+    return !found;
+  });
+  return found;
+}
+
 }  // namespace mlsurf::internal
