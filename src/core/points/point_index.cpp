@@ -36,6 +36,12 @@ using Splitter = CGAL::Sliding_midpoint<Traits>;
 // with a sorted array for CGAL's priority queue, was no faster: the queries
 // wait on memory.
 using Kd_tree = CGAL::Kd_tree<Traits, Splitter, CGAL::Tag_true, CGAL::Tag_true>;
+// Leaves of 20 points, not CGAL's 10: fewer nodes to build and to walk
+// (the 1M-point bunny sample's outlier screen, mostly the tree's build,
+// 0.46 -> 0.40 s; on hound.off BM_kd_tree_nearest 410 -> 385 ns,
+// BM_kd_tree_k_nearest 1487 -> 1392 ns; 32 is no faster), and every search
+// finds the same points.
+constexpr unsigned bucket_size = 20;
 using Knn = CGAL::Orthogonal_k_neighbor_search<Traits, Distance, Splitter, Kd_tree>;
 using Sphere = CGAL::Fuzzy_sphere<Traits>;
 
@@ -47,7 +53,7 @@ struct Point_index::Tree {
   explicit Tree(const std::vector<Point>& points)
       : map{&points},
         tree(boost::counting_iterator<std::size_t>(0), boost::counting_iterator<std::size_t>(points.size()),
-             Splitter(), Traits(map)) {
+             Splitter(bucket_size), Traits(map)) {
     tree.build();  // built now, so concurrent const queries never race on a lazy build
   }
 };
