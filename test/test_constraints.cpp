@@ -1,9 +1,12 @@
 // The constraint set: 3N constraints, ε shrunk until p_i owns its offsets.
 #include <mlsurf/constraints.h>
+#include <mlsurf/error.h>
 #include <mlsurf/io.h>
 #include <mlsurf/shapes.h>
 
 #include "test_support.h"
+
+#include <limits>
 
 using namespace mlsurf;
 
@@ -59,4 +62,11 @@ TEST(Constraints, WrittenAsColouredPly) {
   const std::string path = test::temp_dir() + "/constraints.ply";
   write_constraints(path, set);
   EXPECT_EQ(read_points(path).size(), set.size());
+}
+
+TEST(Constraints, EpsilonMustBePositive) {
+  const Point_cloud cloud = sample_shape(*make_sphere(), {100, 5});
+  const Point_index index(cloud.points);
+  for (double epsilon : {0.0, -0.1, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    EXPECT_THROW(build_constraints(cloud, index, epsilon), Error) << epsilon;
 }

@@ -4,6 +4,8 @@
 #include <mlsurf/internal/offset_epsilons.h>
 #include <mlsurf/io.h>
 
+#include <cmath>
+
 namespace mlsurf {
 
 namespace {
@@ -26,6 +28,7 @@ namespace internal {
 
 std::vector<double> offset_epsilons(const Point_index& index, const std::vector<Vector>& normals, double epsilon,
                                     int max_halvings, std::size_t begin, std::size_t end) {
+  if (!(epsilon > 0) || !std::isfinite(epsilon)) throw Error("the constraints' epsilon must be positive and finite");
   const std::vector<Point>& points = index.points();
   std::vector<double> eps(end - begin, 0.0);
   // Two searches a point, each for any point nearer than the one it came
