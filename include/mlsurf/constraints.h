@@ -32,6 +32,7 @@ struct Constraint_set {
 /// \param epsilon initial offset length (absolute), > 0
 /// \param max_halvings how often an offset may be halved until its point is
 ///   the nearest to it; past that the offset is dropped
+/// \throws Error when epsilon is not positive and finite.
 Constraint_set build_constraints(const Point_cloud& cloud, const Point_index& index, double epsilon,
                                  int max_halvings = 30);
 /// The same for the points `index` holds, with their unit `normals`
