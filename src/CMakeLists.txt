@@ -4,7 +4,7 @@
 # evaluation (metrics) and synthetic (shapes, the virtual scanner).
 add_library(mlsurf
   io/read_off.cpp io/read_obj.cpp io/read_xyz.cpp io/read_ply.cpp io/read_points.cpp io/write_files.cpp io/unfinished_outputs.cpp io/write_grid.cpp
-  core/points/point_cloud.cpp core/points/point_index.cpp core/points/cell_index.cpp core/points/hilbert_order.cpp
+  core/points/point_cloud.cpp core/points/point_index.cpp core/points/cell_index.cpp core/points/hilbert_order.cpp core/points/sorted_points.cpp
   core/points/statistics.cpp core/points/scale_estimation.cpp core/points/outliers.cpp
   core/normals/normals.cpp core/normals/tree_orientation.cpp core/normals/exterior_votes.cpp core/normals/winding_consistency.cpp
   core/normals/orientation_confidence.cpp core/normals/stray_normals.cpp

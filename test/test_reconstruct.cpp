@@ -1,5 +1,6 @@
 // The whole pipeline: analytic shapes, the assignment files, determinism, bad input.
 #include <mlsurf/error.h>
+#include <mlsurf/internal/sorted_points.h>
 #include <mlsurf/io.h>
 #include <mlsurf/reconstruct.h>
 #include <mlsurf/shapes.h>
@@ -481,5 +482,32 @@ TEST(Reconstruct, MemoryLimitBelowTheRegionLabelsNamesALowerBound) {
   } catch (const Error& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("the grid needs more than "), std::string::npos) << message;
+  }
+}
+
+TEST(Reconstruct, TheCleanStagesSortedPointsGiveTheSameFunction) {
+  // The clean stage hands its sorted, indexed points to the fit, which then
+  // sorts and indexes nothing again: f must be the one made from scratch,
+  // and points of another cloud must not be taken.
+  Point_cloud cloud = sample_shape(*make_torus(), {5000, 3});
+  Reconstruction_options options;
+  Reconstruction_report report;
+  Point_cloud cleaned;
+  std::shared_ptr<const internal::Sorted_points> sorted;
+  const Point_cloud& clean = clean_stage(cloud, options, report, cleaned, &sorted);
+  ASSERT_TRUE(sorted);
+  const auto given = fit_stage(clean, options, report, sorted), fresh = fit_stage(clean, options, report);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int i = 0; i < 500; ++i) {
+    const Point x(u(rng), u(rng), 0.5 * u(rng));
+    ASSERT_EQ((*given)(x), (*fresh)(x)) << i;
+  }
+  Point_cloud other = clean;
+  other.points[17] = Point(other.points[17].x() + 1e-3, other.points[17].y(), other.points[17].z());
+  const auto refused = fit_stage(other, options, report, sorted), made = fit_stage(other, options, report);
+  for (int i = 0; i < 100; ++i) {
+    const Point x(u(rng), u(rng), 0.5 * u(rng));
+    ASSERT_EQ((*refused)(x), (*made)(x)) << i;
   }
 }

@@ -21,6 +21,7 @@ namespace mlsurf {
 
 namespace internal {
 struct Site_tile;
+struct Sorted_points;
 }  // namespace internal
 
 /// \brief Options of Mls_implicit_function_3. Lengths are relative to the
@@ -229,6 +230,13 @@ class Mls_implicit_function_3 {
   /// Every part must call it with the same cloud and options.
   Mls_implicit_function_3(const Point_cloud& cloud, const Mls_options& options, const Band_sharing& sharing);
 
+  /// \brief The same f, with the cloud's points already in Hilbert order and
+  /// indexed (`sorted`, made by reconstruct_surface()'s clean stage for its
+  /// screens), so that neither is made again; `sharing` as above, or null.
+  /// A `sorted` of other points, or of another search, is not used.
+  Mls_implicit_function_3(const Point_cloud& cloud, const Mls_options& options, const Band_sharing* sharing,
+                          std::shared_ptr<const internal::Sorted_points> sorted);
+
   /// \brief From the points and normals of [first, beyond) read through CGAL
   /// property maps, of any kernel, as CGAL's
   /// `Poisson_reconstruction_function(first, beyond, point_map, normal_map)`
@@ -336,7 +344,8 @@ class Mls_implicit_function_3 {
 
  private:
   Mls_implicit_function_3(const Point_cloud& cloud, std::unique_ptr<Constraint_set> given,
-                          const Mls_options& options, const Band_sharing* sharing = nullptr);
+                          const Mls_options& options, const Band_sharing* sharing = nullptr,
+                          std::shared_ptr<const internal::Sorted_points> sorted = nullptr);
   void evaluate_cluster(const Point* xs, std::size_t n, double* values, Vector* gradients,
                         const internal::Site_tile* tile) const noexcept;
   struct State;

@@ -209,12 +209,17 @@ Reconstruction reconstruct_surface(const Point_cloud& cloud, const Reconstructio
 /// outliers, and with options.replace_stray_normals replaces stray normals:
 /// the cloud that the later stages take. That is `input` itself
 /// where nothing had to go, else `cleaned`, which then holds the copy.
+/// With `sorted`, the points its screens sorted and indexed go there when
+/// the cloud returned has them (no outlier went), for fit_stage() to take.
 const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_options& options,
-                               Reconstruction_report& report, Point_cloud& cleaned);
-/// Builds f from the points (uses options.mls).
+                               Reconstruction_report& report, Point_cloud& cleaned,
+                               std::shared_ptr<const internal::Sorted_points>* sorted = nullptr);
+/// Builds f from the points (uses options.mls), from `sorted` (clean_stage()'s)
+/// where given rather than sorting and indexing them again.
 std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& cloud,
                                                          const Reconstruction_options& options,
-                                                         Reconstruction_report& report);
+                                                         Reconstruction_report& report,
+                                                         std::shared_ptr<const internal::Sorted_points> sorted = nullptr);
 /// Samples f on the band of a grid laid over the points (options.grid,
 /// lipschitz, dense, memory_limit, threads).
 std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_implicit_function_3& function,

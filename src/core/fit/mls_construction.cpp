@@ -2,6 +2,8 @@
 // sites (constraints or points), the far field's prior and the hole cap.
 #include "mls_state.h"
 
+#include <mlsurf/internal/sorted_points.h>
+
 #include <mlsurf/error.h>
 #include <mlsurf/internal/hilbert_order.h>
 #include <mlsurf/internal/threads.h>
@@ -95,6 +97,11 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, const
                                                  const Band_sharing& sharing)
     : Mls_implicit_function_3(cloud, nullptr, options, &sharing) {}
 
+Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& cloud, const Mls_options& options,
+                                                 const Band_sharing* sharing,
+                                                 std::shared_ptr<const internal::Sorted_points> sorted)
+    : Mls_implicit_function_3(cloud, nullptr, options, sharing, std::move(sorted)) {}
+
 namespace {
 
 // `cloud` with its points (and normals) in the given order.
@@ -118,7 +125,8 @@ Point_cloud reordered(const Point_cloud& cloud, const std::vector<std::uint32_t>
 // 16.9 s → 11.9 s, most of it in building the constraints). What the caller
 // sees is indexed as the caller's cloud: a constraint's source and ε_i.
 Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud, std::unique_ptr<Constraint_set> given,
-                                                 const Mls_options& options, const Band_sharing* sharing) {
+                                                 const Mls_options& options, const Band_sharing* sharing,
+                                                 std::shared_ptr<const internal::Sorted_points> sorted) {
   options.validate();
   if (sharing) sharing->validate();
   if (caller_cloud.size() < 2) throw Error("MLS needs at least 2 points");
@@ -130,6 +138,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   if (caller_cloud.size() > std::numeric_limits<std::uint32_t>::max())
     throw Error("MLS takes at most 2^32 - 1 points");
   const bool given_constraints = given != nullptr;  // `given` is moved from below
+  if (sorted && !sorted->sorts(caller_cloud.points, options.neighbour_search)) sorted.reset();
   // The shape's statistics (bounds, principal axes, duplicates) do not
   // depend on the order: found while the order is (1M points: 0.13 s of 0.4).
   std::vector<std::uint32_t> order;  // sorted position -> caller's index
@@ -145,7 +154,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
       failure[0] = std::current_exception();
     }
     try {
-      order = internal::hilbert_order(caller_cloud.points);  // its tasks share the team
+      order = sorted ? sorted->order : internal::hilbert_order(caller_cloud.points);  // its tasks share the team
     } catch (...) {
       failure[1] = std::current_exception();
     }
@@ -156,8 +165,18 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   require_reconstructible(caller_cloud, stats, true, 4);
   std::vector<std::uint32_t> position(order.size());  // caller's index -> sorted position
   for (std::uint32_t q = 0; q < order.size(); ++q) position[order[q]] = q;
-  // The state takes the sorted copy over: the one copy of the cloud the fit holds.
-  auto state = std::make_shared<State>(reordered(caller_cloud, order), options);
+  // The state takes the sorted copy over: the one copy of the cloud the fit
+  // holds (shared with `sorted`'s index where that was given).
+  std::shared_ptr<State> state;
+  if (sorted) {
+    std::vector<Vector> normals;
+    normals.reserve(order.size());
+    if (caller_cloud.has_normals())
+      for (std::uint32_t i : order) normals.push_back(caller_cloud.normals[i]);
+    state = std::make_shared<State>(sorted->index, std::move(normals), options);
+  } else {
+    state = std::make_shared<State>(reordered(caller_cloud, order), options);
+  }
   // One search per point gives the spacing and, for the hole cap, the
   // winding number's areas.
   const std::size_t k = options.cap_holes ? internal::Winding_number::area_neighbours : 1;

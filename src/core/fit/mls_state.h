@@ -110,6 +110,9 @@ struct Mls_implicit_function_3::State {
 
   State(Point_cloud cloud, const Mls_options& o)
       : options(o), input(std::move(cloud.points), o.neighbour_search), normals(std::move(cloud.normals)) {}
+  // The points already sorted and indexed (internal::Sorted_points).
+  State(const Point_index& sorted, std::vector<Vector> sorted_normals, const Mls_options& o)
+      : options(o), input(sorted), normals(std::move(sorted_normals)) {}
 
   bool point_sites() const { return options.method != Mls_options::Method::constraint; }
 

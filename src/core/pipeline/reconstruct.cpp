@@ -1,5 +1,6 @@
 #include <mlsurf/error.h>
 #include <mlsurf/internal/far_field_pockets.h>
+#include <mlsurf/internal/sorted_points.h>
 #include <mlsurf/marching_cubes.h>
 #include <mlsurf/normals.h>
 #include <mlsurf/internal/narrow_band.h>
@@ -271,15 +272,15 @@ void report_progress(const Reconstruction_options& options, const std::string& s
 
 std::shared_ptr<const Mls_implicit_function_3> fit_stage(const Point_cloud& cloud,
                                                          const Reconstruction_options& options,
-                                                         Reconstruction_report& report) {
+                                                         Reconstruction_report& report,
+                                                         std::shared_ptr<const internal::Sorted_points> sorted) {
   options.validate();
   const Scoped_team_size team(options.threads);
   Stopwatch watch(report);
   report_progress(options, "fit", 0);
   const Band_sharing sharing = options.band_sharing_for(cloud.size());
-  auto function = sharing.sites_on_request()
-                      ? std::make_shared<const Mls_implicit_function_3>(cloud, options.mls, sharing)
-                      : std::make_shared<const Mls_implicit_function_3>(cloud, options.mls);
+  auto function = std::make_shared<const Mls_implicit_function_3>(
+      cloud, options.mls, sharing.sites_on_request() ? &sharing : nullptr, std::move(sorted));
   release_free_memory();  // the construction's scratch, before the grid is allocated
   watch.lap("fit");
   report.method = Mls_options::method_name(function->options().method);
@@ -450,7 +451,8 @@ Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_
 }
 
 const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_options& options,
-                               Reconstruction_report& report, Point_cloud& cleaned) {
+                               Reconstruction_report& report, Point_cloud& cleaned,
+                               std::shared_ptr<const internal::Sorted_points>* sorted_out) {
   const Point_cloud* points = &input;
   Stopwatch watch(report);
   report.merged_duplicates = report.removed_outliers = report.replaced_normals = 0;
@@ -466,9 +468,21 @@ const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_op
   const Scoped_team_size team(options.threads);
   const bool strays = options.replace_stray_normals && points->has_normals();
   if (!options.remove_outliers && !strays) return *points;
-  // One kd-tree for both screens, rebuilt only where outliers went.
-  auto index = std::make_unique<Point_index>(points->points);
+  // One kd-tree for both screens and the fit, over the points in the fit's
+  // Hilbert order; made again only where outliers went. The screens see
+  // the cloud in that order, and what they change goes back to the
+  // caller's order.
+  auto sorted = std::make_shared<internal::Sorted_points>(points->points, options.mls.neighbour_search);
+  const Point_index* index = &sorted->index;
+  Point_cloud in_order;  // *points in the index's order, while the screens run
+  in_order.points = sorted->index.points();
+  if (points->has_normals())
+    for (std::uint32_t i : sorted->order) in_order.normals.push_back(points->normals[i]);
+  in_order.invalid_normals = points->invalid_normals;
+  std::unique_ptr<Point_index> unsorted;  // of the cloud the outliers left
   if (options.remove_outliers) {
+    // The screen reads its sample off the cloud and their distances off the
+    // index: the caller's order, the same sample as ever.
     if (may_have_outliers(*points, *index, options.outliers)) {  // copy only a cloud that needs cleaning
       if (points != &cleaned) cleaned = input;
       Outlier_options screened = options.outliers;
@@ -476,7 +490,9 @@ const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_op
       report.removed_outliers = remove_outliers(cleaned, screened);
       if (report.removed_outliers) {
         points = &cleaned;
-        if (strays) index = std::make_unique<Point_index>(points->points);
+        sorted.reset();
+        in_order = Point_cloud();
+        if (strays) index = (unsorted = std::make_unique<Point_index>(points->points)).get();
       }
     }
     watch.lap("outliers");
@@ -484,14 +500,22 @@ const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_op
   if (strays) {
     Stray_normal_options stray = options.stray_normals;
     if (stray.plane_k == 0) stray.plane_k = Normal_estimation_options::auto_k(*index);  // once for both
-    if (may_have_stray_normals(*points, *index, stray)) {  // copy only a cloud that needs it
+    const Point_cloud& screened = sorted ? in_order : *points;
+    if (may_have_stray_normals(screened, *index, stray)) {  // copy only a cloud that needs it
       if (points != &cleaned) cleaned = input;
       stray.screen_samples = 0;  // the screen has run
-      report.replaced_normals = replace_stray_normals(cleaned, *index, stray);
+      if (sorted) {
+        report.replaced_normals = replace_stray_normals(in_order, *index, stray);
+        for (std::size_t q = 0; q < sorted->order.size(); ++q) cleaned.normals[sorted->order[q]] = in_order.normals[q];
+        cleaned.invalid_normals = in_order.invalid_normals;
+      } else {
+        report.replaced_normals = replace_stray_normals(cleaned, *index, stray);
+      }
       points = &cleaned;
     }
     watch.lap("stray_normals");
   }
+  if (sorted_out) *sorted_out = std::move(sorted);
   return *points;
 }
 
@@ -501,8 +525,9 @@ namespace {
 // keep goes as soon as no later stage needs it: f before marching cubes
 // (unless the projection or exact normals use it), the grid before the
 // topology check.
-void fit_sample_mesh(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result) {
-  result.function = fit_stage(cloud, options, result.report);
+void fit_sample_mesh(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result,
+                     std::shared_ptr<const internal::Sorted_points> sorted = nullptr) {
+  result.function = fit_stage(cloud, options, result.report, std::move(sorted));
   result.values = sample_stage(cloud, *result.function, options, result.report);
   const Scoped_team_size team(options.threads);
   if (!options.keep_function && !options.project && !options.exact_normals) result.function.reset();
@@ -592,8 +617,12 @@ bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& 
 Reconstruction reconstruct_surface(const Point_cloud& input, const Reconstruction_options& options) {
   Reconstruction result;
   Point_cloud cleaned;
-  const Point_cloud& cloud = clean_stage(input, options, result.report, cleaned);
-  fit_sample_mesh(cloud, options, result);
+  std::shared_ptr<const internal::Sorted_points> sorted;
+  const Point_cloud& cloud = clean_stage(input, options, result.report, cleaned, &sorted);
+  // The fit takes the sorted points over, and frees them with f: the wider
+  // radii's refits sort and index again rather than keep them beside the
+  // mesh (the 1M-point sample at 1024: 75 MiB more at the peak).
+  fit_sample_mesh(cloud, options, result, std::move(sorted));
   widen_radius_stage(cloud, options, result);
   result.report.peak_memory_bytes = peak_memory_bytes();
   report_progress(options, "done", 1);
