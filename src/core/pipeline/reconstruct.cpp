@@ -481,8 +481,8 @@ const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_op
   in_order.invalid_normals = points->invalid_normals;
   std::unique_ptr<Point_index> unsorted;  // of the cloud the outliers left
   if (options.remove_outliers) {
-    // The screen reads its sample off the cloud and their distances off the
-    // index: the caller's order, the same sample as ever.
+    // The screen takes its sample from the cloud, in the caller's order, and
+    // only distances from the index: the sample does not follow the sort.
     if (may_have_outliers(*points, *index, options.outliers)) {  // copy only a cloud that needs cleaning
       if (points != &cleaned) cleaned = input;
       Outlier_options screened = options.outliers;
