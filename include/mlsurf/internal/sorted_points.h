@@ -8,6 +8,15 @@
 
 namespace mlsurf::internal {
 
+/// `values` in the given order: entry q is values[order[q]].
+template <class T>
+std::vector<T> in_order(const std::vector<T>& values, const std::vector<std::uint32_t>& order) {
+  std::vector<T> out;
+  out.reserve(order.size());
+  for (std::uint32_t i : order) out.push_back(values[i]);
+  return out;
+}
+
 /// \brief The points of a cloud in Hilbert order (hilbert_order()) and a
 /// Point_index over them in that order: what Mls_implicit_function_3 works
 /// on. reconstruct_surface()'s clean stage makes them for its screens and

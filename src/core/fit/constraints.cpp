@@ -33,7 +33,7 @@ std::vector<double> offset_epsilons(const Point_index& index, const std::vector<
   std::vector<double> eps(end - begin, 0.0);
   // Two searches a point, each for any point nearer than the one it came
   // from: cells of ε answer them from a few points each, where the
-  // kd-tree's nearest-point search took a third of a 1M-point fit.
+  // kd-tree's nearest-point searches took a seventh of a 1M-point fit.
   const internal::Cell_index cells(points, epsilon, index.search() == Point_index::Search::brute_force);
   const std::ptrdiff_t count = std::ptrdiff_t(end - begin);
 #pragma omp parallel for schedule(dynamic, 256)

@@ -108,12 +108,8 @@ namespace {
 Point_cloud reordered(const Point_cloud& cloud, const std::vector<std::uint32_t>& order) {
   Point_cloud out;
   out.invalid_normals = cloud.invalid_normals;
-  out.points.reserve(order.size());
-  for (std::uint32_t i : order) out.points.push_back(cloud.points[i]);
-  if (cloud.has_normals()) {
-    out.normals.reserve(order.size());
-    for (std::uint32_t i : order) out.normals.push_back(cloud.normals[i]);
-  }
+  out.points = internal::in_order(cloud.points, order);
+  out.normals = internal::in_order(cloud.normals, order);  // none where the cloud has none
   return out;
 }
 
@@ -169,11 +165,7 @@ Mls_implicit_function_3::Mls_implicit_function_3(const Point_cloud& caller_cloud
   // holds (shared with `sorted`'s index where that was given).
   std::shared_ptr<State> state;
   if (sorted) {
-    std::vector<Vector> normals;
-    normals.reserve(order.size());
-    if (caller_cloud.has_normals())
-      for (std::uint32_t i : order) normals.push_back(caller_cloud.normals[i]);
-    state = std::make_shared<State>(sorted->index, std::move(normals), options);
+    state = std::make_shared<State>(sorted->index, internal::in_order(caller_cloud.normals, order), options);
   } else {
     state = std::make_shared<State>(reordered(caller_cloud, order), options);
   }

@@ -237,13 +237,10 @@ std::function<bool(const Point&, double)> near_bricks(const Grid_values& values,
   }
   return [grid, counts, owned, at, first, last](const Point& x, double r) {
     const std::array<double, 3> t = grid.to_grid(x);
-    for (int a = 0; a < 3; ++a) {
-      const double reach = r / grid.cell_size[a] + 1;  // a cell to spare: only what is surely far
-      if (t[a] + reach < first[a] || t[a] - reach > last[a]) return false;
-    }
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       const double reach = r / grid.cell_size[a] + 1e-6;  // in cells, and a hair for the frame's rounding
+      if (t[a] + reach + 1 < first[a] || t[a] - reach - 1 > last[a]) return false;  // surely far, a cell to spare
       lo[a] = int(std::clamp(std::floor((t[a] - reach) / B), 0.0, double(counts[a] - 1)));
       hi[a] = int(std::clamp(std::floor((t[a] + reach) / B), 0.0, double(counts[a] - 1)));
     }
@@ -476,8 +473,7 @@ const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_op
   const Point_index* index = &sorted->index;
   Point_cloud in_order;  // *points in the index's order, while the screens run
   in_order.points = sorted->index.points();
-  if (points->has_normals())
-    for (std::uint32_t i : sorted->order) in_order.normals.push_back(points->normals[i]);
+  in_order.normals = internal::in_order(points->normals, sorted->order);
   in_order.invalid_normals = points->invalid_normals;
   std::unique_ptr<Point_index> unsorted;  // of the cloud the outliers left
   if (options.remove_outliers) {

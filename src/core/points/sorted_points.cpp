@@ -8,13 +8,6 @@ namespace mlsurf::internal {
 
 namespace {
 
-std::vector<Point> in_order(const std::vector<Point>& points, const std::vector<std::uint32_t>& order) {
-  std::vector<Point> sorted;
-  sorted.reserve(order.size());
-  for (std::uint32_t i : order) sorted.push_back(points[i]);
-  return sorted;
-}
-
 // hilbert_order() on the whole team: its tasks need a parallel region.
 std::vector<std::uint32_t> sorted_order(const std::vector<Point>& points) {
   std::vector<std::uint32_t> order;
