@@ -8,10 +8,12 @@
 
 namespace mlsurf::internal {
 
-/// `values` in the given order: entry q is values[order[q]].
+/// `values` in the given order: entry q is values[order[q]]; none where
+/// there are none (a cloud without normals).
 template <class T>
 std::vector<T> in_order(const std::vector<T>& values, const std::vector<std::uint32_t>& order) {
   std::vector<T> out;
+  if (values.empty()) return out;
   out.reserve(order.size());
   for (std::uint32_t i : order) out.push_back(values[i]);
   return out;
