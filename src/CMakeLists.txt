@@ -12,7 +12,7 @@ add_library(mlsurf
   core/fit/local_fit.cpp core/fit/far_field.cpp core/fit/hole_cap.cpp core/fit/mls_implicit_function.cpp
   core/fit/csrbf.cpp core/fit/partition_of_unity.cpp core/fit/rbf.cpp core/fit/robust_fits.cpp core/fit/site_kernel_dispatch.cpp core/fit/winding_number.cpp
   core/fit/zero_set_projection.cpp core/fit/sites_on_request.cpp
-  core/grid/grid.cpp core/grid/grid_values.cpp core/grid/narrow_band.cpp core/grid/far_field_pockets.cpp
+  core/grid/grid.cpp core/grid/grid_values.cpp core/grid/narrow_band.cpp core/grid/far_field_pockets.cpp core/grid/handle_refit.cpp
   core/mesh/marching_cubes.cpp core/mesh/mesh_topology.cpp core/mesh/post_process.cpp core/mesh/small_handles.cpp
   core/pipeline/reconstruct.cpp core/pipeline/poisson.cpp core/pipeline/peak_memory.cpp core/pipeline/band_sharing.cpp
   core/evaluation/metrics.cpp core/evaluation/mesh_sampling.cpp

@@ -370,6 +370,10 @@ TEST(Reconstruct, WiderRadiiCloseTheFitsHandlesButNotTheShapes) {
   ASSERT_GE(widened.report.radius_trials.size(), 2u);
   EXPECT_EQ(widened.report.radius_trials[0].genus, plain.report.topology.genus());
   EXPECT_DOUBLE_EQ(widened.report.radius_trials[0].radius, plain.report.radius);
+  EXPECT_TRUE(widened.report.radius_trials[1].blended) << "the blend around the handles first";
+  // It cannot close the torus's own handle, so whole runs at the wider radii follow.
+  EXPECT_FALSE(widened.report.radius_trials.back().blended);
+  EXPECT_EQ(widened.report.refit_radius, 0);
   EXPECT_GT(widened.report.radius, plain.report.radius);
   EXPECT_EQ(widened.function->radius(), widened.report.radius);
   EXPECT_GT(widened.report.handle_windows, 0u);
@@ -391,6 +395,38 @@ TEST(Reconstruct, WiderRadiiCloseTheFitsHandlesButNotTheShapes) {
   ASSERT_EQ(kept.report.radius_trials.size(), 2u);
   EXPECT_EQ(kept.report.radius_trials[1].genus, 1);
   EXPECT_DOUBLE_EQ(kept.report.radius, kept.report.radius_trials[0].radius);
+  EXPECT_EQ(kept.report.refit_radius, 0);
+}
+
+TEST(Reconstruct, WiderRadiiRefitOnlyTheBricksAroundTheHandles) {
+  // Where the blend closes every handle (a noisy sphere's), the grid is the
+  // first run's, bit for bit, outside the bricks the refit lists; within
+  // them it moves.
+  const Point_cloud cloud = noisy_sample(*make_sphere());
+  Reconstruction_options once = constraint_at_clean_radius(), widen = once;
+  once.wider_radii.clear();
+  once.keep_grid = widen.keep_grid = true;
+  const Reconstruction plain = reconstruct_surface(cloud, once), widened = reconstruct_surface(cloud, widen);
+  ASSERT_GT(widened.report.refit_radius, 0);
+  ASSERT_GT(plain.report.topology.genus(), 0);
+  ASSERT_EQ(widened.report.topology.genus(), 0);
+  EXPECT_GT(widened.report.refit_bricks, 0u);
+  EXPECT_LT(widened.report.refit_bricks, widened.report.band_bricks);
+  const Grid_values &a = *plain.values, &b = *widened.values;
+  ASSERT_EQ(a.brick_count(), b.brick_count());
+  std::size_t same = 0, moved = 0;
+  for (std::size_t s = 0; s < a.brick_count(); ++s) {
+    const auto c = a.brick_coordinates(s);
+    const long t = b.slot(c[0], c[1], c[2]);
+    ASSERT_GE(t, 0);
+    const bool equal = std::equal(a.brick_values(s), a.brick_values(s) + Grid_values::brick_nodes,
+                                  b.brick_values(std::size_t(t)),
+                                  [](float x, float y) { return x == y || (std::isnan(x) && std::isnan(y)); });
+    (equal ? same : moved) += 1;
+  }
+  EXPECT_GT(moved, 0u);
+  EXPECT_LE(moved, widened.report.refit_bricks);
+  EXPECT_GE(same, a.brick_count() - widened.report.refit_bricks);
 }
 
 TEST(Reconstruct, WiderRadiiStopAtGenusZero) {
@@ -401,7 +437,9 @@ TEST(Reconstruct, WiderRadiiStopAtGenusZero) {
   EXPECT_GT(r.report.radius_trials[0].genus, 0);
   EXPECT_EQ(r.report.radius_trials[1].genus, 0);
   EXPECT_EQ(r.report.topology.genus(), 0) << r.report.topology.summary();
-  EXPECT_DOUBLE_EQ(r.report.radius, r.report.radius_trials[1].radius);
+  EXPECT_DOUBLE_EQ(r.report.refit_radius, r.report.radius_trials[1].radius);
+  EXPECT_TRUE(r.report.radius_trials[1].blended);
+  EXPECT_DOUBLE_EQ(r.report.radius, r.report.radius_trials[0].radius) << "the first fit, blended with the refit";
 }
 
 TEST(Reconstruct, EachStageCarriesThePeakMemoryAtItsEnd) {

@@ -62,20 +62,25 @@ struct Reconstruction_options {
   /// Checked before anything is allocated; a grid that needs more fails with
   /// an Error that names the resolution that fits.
   std::size_t memory_limit = 0;
-  /// Where the mesh has small handles, refit at the radius times each of
-  /// these in turn, keeping a wider run while it has fewer handles and
-  /// stopping at the first that has not or at genus 0 (widen_radius_stage()).
-  /// The handles a fit grows where sheets nearly touch or a scan's views
-  /// disagree are small, and a wider support closes them: hound.off genus
-  /// 19, 6, 0 at 6, 8, 10 spacings, a 10-view scan of daratech 18, 8, 8. A
-  /// mesh whose handles are all wider than two of the widest supports
-  /// (internal::Small_handles), the shape's own tunnels as on a torus or
-  /// fertility, is not refitted. It costs a run per factor tried, and
-  /// nothing on a mesh of genus 0 or without small handles. Applies to
-  /// constraint MLS, RIMLS, APSS and csrbf (rbf and mpu have no radius;
-  /// normal MLS and IMLS, degree-0 fits, shrink thin parts as it grows);
-  /// empty: off. Leave it empty when the radius is given, to fit at that
-  /// radius alone.
+  /// Where the mesh has small handles, fit again at wider radii
+  /// (widen_radius_stage()). The handles a fit grows where sheets nearly
+  /// touch or a scan's views disagree are small, and a wider support closes
+  /// them: hound.off genus 20, 6, 0 at 6, 8, 10 spacings. First the widest
+  /// factor is fitted around the handles alone and blended into the first
+  /// fit there (Reconstruction_report::refit_radius); it is kept where it
+  /// closes every handle, and where it closes none they are the shape's.
+  /// Where it closes some, the whole cloud is refitted at each factor in
+  /// turn, keeping a wider run while it has fewer handles and stopping at
+  /// the first that has not or at genus 0, and the run with the fewer
+  /// handles of the two searches is kept (a 10-view scan of daratech:
+  /// genus 9, blended 7, whole 7 at 8 spacings). A mesh whose handles are
+  /// all wider than two of the widest supports (internal::Small_handles),
+  /// the shape's own tunnels as on a torus or fertility, is not refitted.
+  /// It costs nothing on a mesh of genus 0 or without small handles.
+  /// Applies to constraint MLS, RIMLS, APSS and csrbf (rbf and mpu have no
+  /// radius; normal MLS and IMLS, degree-0 fits, shrink thin parts as it
+  /// grows); empty: off. Leave it empty when the radius is given, to fit at
+  /// that radius alone.
   std::vector<double> wider_radii = {4.0 / 3, 5.0 / 3};
   /// Return f (Reconstruction::function) and the sampled grid
   /// (Reconstruction::values) with the mesh. Off, reconstruct_surface()
@@ -146,11 +151,18 @@ struct Reconstruction_report {
   struct Radius_trial {
     double radius = 0;
     int genus = 0;
+    bool blended = false;  ///< fitted around the handles alone and blended in (refit_radius)
   };
   std::vector<Radius_trial> radius_trials;
   /// Windows in which the first mesh has a small handle
   /// (internal::Small_handles): none, and the wider radii are not tried.
   std::size_t handle_windows = 0;
+  /// Where a wider radius was kept: that radius (0: none), fitted in the
+  /// `refit_bricks` band bricks around the handle windows alone and blended
+  /// into the first fit there (internal::Handle_refit); `radius` and
+  /// `support` stay the first fit's.
+  double refit_radius = 0;
+  std::size_t refit_bricks = 0;
   double hole_margin = 0;             ///< δ of the hole cap; 0 when it is off
   std::array<int, 3> grid_cells{0, 0, 0};
   std::size_t grid_nodes = 0;         ///< all nodes of the grid
@@ -189,7 +201,7 @@ struct Reconstruction {
   Triangle_mesh mesh;
   Reconstruction_report report;
   std::shared_ptr<const Mls_implicit_function_3> function;  ///< with Reconstruction_options::keep_function
-  std::shared_ptr<const Grid_values> values;  ///< the sampled grid, with Reconstruction_options::keep_grid
+  std::shared_ptr<Grid_values> values;  ///< the sampled grid, with Reconstruction_options::keep_grid
 };
 
 /// \brief Merges duplicates, removes outliers and replaces stray normals where asked (clean_stage()), builds the MLS function, samples it on the band of a grid,
@@ -228,11 +240,15 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
 Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_3& function,
                          const Reconstruction_options& options, Reconstruction_report& report);
 /// Where `result`'s mesh has handles and options.wider_radii asks for it,
-/// refits `cloud` (clean_stage()'s) at each wider radius in turn and keeps
-/// the run with fewer handles (function, values, mesh and report), adding
-/// the retries' time as the stage "wider_radii". Returns whether `result`
-/// changed. A wider run that fails (over options.memory_limit, say) ends
-/// the search with `result` as it was.
+/// fits `cloud` (clean_stage()'s) at wider radii as options.wider_radii
+/// says: blended into `result.values` around the small handles, in place,
+/// then where that closes some of them but not all, whole runs. Keeps the
+/// run with fewer handles (function, values, mesh and report), adding the
+/// retries' time as the stage "wider_radii". Returns whether `result`
+/// changed; where it did not, its grid is as it was. A wider run that
+/// fails (over options.memory_limit, say) ends its search.
+/// \throws Error where `result` lacks its grid, or its function while
+///   options.project or exact_normals need it.
 bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result);
 /// @}
 

@@ -68,9 +68,13 @@ void print_summary(const Reconstruction_report& r, const std::string& output) {
     if (r.radius_trials.size() > 1) {  // the handle check refitted at wider radii
       std::printf("radius:     ");
       for (std::size_t i = 0; i < r.radius_trials.size(); ++i)
-        std::printf("%s %g (%.3gs) genus %d", i ? "," : "", r.radius_trials[i].radius,
-                    r.radius_trials[i].radius / r.mean_spacing, r.radius_trials[i].genus);
-      if (r.radius == r.radius_trials[0].radius)
+        std::printf("%s %g (%.3gs) genus %d%s", i ? "," : "", r.radius_trials[i].radius,
+                    r.radius_trials[i].radius / r.mean_spacing, r.radius_trials[i].genus,
+                    r.radius_trials[i].blended ? " around the handles" : "");
+      if (r.refit_radius > 0)
+        std::printf("; kept %g in the %zu band bricks around %zu handle windows: the handles a wider support "
+                    "closes were the fit's\n", r.refit_radius, r.refit_bricks, r.handle_windows);
+      else if (r.radius == r.radius_trials[0].radius)
         std::printf("; kept %g: a wider support keeps the handles, so they are the shape's\n", r.radius);
       else
         std::printf("; kept %g: the handles a wider support closes were the fit's\n", r.radius);

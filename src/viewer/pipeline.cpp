@@ -19,7 +19,7 @@ Pipeline::Pipeline(Point_cloud input) : input_(std::move(input)) {}
 
 Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progress& progress) {
   int first = have_last_ ? std::min(valid_stages_, first_changed_stage(last_, parameters)) : 0;
-  if (widened_ && first > int(Stage::fit)) first = int(Stage::fit);
+  if (widened_ && first > int(Stage::sample)) first = int(Stage::sample);
   widened_ = false;
   last_ = parameters;
   have_last_ = true;
@@ -75,10 +75,9 @@ Pipeline_result Pipeline::run(const Pipeline_parameters& parameters, const Progr
         run.report = std::move(report_);
         run.function = current_.function;
         run.values = current_.values;
-        // A wider radius that fits fewer handles replaces the function and
-        // the grid too, so the next change refits from the radius asked for.
+        // A wider radius that fits fewer handles blends into the grid around
+        // them, so the next change samples the function asked for again.
         if (widen_radius_stage(*fitted_cloud_, options, run)) {
-          current_.function = run.function;
           current_.values = run.values;
           widened_ = true;
         }

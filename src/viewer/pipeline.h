@@ -31,7 +31,7 @@ struct Stage_timing {
 struct Pipeline_result {
   std::shared_ptr<const Point_cloud> cloud;  ///< the points with the normals in use
   std::shared_ptr<const Mls_implicit_function_3> function;  ///< null for Poisson
-  std::shared_ptr<const Grid_values> values;                ///< null for Poisson
+  std::shared_ptr<Grid_values> values;                      ///< null for Poisson
   std::shared_ptr<const Triangle_mesh> mesh;
   Reconstruction_report report;
   std::vector<Stage_timing> timings;
@@ -62,7 +62,7 @@ class Pipeline {
   Pipeline_result current_;
   std::shared_ptr<const Point_cloud> fitted_cloud_;  // current_.cloud without duplicates and outliers (clean_stage)
   Reconstruction_report report_;                // every stage's fields, as last computed
-  bool widened_ = false;  // the cached function is widen_radius_stage()'s, not the parameters' own
+  bool widened_ = false;  // the cached grid is widen_radius_stage()'s blend, not the parameters' own
   bool estimated_normals_ = false;  // current_.cloud's normals are estimated: no stray normal is a view's
   std::vector<Stage_time> stage_times_[stage_count];
 };

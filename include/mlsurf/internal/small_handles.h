@@ -32,9 +32,13 @@ class Small_handles {
   /// The windows that hold a handle, by their lowest corner, in
   /// increasing x, then y, then z of their keys.
   const std::vector<Point>& windows() const { return windows_; }
+  /// The blocks' side: a window spans two along each axis. At least the
+  /// side asked for, more on a mesh too large for the blocks' keys.
+  double block() const { return block_; }
 
  private:
   std::vector<Point> windows_;
+  double block_ = 0;
 };
 
 }  // namespace mlsurf::internal

@@ -226,6 +226,7 @@ Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int thread
   for (int a = 0; a < 3; ++a)  // keys of 21 bits per axis, and a block of margin below
     block = std::max(block, (high[a] - low[a]) / double(key_range / 2));
   const Point origin(low[0] - block, low[1] - block, low[2] - block);
+  block_ = block;
 
   // The triangles by the block of their centroid.
   const std::size_t count = mesh.triangles.size();

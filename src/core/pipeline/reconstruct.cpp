@@ -8,6 +8,7 @@
 #include <mlsurf/internal/peak_memory.h>
 #include <mlsurf/internal/post_process.h>
 #include <mlsurf/internal/site_tile.h>
+#include <mlsurf/internal/handle_refit.h>
 #include <mlsurf/internal/small_handles.h>
 #include <mlsurf/internal/statistics.h>
 #include <mlsurf/point_cloud.h>
@@ -80,9 +81,11 @@ std::string Reconstruction_report::to_json() const {
     << ",\n  \"diagonal\": " << diagonal << ",\n  \"radius\": " << radius << ",\n  \"support\": " << support
     << ",\n  \"radius_trials\": [";
   for (std::size_t i = 0; i < radius_trials.size(); ++i)
-    s << (i ? ", " : "") << "{\"radius\": " << radius_trials[i].radius << ", \"genus\": " << radius_trials[i].genus << "}";
+    s << (i ? ", " : "") << "{\"radius\": " << radius_trials[i].radius << ", \"genus\": " << radius_trials[i].genus
+      << ", \"blended\": " << (radius_trials[i].blended ? "true" : "false") << "}";
   s << "]"
-    << ",\n  \"handle_windows\": " << handle_windows << ",\n  \"hole_margin\": " << hole_margin
+    << ",\n  \"handle_windows\": " << handle_windows << ",\n  \"refit_radius\": " << refit_radius
+    << ",\n  \"refit_bricks\": " << refit_bricks << ",\n  \"hole_margin\": " << hole_margin
     << ",\n  \"grid_cells\": [" << grid_cells[0] << ", " << grid_cells[1] << ", " << grid_cells[2]
     << "],\n  \"grid_nodes\": " << grid_nodes << ",\n  \"band_nodes\": " << band_nodes
     << ",\n  \"evaluations\": " << evaluations << ",\n  \"band_bricks\": " << band_bricks << ",\n  \"band_parts\": " << band_parts << ",\n  \"part_sites\": " << part_sites
@@ -261,6 +264,44 @@ std::function<bool(const Point&, double)> near_bricks(const Grid_values& values,
   };
 }
 
+// Fills `values`' bricks `keys` (all when empty) with f, in the parts and
+// tiles of the options' band sharing for `points` points: each part or tile
+// from the sites near its own bricks, the last pass's few nodes from sites
+// made on request. Returns the evaluations; sets the report's sites and tiles.
+std::size_t fill_bricks(Grid_values& values, const std::vector<std::uint64_t>& keys,
+                        const Mls_implicit_function_3& function, const Reconstruction_options& options,
+                        std::size_t points, Reconstruction_report& report) {
+  std::shared_ptr<const internal::Site_tile> tile;
+  const Band_sharing sharing = options.band_sharing_for(points);
+  const bool tiled = function.sites_on_request() && sharing.tiles > 1;
+  if (function.sites_on_request() && !tiled)
+    tile = function.sites_near(near_bricks(values, part_slots(values, keys, sharing)));
+  report.part_sites = tile ? tile->index->size() : 0;
+  report.tiles = tiled ? sharing.tiles : 1;
+  report.tile_sites_most = 0;
+  Brick_tiles tiles;
+  if (tiled)
+    tiles.make = [&](const std::vector<std::size_t>& slots) -> Cluster_evaluator {
+      std::shared_ptr<const internal::Site_tile> own = function.sites_near(near_bricks(values, slots));
+      report.part_sites += own->index->size();
+      report.tile_sites_most = std::max(report.tile_sites_most, own->index->size());
+      return [&function, own](const Point* xs, std::size_t n, double* out) { function.evaluate_cluster(xs, n, out, *own); };
+    };
+  return evaluate_bricks(
+      values, keys,
+      [&](const Point* xs, std::size_t n, double* out) {
+        if (tile)
+          function.evaluate_cluster(xs, n, out, *tile);
+        else
+          function.evaluate_cluster(xs, n, out);
+      },
+      options.dense ? 0.0 : options.lipschitz, options.threads,
+      [&](std::size_t done, std::size_t total) {
+        return !options.progress || options.progress("evaluate", double(done) / double(total));
+      },
+      sharing, tiles);
+}
+
 void report_progress(const Reconstruction_options& options, const std::string& stage, double fraction) {
   if (options.progress && !options.progress(stage, fraction)) throw Cancelled();
 }
@@ -339,39 +380,8 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
   report.grid_memory_bytes = values->memory_bytes();
   watch.lap("grid");
 
-  // A shared run's part fits from the sites near its own bricks alone, or
-  // each of its tiles from the sites near the tile's; the last pass's few
-  // nodes make their sites on request.
-  const std::vector<std::uint64_t>& keys = narrow.band;  // empty when dense: every brick
-  std::shared_ptr<const internal::Site_tile> tile;
-  const Band_sharing sharing = options.band_sharing_for(cloud.size());
-  const bool tiled = function.sites_on_request() && sharing.tiles > 1;
-  if (function.sites_on_request() && !tiled)
-    tile = function.sites_near(near_bricks(*values, part_slots(*values, keys, sharing)));
-  report.part_sites = tile ? tile->index->size() : 0;
-  report.tiles = tiled ? sharing.tiles : 1;
-  Brick_tiles tiles;
-  if (tiled)
-    tiles.make = [&](const std::vector<std::size_t>& slots) -> Cluster_evaluator {
-      std::shared_ptr<const internal::Site_tile> own = function.sites_near(near_bricks(*values, slots));
-      report.part_sites += own->index->size();
-      report.tile_sites_most = std::max(report.tile_sites_most, own->index->size());
-      return [&function, own](const Point* xs, std::size_t n, double* out) { function.evaluate_cluster(xs, n, out, *own); };
-    };
-  report.evaluations = evaluate_bricks(
-      *values, keys,
-      [&](const Point* xs, std::size_t n, double* out) {
-        if (tile)
-          function.evaluate_cluster(xs, n, out, *tile);
-        else
-          function.evaluate_cluster(xs, n, out);
-      },
-      options.dense ? 0.0 : options.lipschitz, options.threads,
-      [&](std::size_t done, std::size_t total) {
-        return !options.progress || options.progress("evaluate", double(done) / double(total));
-      },
-      sharing, tiles);
-  report.band_parts = sharing.parts;
+  report.evaluations = fill_bricks(*values, narrow.band, function, options, cloud.size(), report);
+  report.band_parts = options.band_sharing_for(cloud.size()).parts;
   watch.lap("evaluate");
   // The hole front's zero crossings lie beyond the support too, but they
   // close a hole: no pocket grows into them.
@@ -389,10 +399,53 @@ std::shared_ptr<Grid_values> sample_stage(const Point_cloud& cloud, const Mls_im
 
 namespace {
 
+// What the projection and exact normals ask of the function the grid
+// samples: values with gradients, and gradients at clusters of points.
+struct Surface_queries {
+  Value_and_gradient value_and_gradient;
+  Cluster_gradient gradients;
+};
+
+Surface_queries queries_of(const Mls_implicit_function_3& function) {
+  return {[&function](const Point& x, Vector* g) { return function.value_and_gradient(x, g); },
+          [&function](const Point* xs, std::size_t n, Vector* g) { function.evaluate_cluster(xs, n, nullptr, g); }};
+}
+
+// The same of the grid a Handle_refit blended: g = (1 − t)·f + t·f′, whose
+// gradient is (1 − t)·∇f + t·∇f′ + (f′ − f)·∇t.
+Surface_queries blended_queries(const Mls_implicit_function_3& first, const Mls_implicit_function_3& refit,
+                                const internal::Handle_refit& region) {
+  Surface_queries q;
+  q.value_and_gradient = [&](const Point& x, Vector* g) {
+    Vector grad_t, g0, g1;
+    const double t = region.weight(x, g ? &grad_t : nullptr);
+    const double f0 = first.value_and_gradient(x, g ? &g0 : nullptr);
+    if (!(t > 0)) {
+      if (g) *g = g0;
+      return f0;
+    }
+    const double f1 = refit.value_and_gradient(x, g ? &g1 : nullptr);
+    if (g) *g = (1 - t) * g0 + t * g1 + (f1 - f0) * grad_t;
+    return (1 - t) * f0 + t * f1;
+  };
+  q.gradients = [&](const Point* xs, std::size_t n, Vector* g) {
+    std::vector<double> f0(n), f1(n);
+    std::vector<Vector> g1(n);
+    first.evaluate_cluster(xs, n, f0.data(), g);
+    refit.evaluate_cluster(xs, n, f1.data(), g1.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      Vector grad_t;
+      const double t = region.weight(xs[i], &grad_t);
+      if (t > 0) g[i] = (1 - t) * g[i] + t * g1[i] + (f1[i] - f0[i]) * grad_t;
+    }
+  };
+  return q;
+}
+
 // Marching cubes, small components, projection and vertex normals: what
-// mesh_stage() does before the topology check. `function` may be null
-// when neither the projection nor exact normals need it.
-Triangle_mesh surface_stage(const Grid_values& values, const Mls_implicit_function_3* function,
+// mesh_stage() does before the topology check. `queries` may be null
+// when neither the projection nor exact normals need them.
+Triangle_mesh surface_stage(const Grid_values& values, const Surface_queries* queries,
                             const Reconstruction_options& options, Reconstruction_report& report) {
   Stopwatch watch(report);
   report_progress(options, "mesh", 0);
@@ -412,17 +465,14 @@ Triangle_mesh surface_stage(const Grid_values& values, const Mls_implicit_functi
 
   const Grid_3& grid = values.grid();
   if (options.project) {
-    const Value_and_gradient f = [&](const Point& x, Vector* g) { return function->value_and_gradient(x, g); };
     const double cell = std::min({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
-    project_to_surface(mesh, f, 5, 0.5 * cell, options.threads);
+    project_to_surface(mesh, queries->value_and_gradient, 5, 0.5 * cell, options.threads);
     watch.lap("project");
   }
   if (options.exact_normals) {
     const double brick_size =
         Grid_values::brick * std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
-    compute_vertex_normals(
-        mesh, [&](const Point* xs, std::size_t n, Vector* g) { function->evaluate_cluster(xs, n, nullptr, g); },
-        brick_size, options.threads);
+    compute_vertex_normals(mesh, queries->gradients, brick_size, options.threads);
   } else {
     compute_grid_normals(mesh, values, options.threads);
   }
@@ -442,7 +492,8 @@ Triangle_mesh mesh_stage(const Grid_values& values, const Mls_implicit_function_
                          const Reconstruction_options& options, Reconstruction_report& report) {
   options.validate();
   const Scoped_team_size team(options.threads);
-  Triangle_mesh mesh = surface_stage(values, &function, options, report);
+  const Surface_queries queries = queries_of(function);
+  Triangle_mesh mesh = surface_stage(values, &queries, options, report);
   topology_stage(mesh, options, report);
   return mesh;
 }
@@ -517,24 +568,6 @@ const Point_cloud& clean_stage(const Point_cloud& input, const Reconstruction_op
 
 namespace {
 
-// The stages after clean_stage(), into `result`. What the options do not
-// keep goes as soon as no later stage needs it: f before marching cubes
-// (unless the projection or exact normals use it), the grid before the
-// topology check.
-void fit_sample_mesh(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result,
-                     std::shared_ptr<const internal::Sorted_points> sorted = nullptr) {
-  result.function = fit_stage(cloud, options, result.report, std::move(sorted));
-  result.values = sample_stage(cloud, *result.function, options, result.report);
-  const Scoped_team_size team(options.threads);
-  if (!options.keep_function && !options.project && !options.exact_normals) result.function.reset();
-  release_free_memory();
-  result.mesh = surface_stage(*result.values, result.function.get(), options, result.report);
-  if (!options.keep_function) result.function.reset();
-  if (!options.keep_grid) result.values.reset();
-  release_free_memory();
-  topology_stage(result.mesh, options, result.report);
-}
-
 // The methods whose handles a wider radius closes without losing the
 // shape: not rbf and mpu, which have no radius, nor normal MLS and IMLS,
 // whose degree-0 fits shrink thin parts as the support grows (hound.off:
@@ -544,70 +577,195 @@ bool widens_without_shrinking(Mls_options::Method method) {
   return method != M::rbf && method != M::mpu && method != M::normal && method != M::imls;
 }
 
+// The cells over which a wider fit blends into the first around the
+// handles. The fits differ by a fraction of a spacing there, and a wider
+// ramp reaches more bricks for nothing: 2, 4 and 8 cells give hound.off
+// Chamfer-L1 0.001348, 0.001358 and 0.001373 and daratech's 10-view scan
+// 0.0393 and 0.0397 (2 and 8).
+constexpr double refit_ramp_cells = 2;
+
+// The stages after clean_stage(), into `result`. What the options do not
+// keep goes as soon as no later stage needs it: f before marching cubes
+// (unless the projection or exact normals use it), the grid before the
+// topology check unless the wider radii may blend into it.
+void fit_sample_mesh(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result,
+                     std::shared_ptr<const internal::Sorted_points> sorted = nullptr) {
+  result.function = fit_stage(cloud, options, result.report, std::move(sorted));
+  result.values = sample_stage(cloud, *result.function, options, result.report);
+  const Scoped_team_size team(options.threads);
+  const bool f_after_the_band = options.keep_function || options.project || options.exact_normals;
+  if (!f_after_the_band) result.function.reset();
+  release_free_memory();
+  const Surface_queries queries = result.function ? queries_of(*result.function) : Surface_queries{};
+  result.mesh = surface_stage(*result.values, result.function ? &queries : nullptr, options, result.report);
+  const bool widens = !options.wider_radii.empty() &&
+                      widens_without_shrinking(Mls_options::parse_method(result.report.method));
+  if (!options.keep_function && !(widens && f_after_the_band)) result.function.reset();
+  if (!options.keep_grid && !widens) result.values.reset();
+  release_free_memory();
+  topology_stage(result.mesh, options, result.report);
+}
+
+}  // namespace
+
+namespace {
+
+// Options for a refit at `factor` times `radius`.
+Reconstruction_options wider_options(const Reconstruction_options& options, double radius, double factor) {
+  Reconstruction_options wider = options;
+  wider.mls.radius = Relative_length{Relative_length::Unit::absolute, radius * factor};
+  wider.mls.noise_radius = 0;  // the radius above is the noise rule's already
+  wider.wider_radii.clear();
+  return wider;
+}
+
+// Runs `trial(factor, run)` for each factor in turn, keeping a run
+// into `kept` while it has fewer handles than the best so far, stopping at
+// the first that has not or at genus 0; each radius tried goes into
+// `trials`, and `on_keep()` follows each run kept. A trial that fails (over
+// the memory limit, say) ends the search. Returns whether a run was kept.
+template <class Trial, class On_keep>
+bool search_wider_radii(const std::vector<double>& factors, const Reconstruction_report& first, bool blended,
+                        std::vector<Reconstruction_report::Radius_trial>& trials, Reconstruction& kept,
+                        const Trial& trial, const On_keep& on_keep) {
+  bool changed = false;
+  for (double factor : factors) {
+    Reconstruction run;
+    try {
+      trial(factor, run);
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const Error&) {
+      break;
+    }
+    const Mesh_topology& topology = run.report.topology;
+    const Mesh_topology& best = changed ? kept.report.topology : first.topology;
+    trials.push_back({first.radius * factor, topology.genus(), blended});
+    if (!topology.watertight() || topology.genus() >= best.genus() || topology.components > best.components) break;
+    kept = std::move(run);
+    changed = true;
+    on_keep();
+    if (kept.report.topology.genus() == 0) break;  // no wider run can have fewer handles
+  }
+  return changed;
+}
+
 }  // namespace
 
 bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& options, Reconstruction& result) {
   options.validate();
   result.report.radius_trials.clear();
+  result.report.refit_radius = 0;
+  result.report.refit_bricks = 0;
   if (options.wider_radii.empty() || !widens_without_shrinking(Mls_options::parse_method(result.report.method)) ||
       !result.report.topology.watertight() || result.report.topology.genus() <= 0)
     return false;
+  if (!result.values) throw Error("widen_radius_stage needs the first run's grid (Reconstruction::values)");
+  if ((options.project || options.exact_normals) && !result.function)
+    throw Error("widen_radius_stage needs the first run's function for the projection or exact normals");
+  const Scoped_team_size team(options.threads);
   Stopwatch watch(result.report);  // result.report is assigned to, not replaced: the watch stays on it
   const double radius = result.report.radius;
-  std::vector<Reconstruction_report::Radius_trial> trials{{radius, result.report.topology.genus()}};
+  std::vector<Reconstruction_report::Radius_trial> trials{{radius, result.report.topology.genus(), false}};
   // The handles a wider support closes are small: a tunnel between two
   // sheets a support or two apart, a hole in a membrane. A mesh whose
   // handles are all larger, the shape's own, is not refitted.
   const internal::Small_handles handles(result.mesh, result.report.support * options.wider_radii.back(),
                                         options.threads);
   result.report.handle_windows = handles.windows().size();
-  if (handles.empty()) {
+  auto finish = [&](bool changed) {
     watch.lap("wider_radii");
     result.report.radius_trials = std::move(trials);
-    return false;
-  }
-  Reconstruction kept;
-  bool changed = false;
-  for (double factor : options.wider_radii) {
-    Reconstruction_options wider = options;
-    wider.mls.radius = Relative_length{Relative_length::Unit::absolute, radius * factor};
-    wider.mls.noise_radius = 0;  // the radius above is the noise rule's already
-    wider.wider_radii.clear();
-    Reconstruction trial;
-    trial.report.merged_duplicates = result.report.merged_duplicates;
-    trial.report.removed_outliers = result.report.removed_outliers;
-    trial.report.replaced_normals = result.report.replaced_normals;
-    try {
-      fit_sample_mesh(cloud, wider, trial);
-    } catch (const Cancelled&) {
-      throw;
-    } catch (const Error&) {  // the wider band over the memory limit, say: keep what there is
-      break;
+    return changed;
+  };
+  if (handles.empty()) return finish(false);
+
+  // First the widest fit around the handles alone, blended into the first
+  // fit in place (internal::Handle_refit): only the bricks there are
+  // evaluated again, and the rest keeps the first fit's detail, so the
+  // blend need not look for the narrowest radius that closes them. The grid
+  // holds the blend; what it replaced waits beside it, and goes back
+  // unless the blend is kept (also on an error or a cancel).
+  const std::shared_ptr<Grid_values> values = result.values;
+  const Reconstruction_report first = result.report;
+  const Grid_3 grid = values->grid();
+  const double cell = std::max({grid.cell_size[0], grid.cell_size[1], grid.cell_size[2]});
+  const internal::Handle_refit region(handles, refit_ramp_cells * cell);
+  const std::vector<std::uint64_t> keys = region.bricks(*values);
+  std::unique_ptr<Grid_values> replaced;  // the first fit's values of the bricks the blend holds
+  struct Put_back {
+    Grid_values& grid;
+    const std::vector<std::uint64_t>& keys;
+    std::unique_ptr<Grid_values>& replaced;
+    ~Put_back() {
+      if (replaced) internal::Handle_refit::swap(grid, *replaced, keys);
     }
-    const Mesh_topology& topology = trial.report.topology;
-    const Mesh_topology& best = changed ? kept.report.topology : result.report.topology;
-    trials.push_back({trial.report.radius, topology.genus()});
-    if (!topology.watertight() || topology.genus() >= best.genus() ||
-        topology.components > best.components)
-      break;
-    kept = std::move(trial);
-    changed = true;
-    // A kept trial is returned rather than the first run, so the first run's
-    // function, grid and mesh can go now: the next trial then shares the
-    // memory with one run, not two.
-    result.function.reset();
-    result.values.reset();
-    result.mesh = {};
-    if (kept.report.topology.genus() == 0) break;  // no wider run can have fewer handles
+  } put_back{*values, keys, replaced};
+  auto blend_trial = [&](double factor, Reconstruction& run) {
+    const Reconstruction_options wider = wider_options(options, radius, factor);
+    run.report = first;
+    run.report.stages.clear();
+    Reconstruction_report scratch = first;  // the refit's own fit, sites and tiles
+    std::shared_ptr<const Mls_implicit_function_3> refit = fit_stage(cloud, wider, scratch);
+    auto blend = std::make_unique<Grid_values>(grid);
+    blend->allocate(keys);
+    fill_bricks(*blend, keys, *refit, wider, cloud.size(), scratch);
+    region.blend(*values, *blend, keys, options.threads);
+    internal::Handle_refit::swap(*values, *blend, keys);
+    replaced = std::move(blend);
+    values->raise_boundary(float(first.support));  // a no-op outside the blend: raised already
+    run.report.refit_radius = refit->radius();
+    run.report.refit_bricks = keys.size();
+    if (!result.function) refit.reset();  // nothing asks f′ after the grid: it goes before marching cubes
+    release_free_memory();
+    const Surface_queries queries =
+        result.function ? blended_queries(*result.function, *refit, region) : Surface_queries{};
+    run.mesh = surface_stage(*values, result.function ? &queries : nullptr, options, run.report);
+    topology_stage(run.mesh, options, run.report);
+  };
+  Reconstruction blended;
+  const bool blend_helped = search_wider_radii({options.wider_radii.back()}, first, true, trials, blended, blend_trial, [&] {
+    replaced.reset();  // the blend stays
+    result.mesh = {};  // and the first mesh goes
+  });
+  if (replaced) internal::Handle_refit::swap(*values, *replaced, keys), replaced.reset();
+  // Where the blend closes every handle it is kept, and where it closes
+  // none they are the shape's. Where it closes some, the others may lie
+  // beyond the windows or need the wider band and sign decisions of a
+  // whole run (daratech's scans with the scanner's normals): refit whole.
+  if (!blend_helped) return finish(false);
+  blended.function = result.function;
+  blended.values = values;
+  blended.report.stages = std::move(result.report.stages);
+  result = std::move(blended);
+  if (result.report.topology.genus() == 0) return finish(true);
+
+  // Only the blend's mesh (and what the options keep) waits beside the
+  // whole runs, each of which holds its own f and grid.
+  std::shared_ptr<Grid_values> blend_values = options.keep_grid ? result.values : nullptr;
+  std::shared_ptr<const Mls_implicit_function_3> blend_function = options.keep_function ? result.function : nullptr;
+  result.values.reset();
+  result.function.reset();
+  release_free_memory();
+  Reconstruction whole;
+  const bool whole_helped = search_wider_radii(
+      options.wider_radii, first, false, trials, whole,
+      [&](double factor, Reconstruction& run) {
+        run.report.merged_duplicates = first.merged_duplicates;
+        run.report.removed_outliers = first.removed_outliers;
+        run.report.replaced_normals = first.replaced_normals;
+        run.report.handle_windows = first.handle_windows;
+        fit_sample_mesh(cloud, wider_options(options, radius, factor), run);
+      },
+      [] {});
+  if (whole_helped && whole.report.topology.genus() <= result.report.topology.genus()) {
+    whole.report.stages = std::move(result.report.stages);
+    result = std::move(whole);
+  } else {
+    result.values = std::move(blend_values);
+    result.function = std::move(blend_function);
   }
-  if (changed) {
-    kept.report.stages = std::move(result.report.stages);
-    kept.report.handle_windows = result.report.handle_windows;
-    result = std::move(kept);
-  }
-  watch.lap("wider_radii");
-  result.report.radius_trials = std::move(trials);
-  return changed;
+  return finish(true);
 }
 
 Reconstruction reconstruct_surface(const Point_cloud& input, const Reconstruction_options& options) {
@@ -620,6 +778,8 @@ Reconstruction reconstruct_surface(const Point_cloud& input, const Reconstructio
   // mesh (the 1M-point sample at 1024: 75 MiB more at the peak).
   fit_sample_mesh(cloud, options, result, std::move(sorted));
   widen_radius_stage(cloud, options, result);
+  if (!options.keep_function) result.function.reset();
+  if (!options.keep_grid) result.values.reset();
   result.report.peak_memory_bytes = peak_memory_bytes();
   report_progress(options, "done", 1);
   return result;
