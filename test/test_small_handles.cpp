@@ -88,3 +88,15 @@ TEST(SmallHandles, FindsTheHandleSmallerThanABlockAndNotTheLargerOne) {
   broken.vertices[3] = Point(std::nan(""), 0, 0);
   EXPECT_TRUE(Small_handles(broken, 0.5).empty());
 }
+
+TEST(SmallHandles, ClosedMeshGenusFromTheEulerCharacteristic) {
+  const Triangle_mesh torus = torus_mesh(24, 12, 2, 1);
+  EXPECT_EQ(internal::closed_mesh_genus(torus), 1);
+  EXPECT_EQ(internal::closed_mesh_genus(joined(torus, torus_mesh(24, 12, 0.15, 0.05, Vector(10, 0, 0)))), 2)
+      << "two tori, two components";
+  Triangle_mesh tetrahedron;
+  tetrahedron.vertices = {Point(0, 0, 0), Point(1, 0, 0), Point(0, 1, 0), Point(0, 0, 1), Point(5, 5, 5)};
+  tetrahedron.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};  // the last vertex unused
+  EXPECT_EQ(internal::closed_mesh_genus(tetrahedron), 0);
+  EXPECT_EQ(internal::closed_mesh_genus(joined(torus, tetrahedron)), 1);
+}

@@ -14,6 +14,12 @@ namespace mlsurf::internal {
 /// vertex the set touches from two sides is two vertices).
 int patch_genus(const Triangle_mesh& mesh, const std::vector<std::uint32_t>& triangles);
 
+/// The genus a closed manifold mesh has by its Euler characteristic:
+/// c − (V − F/2)/2 over its c vertex-connected components (E = 3F/2). A
+/// quick look, far cheaper than analyze_topology(), that tells whether the
+/// handle search can have anything to do; meaningless on an open mesh.
+int closed_mesh_genus(const Triangle_mesh& mesh);
+
 /// \brief The handles of a closed manifold mesh smaller than a window:
 /// space is cut into cubic blocks of a given side, and a window of 2×2×2
 /// blocks holds a handle when the mesh's triangles within it (by centroid)

@@ -214,6 +214,19 @@ bool loops_meet_outside(const Surface_pieces& pieces, std::uint64_t window, cons
 
 }  // namespace
 
+int closed_mesh_genus(const Triangle_mesh& mesh) {
+  Union_find parts(mesh.vertices.size());
+  std::vector<char> used(mesh.vertices.size(), 0);
+  for (const auto& t : mesh.triangles) {
+    parts.join(t[0], t[1]), parts.join(t[1], t[2]);
+    used[t[0]] = used[t[1]] = used[t[2]] = 1;
+  }
+  long components = 0, vertices = 0;
+  for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v)
+    if (used[v]) ++vertices, components += parts.find(v) == v;
+  return int(components - (vertices - long(mesh.triangles.size()) / 2) / 2);
+}
+
 Small_handles::Small_handles(const Triangle_mesh& mesh, double block, int threads) {
   if (mesh.triangles.empty() || mesh.vertices.empty() || !(block > 0)) return;
   double low[3], high[3];

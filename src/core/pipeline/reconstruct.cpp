@@ -598,8 +598,12 @@ void fit_sample_mesh(const Point_cloud& cloud, const Reconstruction_options& opt
   release_free_memory();
   const Surface_queries queries = result.function ? queries_of(*result.function) : Surface_queries{};
   result.mesh = surface_stage(*result.values, result.function ? &queries : nullptr, options, result.report);
+  // The wider radii may blend into the grid, but only where the mesh has
+  // handles: elsewhere it goes before the topology check, as it would
+  // without them (the 1M-point sample at 1024: 222 MiB at that peak).
   const bool widens = !options.wider_radii.empty() &&
-                      widens_without_shrinking(Mls_options::parse_method(result.report.method));
+                      widens_without_shrinking(Mls_options::parse_method(result.report.method)) &&
+                      internal::closed_mesh_genus(result.mesh) > 0;
   if (!options.keep_function && !(widens && f_after_the_band)) result.function.reset();
   if (!options.keep_grid && !widens) result.values.reset();
   release_free_memory();
@@ -720,15 +724,20 @@ bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& 
     release_free_memory();
     const Surface_queries queries =
         result.function ? blended_queries(*result.function, *refit, region) : Surface_queries{};
+    result.mesh = {};  // made again from the grid if the blend is not kept: one mesh at a time
+    release_free_memory();
     run.mesh = surface_stage(*values, result.function ? &queries : nullptr, options, run.report);
     topology_stage(run.mesh, options, run.report);
   };
   Reconstruction blended;
-  const bool blend_helped = search_wider_radii({options.wider_radii.back()}, first, true, trials, blended, blend_trial, [&] {
-    replaced.reset();  // the blend stays
-    result.mesh = {};  // and the first mesh goes
-  });
+  const bool blend_helped = search_wider_radii({options.wider_radii.back()}, first, true, trials, blended, blend_trial,
+                                               [&] { replaced.reset(); });  // the blend stays
   if (replaced) internal::Handle_refit::swap(*values, *replaced, keys), replaced.reset();
+  if (!blend_helped && result.mesh.triangles.empty()) {  // the first mesh again, the same from the same grid
+    Reconstruction_report again = first;
+    const Surface_queries queries = result.function ? queries_of(*result.function) : Surface_queries{};
+    result.mesh = surface_stage(*values, result.function ? &queries : nullptr, options, again);
+  }
   // Where the blend closes every handle it is kept, and where it closes
   // none they are the shape's. Where it closes some, the others may lie
   // beyond the windows or need the wider band and sign decisions of a
