@@ -125,3 +125,34 @@ TEST(HandleRefit, BlendTakesTheRefitByWeightInTheBricksItListsAndNowhereElse) {
     EXPECT_TRUE(std::equal(a, a + Grid_values::brick_nodes, b));
   }
 }
+
+TEST(HandleRefit, TheBlendsGradientIsTheBlendedFunctionsGradient) {
+  // f = x and f′ = y² + z: (1 − t)·f + t·f′ against central differences,
+  // in a window, in the ramp and beyond.
+  const Small_handles& handles = small_torus_handles();
+  const Handle_refit region(handles, 0.2);
+  auto f = [](const Point& p, Vector* g) { if (g) *g = Vector(1, 0, 0); return p.x(); };
+  auto f_refit = [](const Point& p, Vector* g) { if (g) *g = Vector(0, 2 * p.y(), 1); return p.y() * p.y() + p.z(); };
+  auto blended = [&](const Point& p, Vector* g) {
+    Vector g0, g1;
+    const double a = f(p, &g0), b = f_refit(p, &g1);
+    return region.blend(p, a, b, g0, g1, g);
+  };
+  double edge = 10;
+  while (region.weight(Point(edge, 0, 0)) == 1) edge += 0.001;
+  int in_ramp = 0;
+  for (const Point& x : {Point(10, 0.01, 0), Point(edge + 0.03, 0.02, -0.01), Point(edge + 0.1, -0.05, 0.04),
+                         Point(edge + 0.15, 0, 0.1), Point(edge + 0.5, 0, 0)}) {
+    Vector g;
+    const double value = blended(x, &g);
+    const double t = region.weight(x);
+    in_ramp += t > 0 && t < 1;
+    EXPECT_NEAR(value, (1 - t) * f(x, nullptr) + t * f_refit(x, nullptr), 1e-12);
+    const double h = 1e-6;
+    for (int a = 0; a < 3; ++a) {
+      const Vector d(a == 0 ? h : 0, a == 1 ? h : 0, a == 2 ? h : 0);
+      EXPECT_NEAR(g[a], (blended(x + d, nullptr) - blended(x - d, nullptr)) / (2 * h), 1e-5) << x << " axis " << a;
+    }
+  }
+  EXPECT_EQ(in_ramp, 3);
+}

@@ -429,6 +429,59 @@ TEST(Reconstruct, WiderRadiiRefitOnlyTheBricksAroundTheHandles) {
   EXPECT_GE(same, a.brick_count() - widened.report.refit_bricks);
 }
 
+TEST(Reconstruct, ACancelledBlendLeavesTheGridAsItWas) {
+  // The blend works in the grid in place: cancelled halfway, or after it,
+  // the grid must be the first fit's again, bit for bit (the viewer keeps
+  // it for the next run).
+  const Point_cloud cloud = noisy_sample(*make_sphere());
+  Reconstruction_options o = constraint_at_clean_radius();
+  Reconstruction first;
+  first.report = Reconstruction_report();
+  first.function = fit_stage(cloud, o, first.report);
+  first.values = sample_stage(cloud, *first.function, o, first.report);
+  first.mesh = mesh_stage(*first.values, *first.function, o, first.report);
+  ASSERT_GT(first.report.topology.genus(), 0);
+  const Grid_values before = *first.values;
+  for (const char* stage : {"evaluate", "mesh"}) {
+    Reconstruction run = first;
+    bool armed = true;
+    o.progress = [&](const std::string& s, double) { return !(armed && s == stage); };
+    EXPECT_THROW(widen_radius_stage(cloud, o, run), Cancelled) << stage;
+    armed = false;
+    ASSERT_EQ(first.values->brick_count(), before.brick_count());
+    for (std::size_t b = 0; b < before.brick_count(); ++b) {
+      const float* x = before.brick_values(b);
+      const float* y = static_cast<const Grid_values&>(*first.values).brick_values(b);
+      ASSERT_TRUE(std::equal(x, x + Grid_values::brick_nodes, y,
+                             [](float p, float q) { return p == q || (std::isnan(p) && std::isnan(q)); }))
+          << stage << ": brick " << b;
+    }
+  }
+}
+
+TEST(Reconstruct, ABlendsExactNormalsAgreeWithItsGridAsTheFirstFitsDo) {
+  // --exact-normals on a blended grid takes ∇ of (1 − t)·f + t·f′ (its
+  // gradient is checked against differences in test_handle_refit): unit
+  // normals, as close to the grid's own differences as those of the fit
+  // without the blend are to its grid's (the noisy fit's bumps part both).
+  const Point_cloud cloud = noisy_sample(*make_sphere());
+  auto far_share = [&](bool widen) {
+    Reconstruction_options grid = constraint_at_clean_radius(), exact = grid;
+    exact.exact_normals = true;
+    if (!widen) grid.wider_radii.clear(), exact.wider_radii.clear();
+    const Reconstruction a = reconstruct_surface(cloud, grid), b = reconstruct_surface(cloud, exact);
+    EXPECT_EQ(b.report.refit_radius > 0, widen);
+    EXPECT_EQ(a.mesh.vertices, b.mesh.vertices);
+    std::size_t far = 0;
+    for (std::size_t v = 0; v < b.mesh.vertices.size(); ++v) {
+      EXPECT_NEAR(b.mesh.normals[v].squared_length(), 1.0, 1e-9);
+      far += a.mesh.normals[v] * b.mesh.normals[v] < std::cos(0.2);
+    }
+    return double(far) / double(b.mesh.vertices.size());
+  };
+  EXPECT_LE(far_share(true), far_share(false));
+}
+
 TEST(Reconstruct, WiderRadiiStopAtGenusZero) {
   // A sphere's fit grows handles on noise; the first wider run that has
   // none is kept without trying a wider one, since none can have fewer.

@@ -24,6 +24,11 @@ class Handle_refit {
   bool empty() const { return boxes_.empty(); }
   /// The refit's weight at x, and its gradient into `gradient` where asked.
   double weight(const Point& x, Vector* gradient = nullptr) const;
+  /// The blended function (1 − t)·f + t·f′ at x from both fits' values
+  /// there, and its gradient (1 − t)·∇f + t·∇f′ + (f′ − f)·∇t into
+  /// `gradient` where asked (then `g` and `g_refit` are ∇f and ∇f′).
+  double blend(const Point& x, double f, double f_refit, const Vector& g, const Vector& g_refit,
+               Vector* gradient) const;
   /// The sorted keys of `values`' evaluated bricks (not uniform ones: the
   /// band's shell and the regions beyond keep their signs) where the
   /// weight is above 0 at some point of the brick's box.

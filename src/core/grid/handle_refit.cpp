@@ -38,6 +38,14 @@ double Handle_refit::weight(const Point& x, const std::vector<std::uint32_t>& ne
   return u * u * (3 - 2 * u);
 }
 
+double Handle_refit::blend(const Point& x, double f, double f_refit, const Vector& g, const Vector& g_refit,
+                           Vector* gradient) const {
+  Vector grad_t;
+  const double t = weight(x, gradient ? &grad_t : nullptr);
+  if (gradient) *gradient = (1 - t) * g + t * g_refit + (f_refit - f) * grad_t;
+  return (1 - t) * f + t * f_refit;
+}
+
 Handle_refit::Box Handle_refit::brick_box(const Grid_values& values, std::uint64_t key) const {
   constexpr int B = Grid_values::brick;
   const Grid_3& grid = values.grid();

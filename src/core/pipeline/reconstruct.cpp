@@ -417,27 +417,18 @@ Surface_queries blended_queries(const Mls_implicit_function_3& first, const Mls_
                                 const internal::Handle_refit& region) {
   Surface_queries q;
   q.value_and_gradient = [&](const Point& x, Vector* g) {
-    Vector grad_t, g0, g1;
-    const double t = region.weight(x, g ? &grad_t : nullptr);
+    if (!(region.weight(x) > 0)) return first.value_and_gradient(x, g);
+    Vector g0, g1;
     const double f0 = first.value_and_gradient(x, g ? &g0 : nullptr);
-    if (!(t > 0)) {
-      if (g) *g = g0;
-      return f0;
-    }
     const double f1 = refit.value_and_gradient(x, g ? &g1 : nullptr);
-    if (g) *g = (1 - t) * g0 + t * g1 + (f1 - f0) * grad_t;
-    return (1 - t) * f0 + t * f1;
+    return region.blend(x, f0, f1, g0, g1, g);
   };
   q.gradients = [&](const Point* xs, std::size_t n, Vector* g) {
     std::vector<double> f0(n), f1(n);
-    std::vector<Vector> g1(n);
-    first.evaluate_cluster(xs, n, f0.data(), g);
+    std::vector<Vector> g0(n), g1(n);
+    first.evaluate_cluster(xs, n, f0.data(), g0.data());
     refit.evaluate_cluster(xs, n, f1.data(), g1.data());
-    for (std::size_t i = 0; i < n; ++i) {
-      Vector grad_t;
-      const double t = region.weight(xs[i], &grad_t);
-      if (t > 0) g[i] = (1 - t) * g[i] + t * g1[i] + (f1[i] - f0[i]) * grad_t;
-    }
+    for (std::size_t i = 0; i < n; ++i) region.blend(xs[i], f0[i], f1[i], g0[i], g1[i], &g[i]);
   };
   return q;
 }
