@@ -40,7 +40,7 @@ class Handle_refit {
              int threads = 0) const;
   /// Swaps the values of the bricks `keys` between two grids that both
   /// allocate them as evaluated bricks: a blend goes into the grid, and
-  /// the values it replaced wait in the other, to go back or to blend again.
+  /// the values it replaced wait in the other, to go back if it is not kept.
   static void swap(Grid_values& a, Grid_values& b, const std::vector<std::uint64_t>& keys);
 
  private:

@@ -424,11 +424,20 @@ Surface_queries blended_queries(const Mls_implicit_function_3& first, const Mls_
     return region.blend(x, f0, f1, g0, g1, g);
   };
   q.gradients = [&](const Point* xs, std::size_t n, Vector* g) {
+    std::vector<double> weights(n);
+    for (std::size_t i = 0; i < n; ++i) weights[i] = region.weight(xs[i]);
+    if (std::none_of(weights.begin(), weights.end(), [](double t) { return t > 0; }))
+      return first.evaluate_cluster(xs, n, nullptr, g);  // most clusters lie away from the handles
     std::vector<double> f0(n), f1(n);
     std::vector<Vector> g0(n), g1(n);
     first.evaluate_cluster(xs, n, f0.data(), g0.data());
     refit.evaluate_cluster(xs, n, f1.data(), g1.data());
-    for (std::size_t i = 0; i < n; ++i) region.blend(xs[i], f0[i], f1[i], g0[i], g1[i], &g[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (weights[i] > 0)
+        region.blend(xs[i], f0[i], f1[i], g0[i], g1[i], &g[i]);
+      else
+        g[i] = g0[i];
+    }
   };
   return q;
 }
@@ -601,10 +610,6 @@ void fit_sample_mesh(const Point_cloud& cloud, const Reconstruction_options& opt
   topology_stage(result.mesh, options, result.report);
 }
 
-}  // namespace
-
-namespace {
-
 // Options for a refit at `factor` times `radius`.
 Reconstruction_options wider_options(const Reconstruction_options& options, double radius, double factor) {
   Reconstruction_options wider = options;
@@ -614,15 +619,21 @@ Reconstruction_options wider_options(const Reconstruction_options& options, doub
   return wider;
 }
 
-// Runs `trial(factor, run)` for each factor in turn, keeping a run
-// into `kept` while it has fewer handles than the best so far, stopping at
-// the first that has not or at genus 0; each radius tried goes into
-// `trials`, and `on_keep()` follows each run kept. A trial that fails (over
-// the memory limit, say) ends the search. Returns whether a run was kept.
-template <class Trial, class On_keep>
-bool search_wider_radii(const std::vector<double>& factors, const Reconstruction_report& first, bool blended,
+// Whether a wider run's mesh has fewer handles than `best` without losing
+// its closure or gaining components.
+bool fewer_handles(const Mesh_topology& run, const Mesh_topology& best) {
+  return run.watertight() && run.genus() < best.genus() && run.components <= best.components;
+}
+
+// Runs `trial(factor, run)` for each factor in turn, keeping a run into
+// `kept` while it has fewer handles than the best so far, stopping at the
+// first that has not or at genus 0; each radius tried goes into `trials`.
+// A trial that fails (over the memory limit, say) ends the search.
+// Returns whether a run was kept.
+template <class Trial>
+bool search_wider_radii(const std::vector<double>& factors, const Reconstruction_report& first,
                         std::vector<Reconstruction_report::Radius_trial>& trials, Reconstruction& kept,
-                        const Trial& trial, const On_keep& on_keep) {
+                        const Trial& trial) {
   bool changed = false;
   for (double factor : factors) {
     Reconstruction run;
@@ -633,13 +644,10 @@ bool search_wider_radii(const std::vector<double>& factors, const Reconstruction
     } catch (const Error&) {
       break;
     }
-    const Mesh_topology& topology = run.report.topology;
-    const Mesh_topology& best = changed ? kept.report.topology : first.topology;
-    trials.push_back({first.radius * factor, topology.genus(), blended});
-    if (!topology.watertight() || topology.genus() >= best.genus() || topology.components > best.components) break;
+    trials.push_back({first.radius * factor, run.report.topology.genus(), false});
+    if (!fewer_handles(run.report.topology, changed ? kept.report.topology : first.topology)) break;
     kept = std::move(run);
     changed = true;
-    on_keep();
     if (kept.report.topology.genus() == 0) break;  // no wider run can have fewer handles
   }
   return changed;
@@ -696,10 +704,13 @@ bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& 
       if (replaced) internal::Handle_refit::swap(grid, *replaced, keys);
     }
   } put_back{*values, keys, replaced};
-  auto blend_trial = [&](double factor, Reconstruction& run) {
-    const Reconstruction_options wider = wider_options(options, radius, factor);
-    run.report = first;
-    run.report.stages.clear();
+  const double widest = options.wider_radii.back();
+  Reconstruction blended;
+  bool blend_helped = false;
+  try {
+    const Reconstruction_options wider = wider_options(options, radius, widest);
+    blended.report = first;
+    blended.report.stages.clear();
     Reconstruction_report scratch = first;  // the refit's own fit, sites and tiles
     std::shared_ptr<const Mls_implicit_function_3> refit = fit_stage(cloud, wider, scratch);
     auto blend = std::make_unique<Grid_values>(grid);
@@ -709,20 +720,22 @@ bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& 
     internal::Handle_refit::swap(*values, *blend, keys);
     replaced = std::move(blend);
     values->raise_boundary(float(first.support));  // a no-op outside the blend: raised already
-    run.report.refit_radius = refit->radius();
-    run.report.refit_bricks = keys.size();
+    blended.report.refit_radius = refit->radius();
+    blended.report.refit_bricks = keys.size();
     if (!result.function) refit.reset();  // nothing asks f′ after the grid: it goes before marching cubes
-    release_free_memory();
     const Surface_queries queries =
         result.function ? blended_queries(*result.function, *refit, region) : Surface_queries{};
     result.mesh = {};  // made again from the grid if the blend is not kept: one mesh at a time
     release_free_memory();
-    run.mesh = surface_stage(*values, result.function ? &queries : nullptr, options, run.report);
-    topology_stage(run.mesh, options, run.report);
-  };
-  Reconstruction blended;
-  const bool blend_helped = search_wider_radii({options.wider_radii.back()}, first, true, trials, blended, blend_trial,
-                                               [&] { replaced.reset(); });  // the blend stays
+    blended.mesh = surface_stage(*values, result.function ? &queries : nullptr, options, blended.report);
+    topology_stage(blended.mesh, options, blended.report);
+    trials.push_back({radius * widest, blended.report.topology.genus(), true});
+    blend_helped = fewer_handles(blended.report.topology, first.topology);
+    if (blend_helped) replaced.reset();  // the blend stays
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const Error&) {  // the refit over the memory limit, say: the first run stays
+  }
   if (replaced) internal::Handle_refit::swap(*values, *replaced, keys), replaced.reset();
   if (!blend_helped && result.mesh.triangles.empty()) {  // the first mesh again, the same from the same grid
     Reconstruction_report again = first;
@@ -748,16 +761,14 @@ bool widen_radius_stage(const Point_cloud& cloud, const Reconstruction_options& 
   result.function.reset();
   release_free_memory();
   Reconstruction whole;
-  const bool whole_helped = search_wider_radii(
-      options.wider_radii, first, false, trials, whole,
-      [&](double factor, Reconstruction& run) {
+  const bool whole_helped =
+      search_wider_radii(options.wider_radii, first, trials, whole, [&](double factor, Reconstruction& run) {
         run.report.merged_duplicates = first.merged_duplicates;
         run.report.removed_outliers = first.removed_outliers;
         run.report.replaced_normals = first.replaced_normals;
         run.report.handle_windows = first.handle_windows;
         fit_sample_mesh(cloud, wider_options(options, radius, factor), run);
-      },
-      [] {});
+      });
   if (whole_helped && whole.report.topology.genus() <= result.report.topology.genus()) {
     whole.report.stages = std::move(result.report.stages);
     result = std::move(whole);
